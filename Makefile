@@ -1,0 +1,35 @@
+# Quick start: `make demo` and `make test` both work on a fresh machine with
+# only Python 3.11: they create .venv and install the package first.
+PYTHON ?= python3.11
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: install test test-fast demo bench clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $(STAMP)
+
+# Whole suite, simulation tests included (they are marked `sim`).
+test: install
+	$(BIN)/python -m pytest -q
+
+# Everything but the Drake simulation tests, for quick iteration.
+test-fast: install
+	$(BIN)/python -m pytest -q -m "not sim"
+
+demo: install
+	$(BIN)/partgrasp demo --output out/demo
+
+bench: install
+	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json
+	$(BIN)/python benchmarks/trial_cost.py --json out/bench/trial_cost.json
+	$(BIN)/python benchmarks/planning_latency.py --json out/bench/planning_latency.json
+
+clean:
+	rm -rf $(VENV) out build dist .pytest_cache
