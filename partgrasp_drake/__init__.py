@@ -4,6 +4,17 @@ Learn a small dictionary of grasp-predicting object parts from a handful of
 demonstrated grasps (Detry et al., "Generalizing Grasps Across Partly Similar
 Objects"), then grasp never-seen objects from one simulated depth snapshot in
 Drake.
+
+    from partgrasp_drake import PartDictionaryLearner, PartDictionary
+    dictionary = PartDictionaryLearner(random_state=0).fit("demos.yaml").dictionary_
+    dictionary.save("dict.npz")
 """
 
 __version__ = "0.1.0"
+
+from .dictionary import PartDictionary, PartDictionaryLearner, Prototype  # noqa: E402
+from .demos import Demonstrations, GraspExample, load_demos  # noqa: E402
+from .errors import PartGraspError  # noqa: E402
+
+__all__ = ["PartDictionary", "PartDictionaryLearner", "Prototype", "Demonstrations",
+           "GraspExample", "load_demos", "PartGraspError", "__version__"]

@@ -1,0 +1,166 @@
+"""Clustering part candidates (paper Sec. IV-B): Gram matrix, kernel PCA, normalized cuts.
+
+1. Gram matrix ``K = exp(-D**2 / sigma)`` (Eq. 5).
+2. Kernel PCA of K to ``d`` dimensions (scikit-learn, precomputed kernel): the
+   embedding ``X`` (N, d) drawn in the paper's Fig. 7 and 8.
+3. The graph's edge weights are the rank-``d`` approximation of K (Eq. 6)
+   that kernel PCA yields: ``C = X X^T`` approximates the *centred* kernel,
+   so the row/column means that centring removed are added back,
+   ``C = X X^T + k_i + k_j - k``, with ``k_i`` the row means of K and ``k`` its
+   grand mean. Truncation can leave small negative entries; weights must be
+   non-negative for normalized cuts, so they are clipped to 0 (a missing edge).
+4. Normalized cuts (Shi & Malik) on that graph: scikit-learn's
+   ``SpectralClustering`` with a precomputed affinity and Yu & Shi's
+   multiclass discretization.
+5. Each cluster's prototype is its medoid under D.
+
+The number of clusters is given or chosen by the eigengap of the normalized
+affinity ``L = Deg^-1/2 C Deg^-1/2``: with k well-separated clusters, L has k
+eigenvalues near 1 and a gap after them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import eigh
+from sklearn.cluster import SpectralClustering
+from sklearn.decomposition import KernelPCA
+
+SIGMA_NEIGHBOUR = 4  # the default sigma is set by each candidate's 4th-nearest neighbour
+
+
+def _check_D(D) -> np.ndarray:
+    D = np.asarray(D, dtype=float)
+    if D.ndim != 2 or D.shape[0] != D.shape[1] or len(D) < 2:
+        raise ValueError(f"distance matrix must be square with at least 2 rows, got {D.shape}")
+    if not np.all(np.isfinite(D)) or np.any(D < 0) or not np.allclose(D, D.T):
+        raise ValueError("distance matrix must be finite, non-negative and symmetric")
+    return D
+
+
+def default_sigma(D, k: int = SIGMA_NEIGHBOUR) -> float:
+    """Data-driven sigma: the median over candidates of (distance to the k-th nearest)².
+
+    A candidate's near neighbours then get kernel values around exp(-1), so
+    the kernel separates groups of similar parts without depending on the
+    units or point counts of D.
+    """
+    D = _check_D(D)
+    k = min(k, len(D) - 1)
+    kth = np.sort(D, axis=1)[:, k]  # column 0 is the candidate itself
+    sigma = float(np.median(kth) ** 2)
+    if sigma <= 0:
+        sigma = float(np.median(D[D > 0]) ** 2) if np.any(D > 0) else 1.0
+    return sigma
+
+
+def gram_matrix(D, sigma: float) -> np.ndarray:
+    """``K = exp(-D**2 / sigma)`` (paper Eq. 5)."""
+    if not (np.isfinite(sigma) and sigma > 0):
+        raise ValueError(f"sigma must be > 0, got {sigma}")
+    return np.exp(-_check_D(D) ** 2 / sigma)
+
+
+def positive_components(K, rtol: float = 1e-6) -> int:
+    """Number of clearly positive eigenvalues of the centred kernel.
+
+    ``exp(-d**2 / sigma)`` of a non-Euclidean dissimilarity is not always
+    positive semi-definite; kernel PCA can only use the positive part.
+    """
+    w = np.linalg.eigvalsh(_centre(np.asarray(K, float)))
+    return int(np.sum(w > rtol * max(w.max(), 0.0))) if w.max() > 0 else 0
+
+
+def default_n_components(K, variance: float = 0.9, bounds=(2, 20)) -> int:
+    """Smallest d whose kernel principal components hold ``variance`` of the centred
+    kernel's positive spectrum, within ``bounds`` and the number of positive eigenvalues."""
+    w = np.linalg.eigvalsh(_centre(np.asarray(K, float)))[::-1]
+    w = w[w > 1e-6 * max(w.max(), 0.0)] if w.max() > 0 else w[:0]
+    if len(w) == 0:
+        return 1
+    d = int(np.searchsorted(np.cumsum(w) / w.sum(), variance) + 1)
+    return int(max(1, min(max(d, bounds[0]), bounds[1], len(w))))
+
+
+def _centre(K):
+    r = K.mean(axis=0)
+    return K - r[None, :] - r[:, None] + K.mean()
+
+
+def kernel_pca(K, n_components: int, random_state: int = 0):
+    """Kernel-PCA embedding ``X`` (N, d) of a precomputed Gram matrix, and the fitted model.
+
+    ``n_components`` is capped at the number of positive eigenvalues.
+    """
+    n_components = max(1, min(int(n_components), positive_components(K)))
+    kpca = KernelPCA(n_components=n_components, kernel="precomputed", eigen_solver="dense",
+                     random_state=random_state)
+    X = kpca.fit_transform(np.asarray(K, float))
+    # Fix each component's sign (eigenvectors are defined up to sign) for reproducible figures.
+    flip = np.sign(X[np.argmax(np.abs(X), axis=0), np.arange(X.shape[1])])
+    return X * np.where(flip == 0, 1, flip), kpca
+
+
+def low_rank_affinity(K, X) -> np.ndarray:
+    """Edge weights: the rank-d approximation of K from its kernel-PCA embedding, clipped at 0."""
+    K = np.asarray(K, float)
+    r = K.mean(axis=0)
+    C = X @ X.T + r[None, :] + r[:, None] - K.mean()
+    C = np.clip((C + C.T) / 2, 0.0, None)
+    return C
+
+
+def normalized_affinity_spectrum(W) -> np.ndarray:
+    """Eigenvalues, largest first, of ``Deg^-1/2 W Deg^-1/2``."""
+    W = np.asarray(W, float)
+    deg = W.sum(axis=1)
+    s = 1.0 / np.sqrt(np.maximum(deg, 1e-300))
+    return eigh(s[:, None] * W * s[None, :], eigvals_only=True)[::-1]
+
+
+def eigengap_n_clusters(W, max_clusters: int | None = None) -> int:
+    """Number of clusters at the largest eigengap of the normalized affinity (k >= 2).
+
+    Give it the full Gram matrix K, not its rank-d approximation: the latter
+    has at most d + 2 non-zero eigenvalues, hence a spurious gap there.
+    """
+    lam = normalized_affinity_spectrum(W)
+    kmax = min(max_clusters or len(lam) - 1, len(lam) - 1)
+    if kmax < 2:
+        return 1
+    gaps = lam[1:kmax] - lam[2:kmax + 1]  # gap after the k-th eigenvalue, k = 2..kmax
+    return int(np.argmax(gaps) + 2)
+
+
+def normalized_cuts(W, n_clusters: int, random_state: int = 0) -> np.ndarray:
+    """Labels (N,) of the normalized-cut partition of the graph with weights W."""
+    W = np.asarray(W, float)
+    if n_clusters < 1 or n_clusters > len(W):
+        raise ValueError(f"n_clusters must be in [1, {len(W)}], got {n_clusters}")
+    if n_clusters == 1:
+        return np.zeros(len(W), dtype=int)
+    sc = SpectralClustering(n_clusters=n_clusters, affinity="precomputed",
+                            assign_labels="kmeans", n_init=100,
+                            random_state=random_state)
+    labels = sc.fit_predict(W)
+    return relabel_by_first_member(labels)
+
+
+def relabel_by_first_member(labels) -> np.ndarray:
+    """Renumbers clusters 0, 1, ... in order of their first member (stable output)."""
+    labels = np.asarray(labels)
+    _, first = np.unique(labels, return_index=True)
+    order = labels[np.sort(first)]
+    mapping = {old: new for new, old in enumerate(order)}
+    return np.array([mapping[x] for x in labels], dtype=int)
+
+
+def medoids(D, labels) -> np.ndarray:
+    """Per cluster (in label order), the member with the least summed distance to the others."""
+    D = _check_D(D)
+    labels = np.asarray(labels)
+    out = []
+    for c in range(labels.max() + 1):
+        members = np.flatnonzero(labels == c)
+        out.append(members[np.argmin(D[np.ix_(members, members)].sum(axis=1))])
+    return np.array(out, dtype=int)

@@ -1,0 +1,190 @@
+"""Part candidates (paper Sec. III): object surface inside gripper-centred ROIs, in G.
+
+For every demonstrated grasp, the object's surface cloud is expressed in the
+gripper frame G (``p_GQ = X_GO p_OQ``) and cut by each ROI of the grasp's type.
+Each non-trivial cut is a *part candidate* that remembers where it came from.
+"""
+
+from __future__ import annotations
+
+import logging
+import zlib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ._io import load_yaml
+from .demos import GRASP_TYPES, Demonstrations
+from .errors import ConfigError
+from .gripper import MAX_OPENING
+from .objects import DEFAULT_SPACING, ObjectModel, load_object
+from .transforms import invert, rotate_vectors, transform_points
+
+log = logging.getLogger(__name__)
+
+ROI_FORMAT_VERSION = 1
+DEFAULT_MIN_POINTS = 20
+
+
+@dataclass(frozen=True)
+class ROI:
+    """A box region of interest in G: ``center`` and ``half_extents`` (metres)."""
+
+    name: str
+    center: tuple[float, float, float]
+    half_extents: tuple[float, float, float]
+
+    def bounded(self, width: float) -> "ROI":
+        """The ROI with its x half-extent clipped to the finger opening (``width / 2``)."""
+        hx, hy, hz = self.half_extents
+        return ROI(self.name, self.center, (min(hx, width / 2), hy, hz))
+
+    def contains(self, p_GQ: np.ndarray) -> np.ndarray:
+        return np.all(np.abs(np.asarray(p_GQ) - np.asarray(self.center))
+                      <= np.asarray(self.half_extents), axis=1)
+
+    @property
+    def volume(self) -> float:
+        return float(np.prod(2 * np.asarray(self.half_extents)))
+
+
+@dataclass(frozen=True)
+class GraspTypeConfig:
+    default_width: float
+    rois: tuple[ROI, ...]
+
+
+@dataclass(frozen=True)
+class ROIConfig:
+    """ROI sets per grasp type (see ``partgrasp_drake/rois.yaml``)."""
+
+    grasp_types: dict[str, GraspTypeConfig]
+
+    def rois_for(self, grasp_type: str) -> tuple[ROI, ...]:
+        return self[grasp_type].rois
+
+    def __getitem__(self, grasp_type: str) -> GraspTypeConfig:
+        if grasp_type not in self.grasp_types:
+            raise ConfigError(f"ROI config has no ROIs for grasp type {grasp_type!r} "
+                              f"(it defines {sorted(self.grasp_types)})")
+        return self.grasp_types[grasp_type]
+
+
+def _number_list(where, v, n, positive=False):
+    ok = (isinstance(v, (list, tuple)) and len(v) == n
+          and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+          and all(np.isfinite(v)) and (not positive or all(x > 0 for x in v)))
+    if not ok:
+        raise ConfigError(f"{where}: expected a list of {n} {'positive ' if positive else ''}"
+                          f"numbers, got {v!r}")
+    return tuple(float(x) for x in v)
+
+
+def parse_roi_config(data, source: str = "<rois>") -> ROIConfig:
+    if not isinstance(data, dict) or set(data) - {"format_version", "grasp_types"}:
+        raise ConfigError(f"{source}: expected keys 'format_version' and 'grasp_types'")
+    if data.get("format_version") != ROI_FORMAT_VERSION:
+        raise ConfigError(f"{source}: format_version must be {ROI_FORMAT_VERSION}, "
+                          f"got {data.get('format_version')!r}")
+    types_in = data.get("grasp_types")
+    if not isinstance(types_in, dict) or not types_in:
+        raise ConfigError(f"{source}: grasp_types: expected a mapping of grasp type -> ROI set")
+    out = {}
+    for gtype, entry in types_in.items():
+        where = f"{source}: grasp_types.{gtype}"
+        if gtype not in GRASP_TYPES:
+            raise ConfigError(f"{where}: unknown grasp type; expected one of {list(GRASP_TYPES)}")
+        if not isinstance(entry, dict) or set(entry) != {"default_width", "rois"}:
+            raise ConfigError(f"{where}: expected exactly the keys 'default_width' and 'rois'")
+        w = entry["default_width"]
+        if not isinstance(w, (int, float)) or not 0 < w <= MAX_OPENING:
+            raise ConfigError(f"{where}.default_width: expected a number in (0, {MAX_OPENING}], "
+                              f"got {w!r}")
+        if not isinstance(entry["rois"], list) or not entry["rois"]:
+            raise ConfigError(f"{where}.rois: expected a non-empty list")
+        rois, names = [], set()
+        for i, r in enumerate(entry["rois"]):
+            rw = f"{where}.rois[{i}]"
+            if not isinstance(r, dict) or set(r) != {"name", "center", "half_extents"}:
+                raise ConfigError(f"{rw}: expected exactly the keys name, center, half_extents")
+            if not isinstance(r["name"], str) or r["name"] in names:
+                raise ConfigError(f"{rw}.name: expected a unique string, got {r['name']!r}")
+            names.add(r["name"])
+            rois.append(ROI(r["name"], _number_list(f"{rw}.center", r["center"], 3),
+                            _number_list(f"{rw}.half_extents", r["half_extents"], 3, True)))
+        out[gtype] = GraspTypeConfig(float(w), tuple(rois))
+    return ROIConfig(out)
+
+
+def load_roi_config(path: str | Path | None = None) -> ROIConfig:
+    """Reads an ROI config; ``None`` gives the packaged default (``rois.yaml``)."""
+    if path is None:
+        with resources.as_file(resources.files(__package__) / "rois.yaml") as p:
+            return parse_roi_config(load_yaml(p, ConfigError), "rois.yaml (default)")
+    return parse_roi_config(load_yaml(path, ConfigError), str(path))
+
+
+@dataclass(frozen=True)
+class PartCandidate:
+    """Surface points ``p_GQ`` of one object inside one ROI of one demonstrated grasp."""
+
+    points: np.ndarray      # (n, 3) in G
+    normals: np.ndarray     # (n, 3) in G
+    grasp_index: int
+    object: str
+    grasp_type: str
+    roi: ROI                # already bounded by the grasp's width
+    width: float
+    X_OG: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+
+def object_seed(seed: int, name: str) -> int:
+    """A per-object sampling seed: stable across runs and independent of object order."""
+    return (int(seed) * 1_000_003 + zlib.crc32(name.encode())) % (2 ** 32)
+
+
+def load_demo_objects(demos: Demonstrations) -> dict[str, ObjectModel]:
+    return {name: load_object(path, name) for name, path in demos.objects.items()}
+
+
+def extract_candidates(demos: Demonstrations, roi_config: ROIConfig | None = None,
+                       spacing: float = DEFAULT_SPACING, seed: int = 0,
+                       min_points: int = DEFAULT_MIN_POINTS,
+                       objects: dict[str, ObjectModel] | None = None
+                       ) -> tuple[list[PartCandidate], dict[int, np.ndarray]]:
+    """Cuts the part candidates of every demonstrated grasp.
+
+    Returns the candidates and, per grasp index, the whole object cloud in G
+    (the training experience the whole-object baseline needs). Candidates with
+    fewer than ``min_points`` points are dropped with a warning.
+    """
+    roi_config = roi_config or load_roi_config()
+    objects = objects or load_demo_objects(demos)
+    clouds = {n: m.sample_surface(spacing, object_seed(seed, n)) for n, m in objects.items()}
+    candidates, whole = [], {}
+    for gi, g in enumerate(demos.grasps):
+        tcfg = roi_config[g.grasp_type]
+        width = g.width if g.width is not None else tcfg.default_width
+        p_OQ, n_OQ = clouds[g.object]
+        X_GO = invert(g.X_OG)
+        p_GQ, n_GQ = transform_points(X_GO, p_OQ), rotate_vectors(X_GO, n_OQ)
+        whole[gi] = p_GQ
+        for roi in tcfg.rois:
+            roi_b = roi.bounded(width)
+            m = roi_b.contains(p_GQ)
+            if m.sum() < min_points:
+                log.warning("grasp %d (%s, %s), ROI %s: only %d surface points (< %d); "
+                            "candidate dropped", gi, g.object, g.grasp_type, roi.name,
+                            int(m.sum()), min_points)
+                continue
+            candidates.append(PartCandidate(p_GQ[m], n_GQ[m], gi, g.object, g.grasp_type,
+                                            roi_b, width, g.X_OG))
+    if not candidates:
+        raise ConfigError("no part candidate has enough points: check the grasp poses "
+                          "(X_OG puts G where the object is?) and the ROI sizes")
+    return candidates, whole

@@ -1,0 +1,46 @@
+"""`partgrasp learn`: table on stdout, dictionary and figures on disk, clear errors."""
+
+import subprocess
+import sys
+
+import numpy as np
+
+from partgrasp_drake import PartDictionary
+from partgrasp_drake.cli import main
+
+
+def test_learn_writes_dictionary_and_figures(poc_demos_path, tmp_path, capsys):
+    out = tmp_path / "dict.npz"
+    figs = tmp_path / "figs"
+    assert main(["learn", str(poc_demos_path), "-o", str(out), "--figures", str(figs),
+                 "--seed", "0"]) == 0
+    text = capsys.readouterr().out
+    assert "8 prototypes from 27 part candidates of 7 demonstrated grasps" in text
+    assert "par_y04" in text and "members" in text
+    d = PartDictionary.load(out)
+    assert len(d) == 8
+    names = sorted(p.name for p in figs.iterdir())
+    assert names == ["fig5c_candidates.png", "fig7_embedding.png", "fig8_projections.png",
+                     "fig9_prototypes.png"]
+    for p in figs.iterdir():
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 10_000
+
+
+def test_learn_with_fixed_clusters(poc_demos_path, tmp_path, capsys):
+    out = tmp_path / "d.npz"
+    assert main(["learn", str(poc_demos_path), "-o", str(out), "--clusters", "4"]) == 0
+    assert len(PartDictionary.load(out)) == 4
+    assert np.unique(PartDictionary.load(out).labels).size == 4
+
+
+def test_bad_input_exits_2_with_a_message(tmp_path):
+    bad = tmp_path / "demos.yaml"
+    bad.write_text("objects: {a: {model: nothere.sdf}}\ngrasps: []\n")
+    r = subprocess.run([sys.executable, "-m", "partgrasp_drake.cli", "learn", str(bad), "-o",
+                        str(tmp_path / "x.npz")], capture_output=True, text=True)
+    assert r.returncode == 2
+    assert "objects.a.model" in r.stderr and "Traceback" not in r.stderr
+    r = subprocess.run([sys.executable, "-m", "partgrasp_drake.cli", "learn", str(bad), "-o",
+                        str(tmp_path / "x.npz"), "--clusters", "lots"], capture_output=True,
+                       text=True)
+    assert r.returncode == 2 and "--clusters" in r.stderr

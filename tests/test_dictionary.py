@@ -1,0 +1,156 @@
+"""The proof of concept (paper Sec. V) and the dictionary file."""
+
+import json
+import zipfile
+
+import numpy as np
+import pytest
+
+from partgrasp_drake import PartDictionary, PartDictionaryLearner
+from partgrasp_drake.clustering import normalized_affinity_spectrum
+from partgrasp_drake.dictionary import FORMAT_VERSION
+from partgrasp_drake.errors import DictionaryFileError
+
+
+def _cluster_of(learner, grasp_index, roi_name):
+    for i, c in enumerate(learner.candidates_):
+        if c.grasp_index == grasp_index and c.roi.name == roi_name:
+            return learner.labels_[i]
+    raise KeyError((grasp_index, roi_name))
+
+
+SIDE = (3, 4, 5)   # grasp indices of the side grasps on the small, medium, large cylinder
+TOP = (0, 1, 2)    # top-down grasps on the same cylinders
+
+
+def test_small_roi_side_candidates_of_the_three_cylinders_share_a_cluster(poc_learner):
+    assert len({_cluster_of(poc_learner, g, "par_y04") for g in SIDE}) == 1
+    assert len({_cluster_of(poc_learner, g, "cyl_z08") for g in TOP}) == 1
+
+
+def test_large_side_rois_that_reach_the_ends_differ_across_cylinders(poc_learner):
+    # par_y22 reaches both ends of the 10 cm and the 16 cm cylinder, not of the 24 cm one.
+    assert _cluster_of(poc_learner, 3, "par_y22") != _cluster_of(poc_learner, 5, "par_y22")
+    assert _cluster_of(poc_learner, 3, "par_y22") != _cluster_of(poc_learner, 3, "par_y04")
+
+
+def test_side_and_top_grasps_on_one_cylinder_never_share_a_cluster(poc_learner):
+    for side, top in zip(SIDE, TOP):
+        side_clusters = {poc_learner.labels_[i] for i, c in enumerate(poc_learner.candidates_)
+                         if c.grasp_index == side}
+        top_clusters = {poc_learner.labels_[i] for i, c in enumerate(poc_learner.candidates_)
+                        if c.grasp_index == top}
+        assert not side_clusters & top_clusters
+
+
+def test_dictionary_is_much_smaller_than_the_candidate_set(poc_learner):
+    d = poc_learner.dictionary_
+    assert len(poc_learner.candidates_) == 27
+    assert 2 <= len(d) <= len(poc_learner.candidates_) // 3
+    # Every prototype is its cluster's medoid and keeps its grasp and support.
+    for p in d:
+        members = np.flatnonzero(poc_learner.labels_ == p.index)
+        D = poc_learner.distance_matrix_[np.ix_(members, members)]
+        assert p.candidate_index == members[np.argmin(D.sum(axis=1))]
+        assert p.cluster_size == len(members)
+        assert p.grasp_type == d.grasps[p.source_grasp].grasp_type
+        assert p.width == d.grasps[p.source_grasp].width
+    # Ordered by support: the first prototype is shared by the most objects.
+    assert [p.n_objects for p in d] == sorted((p.n_objects for p in d), reverse=True)
+
+
+def test_auto_cluster_count_matches_inspection(poc_learner):
+    # By inspection of the PoC embedding (README, Fig. 7) the candidates form 8 groups:
+    # side grasps with short ROIs (all three cylinders), the longer side ROIs of the small
+    # cylinder, of the medium cylinder and of the large one, shallow top ROIs (all three),
+    # 10 cm deep top ROIs, 18 cm deep top ROIs, and the box's widest, deepest pinch ROI.
+    assert poc_learner.n_clusters_ == 8
+    # The eigengap is clear, not a near-tie with another count.
+    spec = normalized_affinity_spectrum(poc_learner.gram_)
+    gaps = spec[1:13] - spec[2:14]
+    assert np.argmax(gaps) + 2 == 8 and np.sort(gaps)[-1] > 1.5 * np.sort(gaps)[-2]
+
+
+def test_same_seed_same_dictionary_and_a_fixed_k_is_honoured(poc_demos_path, poc_learner):
+    again = PartDictionaryLearner(random_state=0).fit(poc_demos_path)
+    np.testing.assert_array_equal(again.labels_, poc_learner.labels_)
+    np.testing.assert_array_equal(again.distance_matrix_, poc_learner.distance_matrix_)
+    assert [p.candidate_index for p in again.dictionary_] == \
+        [p.candidate_index for p in poc_learner.dictionary_]
+    other = PartDictionaryLearner(random_state=5, n_clusters=5).fit(poc_demos_path)
+    assert other.n_clusters_ == 5 and len(other.dictionary_) == 5
+    assert not np.array_equal(other.candidates_[0].points, poc_learner.candidates_[0].points)
+
+
+def test_save_and_load_round_trip(poc_learner, tmp_path):
+    d = poc_learner.dictionary_
+    path = d.save(tmp_path / "dict.npz")
+    e = PartDictionary.load(path)
+    assert len(e) == len(d) and e.params == d.params
+    for a, b in zip(d, e):
+        np.testing.assert_array_equal(a.points, b.points)
+        assert (a.grasp_type, a.width, a.roi, a.cluster_size, a.n_objects, a.source_object) == \
+            (b.grasp_type, b.width, b.roi, b.cluster_size, b.n_objects, b.source_object)
+    for a, b in zip(d.grasps, e.grasps):
+        np.testing.assert_array_equal(a.X_OG, b.X_OG)
+        np.testing.assert_array_equal(a.whole_object, b.whole_object)
+    np.testing.assert_array_equal(d.labels, e.labels)
+    assert e.summary_table() == d.summary_table()
+    # No pickle anywhere in the file: every array loads with allow_pickle=False.
+    with np.load(path, allow_pickle=False) as z:
+        assert all(z[k].dtype != object for k in z.files)
+
+
+def _rewrite(path, out, **changes):
+    with np.load(path, allow_pickle=False) as z:
+        arrays = {k: z[k] for k in z.files}
+    meta = json.loads(str(arrays["metadata"]))
+    for k, v in changes.items():
+        if k == "metadata":
+            meta.update(v)
+        elif v is None:
+            arrays.pop(k)
+        else:
+            arrays[k] = v
+    arrays["metadata"] = np.array(json.dumps(meta))
+    np.savez(out, **arrays)
+    return out
+
+
+def test_bad_dictionary_files_give_clear_errors(poc_learner, tmp_path):
+    good = poc_learner.dictionary_.save(tmp_path / "good.npz")
+    with pytest.raises(DictionaryFileError, match="not found"):
+        PartDictionary.load(tmp_path / "none.npz")
+    (tmp_path / "junk.npz").write_bytes(b"not a zip at all")
+    with pytest.raises(DictionaryFileError, match="not a readable .npz"):
+        PartDictionary.load(tmp_path / "junk.npz")
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(good.read_bytes()[:5000])
+    with pytest.raises(DictionaryFileError, match="truncated.npz"):
+        PartDictionary.load(truncated)
+    v2 = _rewrite(good, tmp_path / "v2.npz", metadata={"format_version": FORMAT_VERSION + 1})
+    with pytest.raises(DictionaryFileError, match="format version 2.*reads version 1"):
+        PartDictionary.load(v2)
+    other = _rewrite(good, tmp_path / "other.npz", metadata={"format": "something.else"})
+    with pytest.raises(DictionaryFileError, match="not a partgrasp_drake dictionary"):
+        PartDictionary.load(other)
+    missing = _rewrite(good, tmp_path / "missing.npz", labels=None)
+    with pytest.raises(DictionaryFileError, match=r"missing array\(s\) \['labels'\]"):
+        PartDictionary.load(missing)
+    bad_off = _rewrite(good, tmp_path / "off.npz", candidate_offsets=np.array([0, 5, 3]))
+    with pytest.raises(DictionaryFileError, match="candidate_offsets"):
+        PartDictionary.load(bad_off)
+    with pytest.raises(DictionaryFileError, match=".npz"):
+        poc_learner.dictionary_.save(tmp_path / "dict.pkl")
+    assert zipfile.is_zipfile(good)
+
+
+def test_learner_parameter_errors(poc_demos_path):
+    with pytest.raises(ValueError, match="spacing"):
+        PartDictionaryLearner(spacing=-1).fit(poc_demos_path)
+    with pytest.raises(ValueError, match="n_clusters"):
+        PartDictionaryLearner(n_clusters=2.5).fit(poc_demos_path)
+    with pytest.raises(ValueError, match="distance"):
+        PartDictionaryLearner(distance="cosine").fit(poc_demos_path)
+    with pytest.raises(ValueError, match="n_clusters=40"):
+        PartDictionaryLearner(n_clusters=40).fit(poc_demos_path)

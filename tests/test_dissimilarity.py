@@ -1,0 +1,135 @@
+"""The paper's dissimilarity: exact reference against brute force, fast path against exact."""
+
+import numpy as np
+import pytest
+
+from partgrasp_drake import dissimilarity as dm
+from partgrasp_drake.synthetic import synthetic_parts
+
+
+def _brute_directed(P, Q, T):
+    d = np.linalg.norm(P[:, None, :] - Q[None, :, :], axis=2).min(axis=1)
+    return float(np.minimum(d / T, 1.0).sum())
+
+
+def test_exact_matches_brute_force_definition():
+    rng = np.random.default_rng(0)
+    parts = [rng.normal(scale=0.02, size=(n, 3)) for n in (5, 40, 17, 60)]
+    S = dm.directed_matrix_exact(parts, T=0.02)
+    for i, P in enumerate(parts):
+        for j, Q in enumerate(parts):
+            assert S[i, j] == pytest.approx(_brute_directed(P, Q, 0.02), rel=1e-12)
+    D = dm.distance_matrix_exact(parts)
+    assert D[1, 2] == pytest.approx(dm.dissimilarity(parts[1], parts[2]))
+    np.testing.assert_allclose(D, D.T)
+    assert np.all(np.diag(D) == 0)
+
+
+def test_properties_of_d():
+    rng = np.random.default_rng(1)
+    P = rng.uniform(-0.05, 0.05, size=(200, 3))
+    assert dm.dissimilarity(P, P) == 0
+    far = P + [1.0, 0, 0]
+    assert dm.dissimilarity(P, far) == pytest.approx(400)  # every point costs 1 both ways
+    # f saturates at T: a shift of T/2 costs ~1/2 per point, a shift of 2T costs 1.
+    line = np.column_stack([np.linspace(0, 1, 500), np.zeros(500), np.zeros(500)])
+    assert dm.directed_dissimilarity(line, line + [0, 0.01, 0]) == pytest.approx(250, rel=1e-9)
+    assert dm.directed_dissimilarity(line, line + [0, 0.04, 0]) == pytest.approx(500)
+    assert dm.directed_dissimilarity(line[:10], line, T=0.5) == 0
+
+
+@pytest.fixture(scope="module")
+def synthetic_pair():
+    parts = synthetic_parts(160, 300, seed=7)
+    return parts, dm.distance_matrix_exact(parts)
+
+
+@pytest.mark.parametrize("taylor, max_rel, max_abs", [(True, 0.10, 0.03), (False, 0.25, 0.08)])
+def test_fast_path_agrees_with_exact(synthetic_pair, taylor, max_rel, max_abs):
+    parts, De = synthetic_pair
+    Df = dm.distance_matrix_fast(parts, taylor=taylor, block_size=50)
+    off = ~np.eye(len(parts), dtype=bool)
+    rel = np.abs(Df - De)[off] / De[off]
+    assert rel.mean() < 0.01
+    assert rel.max() < max_rel
+    np.testing.assert_allclose(Df, Df.T)
+    assert np.all(np.diag(Df) == 0)
+    # The errors that matter for clustering: relative to the scale of D.
+    assert np.abs(Df - De).max() < max_abs * np.median(De[off])
+
+
+def test_fast_path_first_order_correction_helps(synthetic_pair):
+    parts, De = synthetic_pair
+    off = ~np.eye(len(parts), dtype=bool)
+    err = {t: np.abs(dm.distance_matrix_fast(parts, taylor=t) - De)[off].mean()
+           for t in (False, True)}
+    assert err[True] < 0.8 * err[False]
+
+
+def test_fast_path_converges_with_voxel_size(synthetic_pair):
+    parts, De = synthetic_pair
+    off = ~np.eye(len(parts), dtype=bool)
+    errs = [np.abs(dm.distance_matrix_fast(parts, voxel_size=h) - De)[off].mean()
+            for h in (0.008, 0.004)]
+    assert errs[1] < 0.6 * errs[0]
+
+
+def test_fast_path_on_the_poc_candidates(poc_learner):
+    parts = [c.points for c in poc_learner.candidates_]
+    De = poc_learner.distance_matrix_  # the learner used the exact path (27 < 64 parts)
+    Df = dm.distance_matrix(parts, method="fast")
+    pos = De > 0  # the PoC holds identical candidates (an ROI larger than its object)
+    assert (np.abs(Df - De)[pos] / De[pos]).mean() < 0.02
+    # Identical parts are near 0 in the fast path too (each point's own cell).
+    same = ~pos & ~np.eye(len(parts), dtype=bool)
+    assert same.any() and np.all(Df[same] < 0.05 * np.median(De[pos]))
+
+
+def test_blocks_and_workers_do_not_change_the_result(synthetic_pair):
+    parts = synthetic_pair[0][:60]
+    ref = dm.directed_matrix_fast(parts, block_size=60)
+    np.testing.assert_allclose(dm.directed_matrix_fast(parts, block_size=7), ref)
+    np.testing.assert_allclose(dm.directed_matrix_fast(parts, block_size=16, n_jobs=2), ref)
+    calls = []
+    dm.directed_matrix_exact(parts, block_size=25, progress=lambda *a: calls.append(a))
+    assert [c[:2] for c in calls] == [(1, 3), (2, 3), (3, 3)]
+
+
+def test_runs_on_a_dask_cluster_unchanged(synthetic_pair):
+    distributed = pytest.importorskip("distributed")
+    import joblib
+
+    parts = synthetic_pair[0][:48]
+    ref = dm.distance_matrix_fast(parts, block_size=12)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        with joblib.parallel_config(backend="dask"), distributed.get_task_stream(client) as ts:
+            D = dm.distance_matrix_fast(parts, block_size=12)
+    # The four column blocks really ran as Dask tasks on the cluster's workers.
+    keys = [str(t["key"]) for t in ts.data]
+    assert sum("_fast_columns" in k for k in keys) >= 1, keys
+    np.testing.assert_allclose(D, ref)
+
+
+@pytest.mark.parametrize("bad, message", [
+    ([np.zeros((0, 3))], "part 0: expected a non-empty"),
+    ([np.zeros((4, 2))], r"part 0: expected a non-empty \(n, 3\) array"),
+    ([np.full((3, 3), np.nan)], "NaN"),
+    ([], "no parts"),
+])
+def test_bad_parts_give_clear_errors(bad, message):
+    with pytest.raises(ValueError, match=message):
+        dm.distance_matrix(bad)
+
+
+def test_bad_parameters():
+    P = [np.zeros((3, 3)), np.ones((3, 3))]
+    with pytest.raises(ValueError, match="T must be > 0"):
+        dm.distance_matrix(P, T=0)
+    with pytest.raises(ValueError, match="method must be"):
+        dm.distance_matrix(P, method="magic")
+    with pytest.raises(ValueError, match="voxel_size"):
+        dm.distance_matrix_fast(P, voxel_size=-1)
+    with pytest.raises(ValueError, match="voxel grid would need"):
+        dm.distance_matrix_fast([np.zeros((3, 3)), np.full((3, 3), 100.0)])
