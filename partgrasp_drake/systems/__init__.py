@@ -1,0 +1,24 @@
+"""Drake systems of partgrasp_drake's simulated world, and the builder of its diagram.
+
+- ``scene.build_scene(SceneConfig, ...)`` -> ``Scene``: the whole world as one diagram
+  (table, object, gripper on a PD gantry, WSG controller, sequencer, cameras, monitor).
+- ``GraspSequencer``: executes one grasp (``X_WG``, ``grasp_width``) through its phases.
+- ``GantryPoseController``: commanded gripper pose -> the gantry's desired joint state.
+- ``PointCloudProcessor``, ``DepthNoise``, ``add_cameras``: depth cameras -> a cloud in W.
+- ``TrialMonitor``: samples poses and contacts for judging a trial.
+"""
+
+from .gantry import GantryConfig, GantryPoseController, add_gantry
+from .monitor import Sample, TrialMonitor
+from .perception import (CameraConfig, DepthNoise, DepthNoiseConfig, PerceptionConfig,
+                         PointCloudProcessor, add_cameras, camera_pose_look_at)
+from .scene import (TABLE_TOP_Z, GraspOkFromStatus, ObjectConfig, PlantConfig, Scene,
+                    SceneConfig, WsgConfig, build_scene, load_scene_config, object_rest_pose)
+from .sequencer import GraspSequencer
+
+__all__ = ["GantryConfig", "GantryPoseController", "add_gantry", "Sample", "TrialMonitor",
+           "CameraConfig", "DepthNoise", "DepthNoiseConfig", "PerceptionConfig",
+           "PointCloudProcessor", "add_cameras", "camera_pose_look_at", "TABLE_TOP_Z",
+           "GraspOkFromStatus", "ObjectConfig", "PlantConfig", "Scene", "SceneConfig",
+           "WsgConfig", "build_scene", "load_scene_config", "object_rest_pose",
+           "GraspSequencer"]

@@ -1,0 +1,284 @@
+"""One grasp trial: build the scene, simulate the grasp, judge what happened.
+
+``run_trial`` returns a ``TrialResult``. A trial succeeds when the object is
+raised by at least ``min_lift`` (10 cm) and stays between the pads (touching
+both fingers) at every monitor sample of the 1 s hold. Otherwise
+``failure_reason`` is the first of these that applies:
+
+=========================  ==============================================================
+``simulation_error``       the simulator raised (e.g. the contact solver failed)
+``no_grasp``               the sequencer refused the grasp (``grasp_ok`` < 0.5 or an
+                           invalid ``X_WG``): the gripper stayed home
+``object_unstable``        the object moved by itself (> ``unstable_distance``) before the
+                           grasp was latched: it does not rest stably where it was put
+``collision_with_table``   the gripper touched the table before closing (on the way in)
+``collision_on_approach``  the object was pushed before closing, by more than
+                           ``approach_distance`` / ``approach_angle_deg`` from where it
+                           rested (only the gripper moves then)
+``missed``                 when closing ended, the object was not between the pads
+``dropped``                at the end of the hold the object was no longer between the pads
+``slipped``                the object stayed in the hand but was raised by less than
+                           ``min_lift`` or lost contact with a finger during the hold
+=========================  ==============================================================
+
+A touch of the object before closing that does not move it is recorded
+(``touched_object_before_close``) but is not a failure. The lift height is
+measured from where the object rested when the grasp was latched.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .._io import write_text_atomic
+from ..schedule import Phase, phase_name
+from ..transforms import invert, rotation_angle
+
+log = logging.getLogger(__name__)
+
+FAILURE_REASONS = ("simulation_error", "no_grasp", "object_unstable", "collision_with_table",
+                   "collision_on_approach", "missed", "dropped", "slipped")
+
+
+@dataclass
+class TrialCriteria:
+    """Thresholds used to judge a trial (metres, degrees)."""
+
+    min_lift: float = 0.10
+    approach_distance: float = 0.005
+    approach_angle_deg: float = 5.0
+    unstable_distance: float = 0.01
+
+
+@dataclass
+class TrialResult:
+    """What happened in one trial. ``to_dict()`` is JSON-ready (poses as 4x4 nested lists)."""
+
+    success: bool
+    failure_reason: str | None
+    lift_height: float
+    held_through_hold: bool
+    slip_distance: float
+    slip_angle_deg: float
+    sim_time: float
+    wall_time: float
+    X_WO: list
+    X_WG: list | None
+    grasp_width: float | None
+    object: str
+    phase_reached: str
+    finger_width_after_close: float | None
+    touched_object_before_close: bool
+    object_displacement_before_close: float
+    build_time: float = 0.0
+    message: str = ""
+    extra: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        return {k: _jsonable(v) for k, v in d.items()}
+
+
+def _jsonable(v):
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, (np.floating, np.integer, np.bool_)):
+        return v.item()
+    if isinstance(v, float) and not math.isfinite(v):
+        return None
+    if isinstance(v, dict):
+        return {k: _jsonable(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_jsonable(x) for x in v]
+    return v
+
+
+@dataclass
+class Verdict:
+    success: bool
+    failure_reason: str | None
+    lift_height: float
+    held_through_hold: bool
+    slip_distance: float
+    slip_angle_deg: float
+    phase_reached: str
+    finger_width_after_close: float | None
+    touched_object_before_close: bool
+    object_displacement_before_close: float
+    message: str
+
+
+def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> Verdict:
+    """The verdict on a trial from the monitor's samples (pure numpy; see the module doc)."""
+    if not samples:
+        return Verdict(False, "simulation_error", 0.0, False, 0.0, 0.0, "wait", None, False, 0.0,
+                       "no samples were recorded")
+    phases = np.array([s.phase for s in samples])
+    reached = phase_name(phases.max() if not (phases == Phase.ABORTED).any() else Phase.ABORTED)
+
+    # The object as it rests once settled: the last sample before the grasp was latched.
+    waiting = [s for s in samples if s.phase == Phase.WAIT]
+    X_WO_rest = waiting[-1].X_WO if waiting else np.asarray(X_WO_initial, float)
+
+    def moved(s, X_ref):
+        d = float(np.linalg.norm(s.X_WO[:3, 3] - X_ref[:3, 3]))
+        a = math.degrees(rotation_angle(s.X_WO[:3, :3], X_ref[:3, :3]))
+        return d, a
+
+    before = [s for s in samples
+              if Phase.TO_SAFE_HEIGHT <= s.phase < Phase.CLOSE or s.phase == Phase.ABORTED]
+    touched = any(s.gripper_touches_object for s in before)
+    disp = moved(before[-1], X_WO_rest)[0] if before else 0.0
+    base = dict(lift_height=0.0, held_through_hold=False, slip_distance=0.0, slip_angle_deg=0.0,
+                phase_reached=reached, finger_width_after_close=None,
+                touched_object_before_close=touched, object_displacement_before_close=disp)
+
+    def fail(reason, message, **kw):
+        return Verdict(success=False, failure_reason=reason, message=message, **{**base, **kw})
+
+    # Before the latch only gravity acts: an object that moves then does not rest stably.
+    d_rest = moved(waiting[-1], X_WO_initial)[0] if waiting else 0.0
+    if d_rest > criteria.unstable_distance:
+        return fail("object_unstable", f"the object moved {d_rest * 100:.1f} cm by itself "
+                                       "before the grasp started")
+    if (phases == Phase.ABORTED).any():
+        return fail("no_grasp", "the sequencer aborted: no valid grasp at the latch time")
+
+    # Events on the way in, in time order. After the latch only the gripper moves: any
+    # displacement of the object is its doing, even if the push fell between two samples.
+    for s in before:
+        d, a = moved(s, X_WO_rest)
+        if s.gripper_touches_table:
+            return fail("collision_with_table",
+                        f"the gripper hit the table at t = {s.t:.2f} s ({phase_name(s.phase)})")
+        if d > criteria.approach_distance or a > criteria.approach_angle_deg:
+            return fail("collision_on_approach",
+                        f"the gripper pushed the object {d * 100:.1f} cm / {a:.0f} deg before "
+                        f"closing (t = {s.t:.2f} s, {phase_name(s.phase)})")
+
+    closing = [s for s in samples if s.phase == Phase.CLOSE]
+    if not closing:
+        return fail("simulation_error", "the close phase was never reached")
+    end_close = closing[-1]
+    base["finger_width_after_close"] = end_close.finger_width
+    if not end_close.object_between_pads:
+        return fail("missed", f"after closing the object was not between the pads "
+                              f"(opening {max(end_close.finger_width, 0.0) * 1000:.0f} mm)")
+
+    z0 = X_WO_rest[2, 3]
+    lifting = [s for s in samples if s.phase == Phase.LIFT]
+    hold = [s for s in samples if s.phase == Phase.HOLD]
+    last = hold[-1] if hold else (lifting[-1] if lifting else end_close)
+    start = lifting[0] if lifting else end_close
+    X_GO_start = invert(start.X_WG) @ start.X_WO
+    X_GO_end = invert(last.X_WG) @ last.X_WO
+    base.update(
+        lift_height=float(last.X_WO[2, 3] - z0),
+        held_through_hold=bool(hold) and all(s.object_between_pads for s in hold),
+        slip_distance=float(np.linalg.norm(X_GO_end[:3, 3] - X_GO_start[:3, 3])),
+        slip_angle_deg=math.degrees(rotation_angle(X_GO_start[:3, :3], X_GO_end[:3, :3])))
+    if not hold:
+        return fail("simulation_error", "the hold phase was never reached")
+    if not last.object_between_pads:
+        return fail("dropped", f"the object left the pads (raised {base['lift_height'] * 100:.1f} "
+                               "cm at the end)")
+    if not base["held_through_hold"] or base["lift_height"] < criteria.min_lift:
+        return fail("slipped", f"the object slipped in the hand: raised "
+                               f"{base['lift_height'] * 100:.1f} cm, slip "
+                               f"{base['slip_distance'] * 100:.1f} cm")
+    return Verdict(success=True, failure_reason=None,
+                   message=f"lifted {base['lift_height'] * 100:.1f} cm and held", **base)
+
+
+def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp_source=None,
+              criteria: TrialCriteria | None = None, meshcat=None, live: bool = False,
+              record: str | Path | None = None, realtime_rate: float = 0.0) -> TrialResult:
+    """Simulates one grasp and returns its ``TrialResult``.
+
+    ``config`` is a ``SceneConfig`` (default scene if None). The grasp is
+    either scripted (``X_OG``, 4x4 pose of G in the object frame, and
+    ``grasp_width``) or planned by ``grasp_source`` (see ``build_scene``).
+    ``meshcat`` (a ``pydrake.geometry.Meshcat``) shows the trial live;
+    ``record`` writes a standalone HTML replay to that path (a Meshcat is
+    created for it if none is given). Bad input raises a ``PartGraspError``;
+    a failing simulation is a result (``simulation_error``), not an exception.
+    """
+    from pydrake.geometry import Meshcat, Rgba
+    from pydrake.systems.analysis import Simulator
+
+    from ..systems.scene import SceneConfig, build_scene
+
+    config = config or SceneConfig()
+    criteria = criteria or TrialCriteria()
+    if record is not None and meshcat is None:
+        meshcat = Meshcat()
+    t_build = time.perf_counter()
+    scene = build_scene(config, X_OG=X_OG, grasp_width=grasp_width, grasp_source=grasp_source,
+                        meshcat=meshcat)
+    simulator = Simulator(scene.diagram)
+    simulator.set_target_realtime_rate(realtime_rate)
+    context = simulator.get_mutable_context()
+    build_time = time.perf_counter() - t_build
+
+    end = config.sequencer.end_time() + 0.02
+    error = None
+    t_wall = time.perf_counter()
+    if scene.visualizer is not None:
+        scene.visualizer.StartRecording(set_transforms_while_recording=live or record is None)
+    try:
+        simulator.Initialize()
+        # Stop early when the sequencer refuses the grasp: nothing more will happen.
+        simulator.AdvanceTo(min(end, config.sequencer.latch_time + 2 * config.monitor_period))
+        motion = scene.sequencer.latched_motion(scene.sequencer.GetMyContextFromRoot(context))
+        if motion is None or not motion.aborted:
+            simulator.AdvanceTo(end)
+    except (RuntimeError, ValueError, SystemExit) as e:  # Drake's failed checks may SystemExit
+        error = f"{type(e).__name__}: {e}"
+        log.warning("trial: simulation failed at t = %.3f s: %s", context.get_time(), error)
+    wall = time.perf_counter() - t_wall
+
+    seq_context = scene.sequencer.GetMyContextFromRoot(context)
+    motion = scene.sequencer.latched_motion(seq_context)
+    X_WG = scene.X_WG if scene.X_WG is not None else (motion.X_WG if motion else None)
+    width = scene.grasp_width if scene.X_WG is not None else (motion.width if motion else None)
+
+    if error is not None:
+        verdict = Verdict(False, "simulation_error", 0.0, False, 0.0, 0.0,
+                          phase_name(scene.monitor.samples[-1].phase) if scene.monitor.samples
+                          else "wait", None, False, 0.0, error)
+    else:
+        verdict = judge(scene.monitor.samples, scene.X_WO, criteria)
+
+    if meshcat is not None:
+        if scene.cameras is not None:
+            cloud = scene.cameras.snapshot_port().Eval(
+                scene.cameras.snapshot.GetMyContextFromRoot(context))
+            if cloud.size() > 0:
+                meshcat.SetObject("snapshot_cloud", cloud, point_size=0.003,
+                                  rgba=Rgba(0.1, 0.4, 0.9, 1.0))
+        if scene.visualizer is not None:
+            scene.visualizer.StopRecording()
+            scene.visualizer.PublishRecording()  # a replay in the live viewer too
+        if record is not None:
+            write_text_atomic(record, meshcat.StaticHtml())
+            log.info("trial: wrote the Meshcat recording to %s", record)
+
+    v = verdict
+    return TrialResult(
+        success=v.success, failure_reason=v.failure_reason, lift_height=v.lift_height,
+        held_through_hold=v.held_through_hold, slip_distance=v.slip_distance,
+        slip_angle_deg=v.slip_angle_deg, sim_time=float(context.get_time()), wall_time=wall,
+        X_WO=np.asarray(scene.X_WO).tolist(),
+        X_WG=None if X_WG is None else np.asarray(X_WG).tolist(),
+        grasp_width=None if width is None else float(width),
+        object=str(config.object.model), phase_reached=v.phase_reached,
+        finger_width_after_close=v.finger_width_after_close,
+        touched_object_before_close=v.touched_object_before_close,
+        object_displacement_before_close=v.object_displacement_before_close,
+        build_time=build_time, message=v.message)

@@ -1,0 +1,312 @@
+"""Depth cameras and the point cloud they see, in the world frame W.
+
+Each camera is an ``RgbdSensor`` rendered by ``RenderEngineVtk`` (headless),
+optionally followed by ``DepthNoise``, then ``DepthImageToPointCloud`` (points
+in the camera frame C). ``PointCloudProcessor`` removes the invalid points
+(non-finite, or at non-positive depth: ``DepthImageToPointCloud`` passes
+negative depths through as points behind the camera), moves the rest to W,
+crops them to a workspace box and fuses all cameras into one cloud.
+
+Only the depth image is rendered unless something asks for the colour image
+(``RgbdSensor`` renders lazily, per output): colour would dominate the render
+cost. Camera frame convention (Drake's): +z forward along the optical axis,
++x right, +y down in the image.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import (ClippingRange, DepthRange, DepthRenderCamera, MakeRenderEngineVtk,
+                              RenderCameraCore, RenderEngineVtkParams, SceneGraph)
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.perception import BaseField, DepthImageToPointCloud, Fields, PointCloud
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import ZeroOrderHold
+from pydrake.systems.sensors import CameraInfo, ImageDepth32F, PixelType, RgbdSensor
+
+RENDERER_NAME = "partgrasp_vtk"
+# A periodic event that should fire once: at its offset, then never again.
+_NEVER_AGAIN = 1e9
+
+
+@dataclass
+class DepthNoiseConfig:
+    """Per-pixel depth noise: Gaussian (``sigma``, metres) and dropout (``dropout``, a fraction
+    of the pixels made invalid). The same ``seed`` gives the same noise on the same image."""
+
+    sigma: float = 0.0
+    dropout: float = 0.0
+    seed: int = 0
+
+    def validate(self, where: str) -> None:
+        if not self.sigma >= 0:
+            raise ValueError(f"{where}.sigma: expected >= 0 m, got {self.sigma}")
+        if not 0 <= self.dropout < 1:
+            raise ValueError(f"{where}.dropout: expected in [0, 1), got {self.dropout}")
+
+
+@dataclass
+class CameraConfig:
+    """A depth camera looking from ``eye`` at ``target`` (world frame, metres)."""
+
+    name: str = "camera0"
+    eye: tuple[float, float, float] = (0.45, 0.0, 0.45)
+    target: tuple[float, float, float] = (0.0, 0.0, 0.05)
+    width: int = 640
+    height: int = 480
+    fov_y_deg: float = 45.0
+    clipping_near: float = 0.05
+    clipping_far: float = 3.0
+    depth_min: float = 0.1
+    depth_max: float = 2.0
+    noise: DepthNoiseConfig | None = None
+
+    def validate(self, where: str) -> None:
+        if not (self.width > 0 and self.height > 0):
+            raise ValueError(f"{where}.width/height: expected positive pixel counts, got "
+                             f"{self.width} x {self.height}")
+        if not 0 < self.fov_y_deg < 180:
+            raise ValueError(f"{where}.fov_y_deg: expected in (0, 180), got {self.fov_y_deg}")
+        if not 0 < self.clipping_near < self.clipping_far:
+            raise ValueError(f"{where}.clipping_near/far: expected 0 < near < far")
+        if not 0 < self.depth_min < self.depth_max:
+            raise ValueError(f"{where}.depth_min/max: expected 0 < min < max")
+        if np.linalg.norm(np.subtract(self.target, self.eye)) < 1e-6:
+            raise ValueError(f"{where}: eye and target coincide")
+        if self.noise is not None:
+            self.noise.validate(f"{where}.noise")
+
+
+@dataclass
+class PerceptionConfig:
+    """How the cameras' clouds are cleaned and fused, and when the snapshot is taken."""
+
+    #: Workspace box in W (metres); points outside are dropped. The default keeps
+    #: everything from 5 mm above the table top (z = 0) to 40 cm, within 30 cm of
+    #: the workspace centre; the gripper's home pose lies above it.
+    crop_min: tuple[float, float, float] = (-0.3, -0.3, 0.005)
+    crop_max: tuple[float, float, float] = (0.3, 0.3, 0.40)
+    #: Points closer to the camera than this (along its optical axis) are invalid.
+    min_depth: float = 1e-3
+    #: Voxel size (m) for down-sampling the fused cloud; 0 keeps every point.
+    voxel_size: float = 0.0
+    #: The cloud a grasp planner sees is sampled (and held) once, at this time.
+    snapshot_time: float = 0.05
+
+    def validate(self, where: str = "perception") -> None:
+        if not np.all(np.less(self.crop_min, self.crop_max)):
+            raise ValueError(f"{where}.crop_min/crop_max: expected min < max on every axis")
+        if not self.voxel_size >= 0:
+            raise ValueError(f"{where}.voxel_size: expected >= 0 m, got {self.voxel_size}")
+        if not self.snapshot_time >= 0:
+            raise ValueError(f"{where}.snapshot_time: expected >= 0 s")
+
+
+def camera_pose_look_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
+    """``X_WC`` of a camera at ``eye`` looking at ``target``, image "up" towards ``up``.
+
+    Drake's camera frame: z along the optical axis, x right, y down.
+    """
+    eye, target, up = (np.asarray(v, float) for v in (eye, target, up))
+    z = target - eye
+    z /= np.linalg.norm(z)
+    x = np.cross(z, up)  # right = forward x up
+    if np.linalg.norm(x) < 1e-9:
+        raise ValueError("camera_pose_look_at: the view direction is parallel to 'up'")
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
+
+
+def add_render_engine(scene_graph: SceneGraph, name: str = RENDERER_NAME) -> str:
+    """Adds a headless VTK renderer to ``scene_graph`` (once); returns its name."""
+    if not scene_graph.HasRenderer(name):
+        scene_graph.AddRenderer(name, MakeRenderEngineVtk(RenderEngineVtkParams()))
+    return name
+
+
+def make_depth_camera(config: CameraConfig, renderer_name: str = RENDERER_NAME
+                      ) -> DepthRenderCamera:
+    info = CameraInfo(width=config.width, height=config.height,
+                      fov_y=np.radians(config.fov_y_deg))
+    core = RenderCameraCore(renderer_name, info,
+                            ClippingRange(config.clipping_near, config.clipping_far),
+                            RigidTransform())
+    return DepthRenderCamera(core, DepthRange(config.depth_min, config.depth_max))
+
+
+def apply_depth_noise(depth: np.ndarray, config: DepthNoiseConfig) -> np.ndarray:
+    """A noisy copy of a depth image (metres; inf/0 = no return). Deterministic in ``seed``."""
+    rng = np.random.default_rng(config.seed)
+    out = np.array(depth, dtype=np.float32, copy=True)
+    valid = np.isfinite(out) & (out > 0)
+    if config.sigma > 0:
+        noise = rng.normal(0.0, config.sigma, size=out.shape).astype(np.float32)
+        out[valid] += noise[valid]
+    if config.dropout > 0:
+        out[valid & (rng.uniform(size=out.shape) < config.dropout)] = np.inf
+    return out
+
+
+class DepthNoise(LeafSystem):
+    """Adds seeded per-pixel Gaussian noise and dropout to a 32-bit depth image.
+
+    .. pydrake_system::
+
+        name: DepthNoise
+        input_ports:
+        - depth_image
+        output_ports:
+        - depth_image
+
+    Dropped pixels become +inf ("no return"), as the camera reports them.
+    """
+
+    def __init__(self, width: int, height: int, config: DepthNoiseConfig):
+        super().__init__()
+        config.validate("noise")
+        self._config = config
+        model = AbstractValue.Make(ImageDepth32F(width, height))
+        self._in = self.DeclareAbstractInputPort("depth_image", model)
+        self.DeclareAbstractOutputPort("depth_image", lambda: model.Clone(), self._calc)
+
+    def _calc(self, context, output):
+        image = self._in.Eval(context)
+        noisy = apply_depth_noise(image.data, self._config)
+        out = output.get_mutable_value()
+        out.resize(image.width(), image.height())
+        out.mutable_data[:] = noisy
+
+
+def clean_cloud(p_CQ: np.ndarray, X_WC: np.ndarray, crop_min, crop_max,
+                min_depth: float) -> np.ndarray:
+    """Points (3, N) in camera frame C -> valid, cropped points (3, M) in W (pure numpy).
+
+    Drops points that are non-finite, at depth <= ``min_depth`` (behind or at
+    the camera) or outside the box [crop_min, crop_max] of W.
+    """
+    p = np.asarray(p_CQ)
+    if p.dtype not in (np.float32, np.float64):
+        p = p.astype(np.float64)
+    # Select in the cloud's own precision (float32 from the camera: twice as fast)...
+    R, t = X_WC[:3, :3].astype(p.dtype), X_WC[:3, 3:4].astype(p.dtype)
+    lo, hi = np.asarray(crop_min, p.dtype), np.asarray(crop_max, p.dtype)
+    with np.errstate(invalid="ignore"):  # inf pixels give nan here; nan fails every test below
+        p_WQ = R @ p
+        p_WQ += t
+        keep = p[2] > min_depth
+        for i in range(3):
+            keep &= (p_WQ[i] >= lo[i]) & (p_WQ[i] <= hi[i])
+    # ... then transform the few points kept in double precision.
+    q = p[:, np.flatnonzero(keep)].astype(np.float64)
+    p_WQ = X_WC[:3, :3] @ q + X_WC[:3, 3:4]
+    return p_WQ[:, np.all(np.isfinite(p_WQ), axis=0)]  # in case the box is unbounded
+
+
+class PointCloudProcessor(LeafSystem):
+    """Cleans, transforms, crops and fuses the clouds of several cameras into one cloud in W.
+
+    .. pydrake_system::
+
+        name: PointCloudProcessor
+        input_ports:
+        - camera0_point_cloud
+        - camera0_X_WC
+        - ...
+        - camera{N-1}_point_cloud
+        - camera{N-1}_X_WC
+        output_ports:
+        - point_cloud
+
+    ``camera{i}_point_cloud`` is a PointCloud in camera i's frame C (the output
+    of ``DepthImageToPointCloud`` without a camera pose), ``camera{i}_X_WC``
+    that camera's pose (``RgbdSensor.body_pose_in_world``). ``point_cloud`` is
+    xyz-only, in W; it never holds a non-finite point.
+    """
+
+    def __init__(self, num_cameras: int, config: PerceptionConfig):
+        super().__init__()
+        config.validate()
+        self._config = config
+        self._clouds, self._poses = [], []
+        for i in range(num_cameras):
+            self._clouds.append(self.DeclareAbstractInputPort(
+                f"camera{i}_point_cloud", AbstractValue.Make(PointCloud(0))))
+            self._poses.append(self.DeclareAbstractInputPort(
+                f"camera{i}_X_WC", AbstractValue.Make(RigidTransform())))
+        self.DeclareAbstractOutputPort("point_cloud", lambda: AbstractValue.Make(PointCloud(0)),
+                                       self._calc)
+
+    def _calc(self, context, output):
+        c = self._config
+        parts = [clean_cloud(cloud.Eval(context).xyzs(), pose.Eval(context).GetAsMatrix4(),
+                             c.crop_min, c.crop_max, c.min_depth)
+                 for cloud, pose in zip(self._clouds, self._poses)]
+        p_WQ = np.hstack(parts) if parts else np.zeros((3, 0))
+        cloud = PointCloud(p_WQ.shape[1], Fields(BaseField.kXYZs))
+        cloud.mutable_xyzs()[:] = p_WQ
+        if c.voxel_size > 0 and cloud.size() > 0:
+            cloud = cloud.VoxelizedDownSample(c.voxel_size)
+        output.set_value(cloud)
+
+
+@dataclass
+class CameraRig:
+    """The systems of ``add_cameras``."""
+
+    sensors: list = field(default_factory=list)
+    noises: list = field(default_factory=list)
+    to_clouds: list = field(default_factory=list)
+    processor: PointCloudProcessor | None = None
+    snapshot: ZeroOrderHold | None = None
+
+    def point_cloud_port(self):
+        """The live fused cloud in W (renders whenever evaluated in a changed context)."""
+        return self.processor.get_output_port()
+
+    def snapshot_port(self):
+        """The fused cloud sampled once at ``snapshot_time`` and held (empty before)."""
+        return self.snapshot.get_output_port()
+
+
+def add_cameras(builder: DiagramBuilder, scene_graph: SceneGraph,
+                cameras: list[CameraConfig], perception: PerceptionConfig) -> CameraRig:
+    """Adds the cameras, their cloud conversion, the fusion and the snapshot to ``builder``."""
+    renderer = add_render_engine(scene_graph)
+    rig = CameraRig()
+    processor = builder.AddNamedSystem("point_cloud_processor",
+                                       PointCloudProcessor(len(cameras), perception))
+    for i, cam in enumerate(cameras):
+        cam.validate(f"cameras[{i}]")
+        X_WC = camera_pose_look_at(cam.eye, cam.target)
+        depth_camera = make_depth_camera(cam, renderer)
+        sensor = builder.AddNamedSystem(
+            cam.name, RgbdSensor(scene_graph.world_frame_id(), X_WC, depth_camera))
+        builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+        depth_port = sensor.depth_image_32F_output_port()
+        noise = None
+        if cam.noise is not None and (cam.noise.sigma > 0 or cam.noise.dropout > 0):
+            noise = builder.AddNamedSystem(f"{cam.name}_depth_noise",
+                                           DepthNoise(cam.width, cam.height, cam.noise))
+            builder.Connect(depth_port, noise.get_input_port())
+            depth_port = noise.get_output_port()
+        to_cloud = builder.AddNamedSystem(
+            f"{cam.name}_to_cloud",
+            DepthImageToPointCloud(depth_camera.core().intrinsics(), PixelType.kDepth32F))
+        builder.Connect(depth_port, to_cloud.depth_image_input_port())
+        builder.Connect(to_cloud.point_cloud_output_port(),
+                        processor.GetInputPort(f"camera{i}_point_cloud"))
+        builder.Connect(sensor.body_pose_in_world_output_port(),
+                        processor.GetInputPort(f"camera{i}_X_WC"))
+        rig.sensors.append(sensor)
+        rig.noises.append(noise)
+        rig.to_clouds.append(to_cloud)
+    rig.processor = processor
+    rig.snapshot = builder.AddNamedSystem(
+        "point_cloud_snapshot",
+        ZeroOrderHold(_NEVER_AGAIN, AbstractValue.Make(PointCloud(0)), perception.snapshot_time))
+    builder.Connect(processor.get_output_port(), rig.snapshot.get_input_port())
+    return rig

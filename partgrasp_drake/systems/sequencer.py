@@ -1,0 +1,139 @@
+"""GraspSequencer: executes one grasp through its phases (see ``partgrasp_drake.schedule``)."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.math import SpatialVelocity
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..schedule import (GraspMotion, Phase, SequencerConfig, angular_velocity_from_rpy_dot,
+                        phase_name, plan_grasp_motion, pose_from_q)
+from ..transforms import is_rigid
+
+log = logging.getLogger(__name__)
+
+# Periodic events need a period; the latch fires once at latch_time and then
+# never again within any simulation we run.
+_NEVER_AGAIN = 1e9
+
+
+class GraspSequencer(LeafSystem):
+    """Latches a grasp once and commands the gripper through pre-grasp, approach, close, lift, hold.
+
+    .. pydrake_system::
+
+        name: GraspSequencer
+        input_ports:
+        - X_WG
+        - grasp_width
+        - grasp_ok (optional)
+        output_ports:
+        - X_WG_command
+        - V_WG_command
+        - wsg_position
+        - phase
+
+    ``X_WG`` (RigidTransform) and ``grasp_width`` (size 1, metres) are the
+    grasp: the pose of the gripper frame G in the world and the pre-grasp
+    opening between the pads. They are read once, at
+    ``config.latch_time``; a planner's outputs of the same names connect
+    directly. If ``grasp_ok`` (size 1) is connected and below 0.5 at that
+    time, or the grasp is not a finite rigid transform, the sequencer aborts:
+    the gripper stays at home with its fingers open.
+
+    ``X_WG_command`` (RigidTransform) and ``V_WG_command`` (SpatialVelocity,
+    in W, about G's origin) are the commanded gripper pose and velocity, for
+    ``GantryPoseController``; ``wsg_position`` (size 1) is the finger command
+    for ``SchunkWsgPositionController.desired_position`` (negative while
+    closing, to squeeze at the force limit); ``phase`` (size 1) is the
+    current ``schedule.Phase`` code (``phase_name`` gives its name).
+    """
+
+    def __init__(self, config: SequencerConfig | None = None):
+        super().__init__()
+        self._config = config or SequencerConfig()
+        self._config.validate()
+        if not self._config.latch_time > 0:
+            raise ValueError("sequencer.latch_time must be > 0 s (the grasp inputs are read then)")
+        self._X_WG = self.DeclareAbstractInputPort("X_WG", AbstractValue.Make(RigidTransform()))
+        self._width = self.DeclareVectorInputPort("grasp_width", 1)
+        self._ok = self.DeclareVectorInputPort("grasp_ok", 1)
+        # The latched GraspMotion; before the latch a placeholder (WAIT at home).
+        self._motion = self.DeclareAbstractState(AbstractValue.Make(_Unlatched(self._config)))
+        self._last_motion, self._last_t, self._last_sample = None, None, None
+        self.DeclarePeriodicUnrestrictedUpdateEvent(
+            _NEVER_AGAIN, self._config.latch_time, self._latch)
+        self.DeclareAbstractOutputPort("X_WG_command", lambda: AbstractValue.Make(RigidTransform()),
+                                       self._calc_pose)
+        self.DeclareAbstractOutputPort("V_WG_command",
+                                       lambda: AbstractValue.Make(SpatialVelocity()),
+                                       self._calc_velocity)
+        self.DeclareVectorOutputPort("wsg_position", 1, self._calc_wsg)
+        self.DeclareVectorOutputPort("phase", 1, self._calc_phase)
+
+    @property
+    def config(self) -> SequencerConfig:
+        return self._config
+
+    def latched_motion(self, context) -> GraspMotion | None:
+        """The latched grasp motion (None before the latch)."""
+        m = context.get_abstract_state(self._motion).get_value()
+        return None if isinstance(m, _Unlatched) else m
+
+    def _latch(self, context, state):
+        X_WG = self._X_WG.Eval(context).GetAsMatrix4()
+        width = float(self._width.Eval(context)[0])
+        ok = float(self._ok.Eval(context)[0]) if self._ok.HasValue(context) else 1.0
+        abort = False
+        if not ok >= 0.5:
+            log.info("sequencer: grasp_ok = %s at t = %.3f s: aborting", ok, context.get_time())
+            abort = True
+        elif not is_rigid(X_WG, atol=1e-4) or not np.isfinite(width):
+            log.warning("sequencer: invalid grasp (X_WG not a finite rigid transform or width "
+                        "not finite): aborting")
+            abort = True
+        motion = plan_grasp_motion(X_WG, width, self._config, aborted=abort)
+        state.get_mutable_abstract_state(int(self._motion)).set_value(motion)
+
+    def _sample(self, context):
+        m = context.get_abstract_state(self._motion).get_value()
+        t = context.get_time()
+        # The four outputs are evaluated at the same instants: sample once per
+        # (motion, time). Motions are immutable and the cache holds a reference
+        # to the one it sampled, so an identity test is exact.
+        if m is not self._last_motion or t != self._last_t:
+            self._last_motion, self._last_t, self._last_sample = m, t, m.sample(t)
+        return self._last_sample
+
+    def _calc_pose(self, context, output):
+        _, q, _, _ = self._sample(context)
+        X = pose_from_q(q)
+        output.set_value(RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3]))
+
+    def _calc_velocity(self, context, output):
+        _, q, q_dot, _ = self._sample(context)
+        w = angular_velocity_from_rpy_dot(q[3:], q_dot[3:])
+        output.set_value(SpatialVelocity(w, q_dot[:3]))
+
+    def _calc_wsg(self, context, output: BasicVector):
+        output.SetAtIndex(0, self._sample(context)[3])
+
+    def _calc_phase(self, context, output: BasicVector):
+        output.SetAtIndex(0, float(self._sample(context)[0]))
+
+
+class _Unlatched:
+    """Abstract-state placeholder before the latch: at home, fingers open."""
+
+    def __init__(self, config: SequencerConfig):
+        self.config = config
+
+    def sample(self, t):
+        return Phase.WAIT, self.config.home_q(), np.zeros(6), self.config.open_width
+
+
+__all__ = ["GraspSequencer", "Phase", "phase_name", "SequencerConfig"]
