@@ -45,7 +45,8 @@ FORMAT_VERSION = 1
 class Candidate:
     """A part candidate as kept in the dictionary's training experience."""
 
-    points: np.ndarray  # (n, 3) in G
+    points: np.ndarray   # (n, 3) in G
+    normals: np.ndarray  # (n, 3) outward unit normals in G
     grasp_index: int
     roi: ROI
 
@@ -73,6 +74,7 @@ class Prototype:
 
     index: int
     points: np.ndarray
+    normals: np.ndarray
     grasp_type: str
     width: float
     roi: ROI
@@ -138,10 +140,12 @@ class PartDictionary:
                            for c in self.candidates],
         }
         cand_pts, cand_off = _pack([c.points for c in self.candidates])
+        cand_nrm, _ = _pack([c.normals for c in self.candidates])
         whole_pts, whole_off = _pack([g.whole_object for g in self.grasps])
         arrays = {
             "metadata": np.array(json.dumps(meta)),
-            "candidate_points": cand_pts, "candidate_offsets": cand_off,
+            "candidate_points": cand_pts, "candidate_normals": cand_nrm,
+            "candidate_offsets": cand_off,
             "whole_object_points": whole_pts, "whole_object_offsets": whole_off,
             "labels": np.asarray(self.labels, dtype=np.int64),
             "embedding": np.asarray(self.embedding, dtype=float),
@@ -185,7 +189,8 @@ def _unpack(path, pts, off, what):
 
 
 def _from_arrays(path, a) -> PartDictionary:
-    need = ["metadata", "candidate_points", "candidate_offsets", "whole_object_points",
+    need = ["metadata", "candidate_points", "candidate_normals", "candidate_offsets",
+            "whole_object_points",
             "whole_object_offsets", "labels", "embedding", "distance_matrix"]
     missing = [k for k in need if k not in a]
     if "metadata" in missing:
@@ -206,14 +211,18 @@ def _from_arrays(path, a) -> PartDictionary:
         raise DictionaryFileError(f"{path}: missing array(s) {missing}")
     try:
         cand_clouds = _unpack(path, a["candidate_points"], a["candidate_offsets"], "candidate")
+        if a["candidate_normals"].shape != a["candidate_points"].shape:
+            raise ValueError("candidate_normals do not match candidate_points")
+        cand_normals = _unpack(path, a["candidate_normals"], a["candidate_offsets"], "candidate")
         whole = _unpack(path, a["whole_object_points"], a["whole_object_offsets"], "whole_object")
         grasps = [DemoGrasp(g["object"], g["grasp_type"], float(g["width"]),
                             np.asarray(g["X_OG"], dtype=float), w)
                   for g, w in zip(meta["grasps"], whole, strict=True)]
-        candidates = [Candidate(p, int(c["grasp_index"]),
+        candidates = [Candidate(p, n, int(c["grasp_index"]),
                                 ROI(c["roi"]["name"], tuple(c["roi"]["center"]),
                                     tuple(c["roi"]["half_extents"])))
-                      for c, p in zip(meta["candidates"], cand_clouds, strict=True)]
+                      for c, p, n in zip(meta["candidates"], cand_clouds, cand_normals,
+                                         strict=True)]
         labels = np.asarray(a["labels"], dtype=int)
         if labels.shape != (len(candidates),):
             raise ValueError("labels do not match the candidates")
@@ -221,7 +230,7 @@ def _from_arrays(path, a) -> PartDictionary:
         for i, p in enumerate(meta["prototypes"]):
             c = candidates[int(p["candidate_index"])]
             g = grasps[c.grasp_index]
-            protos.append(Prototype(i, c.points, g.grasp_type, g.width, c.roi,
+            protos.append(Prototype(i, c.points, c.normals, g.grasp_type, g.width, c.roi,
                                     int(p["cluster_size"]), int(p["n_objects"]), g.object,
                                     c.grasp_index, int(p["candidate_index"])))
         D = np.asarray(a["distance_matrix"], float)
@@ -349,12 +358,13 @@ class PartDictionaryLearner:
         for gi, g in enumerate(demos.grasps):
             width = g.width if g.width is not None else rois[g.grasp_type].default_width
             grasps.append(DemoGrasp(g.object, g.grasp_type, width, g.X_OG, whole[gi]))
-        kept = [Candidate(c.points, c.grasp_index, c.roi) for c in cands]
+        kept = [Candidate(c.points, c.normals, c.grasp_index, c.roi) for c in cands]
         protos = []
         for i, m in enumerate(med):
             members = np.flatnonzero(labels == i)
             c = cands[m]
-            protos.append(Prototype(i, c.points, c.grasp_type, c.width, c.roi, len(members),
+            protos.append(Prototype(i, c.points, c.normals, c.grasp_type, c.width, c.roi,
+                                    len(members),
                                     len({cands[j].object for j in members}), c.object,
                                     c.grasp_index, int(m)))
         params = {"spacing": self.spacing, "T": self.T, "sigma": sigma, "n_components": X.shape[1],

@@ -89,6 +89,7 @@ def test_save_and_load_round_trip(poc_learner, tmp_path):
     assert len(e) == len(d) and e.params == d.params
     for a, b in zip(d, e):
         np.testing.assert_array_equal(a.points, b.points)
+        np.testing.assert_array_equal(a.normals, b.normals)
         assert (a.grasp_type, a.width, a.roi, a.cluster_size, a.n_objects, a.source_object) == \
             (b.grasp_type, b.width, b.roi, b.cluster_size, b.n_objects, b.source_object)
     for a, b in zip(d.grasps, e.grasps):
