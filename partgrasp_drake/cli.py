@@ -11,7 +11,9 @@ import argparse
 import json
 import logging
 import math
+import os
 import sys
+from pathlib import Path
 
 from .errors import ConfigError, PartGraspError
 
@@ -158,10 +160,21 @@ def _add_simulate(sub):
                         "or the --config file's object pose)")
     p.add_argument("--config", metavar="SCENE.yaml",
                    help="scene configuration (the fields of systems.scene.SceneConfig)")
+    p.add_argument("--dictionary", metavar="DICT.npz",
+                   help="plan the grasp from the camera snapshot with this part dictionary "
+                        "(instead of --grasp)")
+    p.add_argument("--planner", default="part", choices=_planner_choices(),
+                   help="with --dictionary (or alone for antipodal/centroid): how to plan")
+    p.add_argument("--seed", type=int, default=0, help="planner seed (default 0)")
     p.add_argument("--meshcat", action="store_true", help="show the trial live in Meshcat")
     p.add_argument("--record", metavar="FILE.html",
                    help="write a standalone Meshcat HTML replay of the trial")
     p.set_defaults(func=_cmd_simulate)
+
+
+def _planner_choices():
+    from .baselines import METHODS
+    return list(METHODS)
 
 
 def _numbers(text: str, n: int, flag: str, meaning: str) -> list[float]:
@@ -186,12 +199,26 @@ def _simulate_config(args):
     return config
 
 
-def _simulate_grasp(args) -> dict:
-    """The grasp arguments of run_trial: a scripted X_OG (issue 4 adds a planner here)."""
+def _simulate_grasp(args, config) -> dict:
+    """The grasp arguments of run_trial: a scripted X_OG, or a planner on the snapshot."""
     from .transforms import make_pose
 
+    planned = args.dictionary is not None or args.planner in ("antipodal", "centroid")
+    if args.grasp is not None and args.dictionary is not None:
+        raise ConfigError("give either --grasp (a scripted grasp) or --dictionary (a planned "
+                          "one), not both")
+    if args.grasp is None and planned:
+        from .systems.planner import PartGraspPlanner, PlannerConfig
+
+        pc = PlannerConfig(method=args.planner)
+        pc.matching.seed = args.seed
+        pc.matching.view_points = tuple(tuple(c.eye) for c in config.cameras)
+        if args.planner in ("part", "per-example", "whole-object") and args.dictionary is None:
+            raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
+        return {"grasp_source": PartGraspPlanner(args.dictionary, pc)}
     if args.grasp is None:
-        raise ConfigError("--grasp is required: give the grasp as \"x y z roll pitch yaw\"")
+        raise ConfigError("give the grasp as --grasp \"x y z roll pitch yaw\", or plan it "
+                          "with --dictionary DICT.npz")
     x, y, z, roll, pitch, yaw = _numbers(args.grasp, 6, "--grasp", "x y z roll pitch yaw")
     if args.width is not None and not 0 <= args.width <= 0.110:
         raise ConfigError(f"--width: expected an opening in [0, 0.110] m, got {args.width}")
@@ -203,7 +230,7 @@ def _cmd_simulate(args) -> int:
     from .sim.trial import run_trial
 
     config = _simulate_config(args)
-    grasp = _simulate_grasp(args)
+    grasp = _simulate_grasp(args, config)
     meshcat = None
     if args.meshcat:
         from pydrake.geometry import Meshcat
@@ -212,7 +239,11 @@ def _cmd_simulate(args) -> int:
         log.info("Meshcat is at %s", meshcat.web_url())
     result = run_trial(config, **grasp, meshcat=meshcat, live=args.meshcat, record=args.record,
                        realtime_rate=1.0 if args.meshcat else 0.0)
-    print(json.dumps(result.to_dict()))
+    record = result.to_dict()
+    source = grasp.get("grasp_source")
+    if source is not None:
+        record["plan"] = _plan_record(source)
+    print(json.dumps(record))
     sys.stdout.flush()
     if args.meshcat and sys.stdin.isatty():
         log.info("the replay is in Meshcat at %s; press Enter to exit", meshcat.web_url())
@@ -220,6 +251,88 @@ def _cmd_simulate(args) -> int:
             input()
         except EOFError:
             pass
+    return 0
+
+
+def _plan_record(planner) -> dict:
+    """What the planner chose, for the trial record."""
+    cands, status = planner.last_plan or ([], None)
+    out = status.to_dict() if status is not None else {"code": None}
+    out["planner"] = planner.config.method
+    if cands:
+        out.update(best=cands[0].to_dict(), n_accepted=len(cands))
+    return out
+
+
+# --- evaluate ---------------------------------------------------------------------------------
+
+@subcommand
+def _add_evaluate(sub):
+    p = sub.add_parser(
+        "evaluate", help="grasp novel objects many times and report success rates",
+        description="Run seeded grasp trials on every object of OBJECTS.yaml (random position "
+                    "within ±4 cm and yaw, one snapshot from the default camera), writing one "
+                    "JSON line per trial, and print success rates with 95%% Wilson intervals.")
+    p.add_argument("--dictionary", metavar="DICT.npz",
+                   help="part dictionary (needed by the part, per-example and whole-object "
+                        "planners)")
+    p.add_argument("--objects", required=True, metavar="OBJECTS.yaml",
+                   help="objects to grasp: a list of name, model, rest_rpy_deg, group")
+    p.add_argument("--trials-per-object", type=int, default=10, metavar="N")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--planner", default="part", choices=_planner_choices())
+    p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per trial")
+    p.add_argument("--summary-json", metavar="PATH", help="also write the summary as JSON")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted evaluation: skip trials already in --output")
+    p.add_argument("--workers", type=int, default=1, metavar="W",
+                   help="simulation processes (default 1; this machine has %d cores)"
+                        % (os.cpu_count() or 1))
+    p.set_defaults(func=_cmd_evaluate)
+
+
+def _cmd_evaluate(args) -> int:
+    from .sim.evaluate import evaluate, format_summary
+
+    if args.planner in ("part", "per-example", "whole-object") and not args.dictionary:
+        raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
+
+    def progress(done, total, row, elapsed):
+        ok = "ok  " if row["success"] else f"FAIL {row['failure_reason']}"
+        eta = elapsed / max(done, 1) * (total - done)
+        print(f"[{done}/{total}] {row['object']} #{row['trial']}: {ok} "
+              f"(plan {row['planning_ms'] or 0:.0f} ms; ~{eta:.0f} s left)", file=sys.stderr,
+              flush=True)
+
+    summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
+                       args.planner, args.output, args.summary_json, args.resume, args.workers,
+                       progress)
+    print(format_summary(summary))
+    return 0
+
+
+# --- demo -------------------------------------------------------------------------------------
+
+@subcommand
+def _add_demo(sub):
+    p = sub.add_parser(
+        "demo", help="learn the proof-of-concept dictionary and grasp a novel object",
+        description="Learn the proof-of-concept dictionary (with figures), then grasp a novel "
+                    "object from one depth snapshot, headless; writes everything under OUTPUT.")
+    p.add_argument("--output", default="out/demo", metavar="DIR")
+    p.add_argument("--object", default="package://partgrasp_drake/objects/novel/table_lamp.sdf",
+                   metavar="MODEL.sdf", help="the novel object to grasp")
+    p.add_argument("--object-pose", default="0.01 -0.02 30", metavar='"x y yaw"')
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(func=_cmd_demo)
+
+
+def _cmd_demo(args) -> int:
+    from .sim.demo import run_demo
+
+    summary = run_demo(Path(args.output), args.object,
+                       _numbers(args.object_pose, 3, "--object-pose", "x y yaw"), args.seed)
+    print(summary)
     return 0
 
 

@@ -59,7 +59,8 @@ class DemoGrasp:
     grasp_type: str
     width: float
     X_OG: np.ndarray
-    whole_object: np.ndarray  # (n, 3): the object's whole surface cloud, in G
+    whole_object: np.ndarray          # (n, 3): the object's whole surface cloud, in G
+    whole_object_normals: np.ndarray  # (n, 3)
 
 
 @dataclass(frozen=True)
@@ -142,11 +143,13 @@ class PartDictionary:
         cand_pts, cand_off = _pack([c.points for c in self.candidates])
         cand_nrm, _ = _pack([c.normals for c in self.candidates])
         whole_pts, whole_off = _pack([g.whole_object for g in self.grasps])
+        whole_nrm, _ = _pack([g.whole_object_normals for g in self.grasps])
         arrays = {
             "metadata": np.array(json.dumps(meta)),
             "candidate_points": cand_pts, "candidate_normals": cand_nrm,
             "candidate_offsets": cand_off,
-            "whole_object_points": whole_pts, "whole_object_offsets": whole_off,
+            "whole_object_points": whole_pts, "whole_object_normals": whole_nrm,
+            "whole_object_offsets": whole_off,
             "labels": np.asarray(self.labels, dtype=np.int64),
             "embedding": np.asarray(self.embedding, dtype=float),
             "distance_matrix": np.asarray(self.distance_matrix, dtype=float),
@@ -190,7 +193,7 @@ def _unpack(path, pts, off, what):
 
 def _from_arrays(path, a) -> PartDictionary:
     need = ["metadata", "candidate_points", "candidate_normals", "candidate_offsets",
-            "whole_object_points",
+            "whole_object_points", "whole_object_normals",
             "whole_object_offsets", "labels", "embedding", "distance_matrix"]
     missing = [k for k in need if k not in a]
     if "metadata" in missing:
@@ -215,9 +218,13 @@ def _from_arrays(path, a) -> PartDictionary:
             raise ValueError("candidate_normals do not match candidate_points")
         cand_normals = _unpack(path, a["candidate_normals"], a["candidate_offsets"], "candidate")
         whole = _unpack(path, a["whole_object_points"], a["whole_object_offsets"], "whole_object")
+        if a["whole_object_normals"].shape != a["whole_object_points"].shape:
+            raise ValueError("whole_object_normals do not match whole_object_points")
+        whole_n = _unpack(path, a["whole_object_normals"], a["whole_object_offsets"],
+                          "whole_object")
         grasps = [DemoGrasp(g["object"], g["grasp_type"], float(g["width"]),
-                            np.asarray(g["X_OG"], dtype=float), w)
-                  for g, w in zip(meta["grasps"], whole, strict=True)]
+                            np.asarray(g["X_OG"], dtype=float), w, wn)
+                  for g, w, wn in zip(meta["grasps"], whole, whole_n, strict=True)]
         candidates = [Candidate(p, n, int(c["grasp_index"]),
                                 ROI(c["roi"]["name"], tuple(c["roi"]["center"]),
                                     tuple(c["roi"]["half_extents"])))
@@ -357,7 +364,8 @@ class PartDictionaryLearner:
         grasps = []
         for gi, g in enumerate(demos.grasps):
             width = g.width if g.width is not None else rois[g.grasp_type].default_width
-            grasps.append(DemoGrasp(g.object, g.grasp_type, width, g.X_OG, whole[gi]))
+            grasps.append(DemoGrasp(g.object, g.grasp_type, width, g.X_OG, whole[gi].points,
+                                    whole[gi].normals))
         kept = [Candidate(c.points, c.normals, c.grasp_index, c.roi) for c in cands]
         protos = []
         for i, m in enumerate(med):

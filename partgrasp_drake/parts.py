@@ -143,6 +143,14 @@ class PartCandidate:
         return len(self.points)
 
 
+@dataclass(frozen=True)
+class WholeObject:
+    """A demonstrated grasp's whole object surface, in G."""
+
+    points: np.ndarray
+    normals: np.ndarray
+
+
 def object_seed(seed: int, name: str) -> int:
     """A per-object sampling seed: stable across runs and independent of object order."""
     return (int(seed) * 1_000_003 + zlib.crc32(name.encode())) % (2 ** 32)
@@ -156,7 +164,7 @@ def extract_candidates(demos: Demonstrations, roi_config: ROIConfig | None = Non
                        spacing: float = DEFAULT_SPACING, seed: int = 0,
                        min_points: int = DEFAULT_MIN_POINTS,
                        objects: dict[str, ObjectModel] | None = None
-                       ) -> tuple[list[PartCandidate], dict[int, np.ndarray]]:
+                       ) -> tuple[list[PartCandidate], dict[int, WholeObject]]:
     """Cuts the part candidates of every demonstrated grasp.
 
     Returns the candidates and, per grasp index, the whole object cloud in G
@@ -173,7 +181,7 @@ def extract_candidates(demos: Demonstrations, roi_config: ROIConfig | None = Non
         p_OQ, n_OQ = clouds[g.object]
         X_GO = invert(g.X_OG)
         p_GQ, n_GQ = transform_points(X_GO, p_OQ), rotate_vectors(X_GO, n_OQ)
-        whole[gi] = p_GQ
+        whole[gi] = WholeObject(p_GQ, n_GQ)
         for roi in tcfg.rois:
             roi_b = roi.bounded(width)
             m = roi_b.contains(p_GQ)

@@ -43,7 +43,7 @@ def test_candidates_are_object_surface_inside_the_roi_in_G(poc_demos_path):
         d = np.min(np.linalg.norm(p_OQ[:50, None] - cloud[None], axis=2), axis=1)
         assert d.max() < 1e-9
         # ... and every surface point inside the ROI was taken.
-        inside = c.roi.contains(whole[c.grasp_index])
+        inside = c.roi.contains(whole[c.grasp_index].points)
         assert inside.sum() == len(c)
 
 

@@ -1,0 +1,213 @@
+"""Rejecting grasps that collide, or that would close on too little.
+
+A candidate ``X_WG`` with opening ``width`` is executed as (``schedule``): turn
+at the safe height above the pre-grasp, go straight down to the pre-grasp
+(``pregrasp_distance`` back along -z of G), approach along +z of G, close.
+``GraspFilter.check`` rejects it, with one reason, when
+
+- ``width_out_of_range``: the opening is outside (0, 110 mm];
+- ``collision_at_grasp``: observed points lie inside the palm or fingers at the grasp;
+- ``collision_on_approach``: ... inside the volume they sweep from the pre-grasp;
+- ``collision_on_descent``: ... inside the volume they sweep coming down to the pre-grasp;
+- ``too_few_points_between_pads``: the pads would close on fewer than
+  ``min_points_between_pads`` observed points;
+- ``collision_with_scene``: the gripper's collision geometry (our SDF: palm,
+  fingers, studs), queried with Drake's SceneGraph, comes within ``margin``
+  of the known static scene (the table, or anything else given) at the
+  grasp, along the approach or at the top of the descent.
+
+Observed-point tests are exact box tests in G on the same boxes as the
+gripper's SDF (``gripper.py``; a test keeps the two identical); swept volumes
+are boxes swept along a line, tested exactly with slab intervals.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .gripper import MAX_OPENING, PREGRASP_DISTANCE, closing_region, gripper_boxes
+
+REASONS = ("width_out_of_range", "collision_at_grasp", "collision_on_approach",
+           "collision_on_descent", "too_few_points_between_pads", "collision_with_scene")
+
+
+@dataclass
+class FilterConfig:
+    pregrasp_distance: float = PREGRASP_DISTANCE
+    #: World height of G at the top of the descent (as in the sequencer).
+    safe_height: float = 0.40
+    #: Observed points closer than this to the solid gripper count as a collision.
+    margin: float = 0.003
+    #: A few stray points (depth noise) inside the gripper are tolerated.
+    max_points_in_gripper: int = 2
+    min_points_between_pads: int = 10
+    #: Poses sampled along the approach for the static-scene query (grasp and pre-grasp
+    #: included).
+    approach_samples: int = 3
+
+
+def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
+    """Points inside ``box`` (in G) swept by s * direction, s in [0, length], grown by margin.
+
+    For each axis the condition |p - s d - c| <= h is an interval of s; the
+    point is swept over iff the intervals and [0, length] intersect.
+    """
+    d = np.asarray(direction, float)
+    c, h = box.center, box.half_extents + margin
+    lo = np.zeros(len(p_G))
+    hi = np.full(len(p_G), float(length))
+    for a in range(3):
+        r = p_G[:, a] - c[a]
+        if abs(d[a]) < 1e-12:
+            bad = np.abs(r) > h[a]
+            lo[bad], hi[bad] = 1.0, 0.0
+        else:
+            s1, s2 = (r - h[a]) / d[a], (r + h[a]) / d[a]
+            lo = np.maximum(lo, np.minimum(s1, s2))
+            hi = np.minimum(hi, np.maximum(s1, s2))
+    return lo <= hi
+
+
+def points_in_gripper(p_G, width, margin=0.0) -> np.ndarray:
+    m = np.zeros(len(p_G), bool)
+    for b in gripper_boxes(width):
+        m |= b.contains(p_G, margin)
+    return m
+
+
+@dataclass
+class FilterResult:
+    accepted: list
+    rejected: list               # (candidate, reason)
+    counts: dict = field(default_factory=dict)  # reason -> number rejected
+
+
+class StaticScene:
+    """Drake geometry queries of our gripper against a static scene (by default the table).
+
+    ``models`` are SDF/URDF files (or package:// URIs) of static objects, each
+    welded at its pose; the default is our table. Only gripper-vs-scene pairs count.
+    """
+
+    def __init__(self, models=None, margin: float = 0.003):
+        from pydrake.math import RigidTransform
+        from pydrake.multibody.parsing import Parser
+        from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+        from pydrake.systems.framework import DiagramBuilder
+
+        from .models import GRIPPER_URI, TABLE_URI, add_package
+
+        self.margin = float(margin)
+        models = [(TABLE_URI, np.eye(4))] if models is None else list(models)
+        builder = DiagramBuilder()
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+        parser = Parser(plant)
+        add_package(parser)
+        parser.SetAutoRenaming(True)
+        (gripper,) = parser.AddModels(url=GRIPPER_URI)
+        static_ids = []
+        for uri, X_WM in models:
+            added = (parser.AddModels(url=str(uri)) if "://" in str(uri)
+                     else parser.AddModels(str(uri)))
+            for inst in added:
+                bodies = [plant.get_body(b) for b in plant.GetBodyIndices(inst)]
+                try:
+                    plant.WeldFrames(plant.world_frame(), bodies[0].body_frame(),
+                                     RigidTransform(np.asarray(X_WM, float)))
+                except RuntimeError:
+                    pass  # static in its own file already (like our table)
+                for b in bodies:
+                    static_ids += plant.GetCollisionGeometriesForBody(b)
+        plant.Finalize()
+        self._diagram = builder.Build()
+        self._context = self._diagram.CreateDefaultContext()
+        self._plant, self._sg = plant, scene_graph
+        self._plant_context = plant.GetMyMutableContextFromRoot(self._context)
+        self._sg_context = scene_graph.GetMyContextFromRoot(self._context)
+        self._palm = plant.GetBodyByName("body", gripper)
+        self._q0 = plant.GetJointByName("left_finger_sliding_joint", gripper)
+        self._q1 = plant.GetJointByName("right_finger_sliding_joint", gripper)
+        self._static = set(static_ids)
+        self._RigidTransform = RigidTransform
+
+    def collides(self, X_WG, width: float) -> bool:
+        """True if the gripper at X_WG, opened to width, is within ``margin`` of the scene."""
+        self._plant.SetFreeBodyPose(self._plant_context, self._palm,
+                                    self._RigidTransform(np.asarray(X_WG, float)))
+        self._q0.set_translation(self._plant_context, -width / 2)
+        self._q1.set_translation(self._plant_context, width / 2)
+        query = self._sg.get_query_output_port().Eval(self._sg_context)
+        for pair in query.ComputeSignedDistancePairwiseClosestPoints(self.margin):
+            if (pair.id_A in self._static) != (pair.id_B in self._static):
+                return True
+        return False
+
+
+class GraspFilter:
+    """Checks candidates against the observed cloud and the static scene (see module doc)."""
+
+    def __init__(self, config: FilterConfig | None = None, scene: StaticScene | None = None):
+        self.config = config or FilterConfig()
+        self.scene = scene
+
+    def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
+        """The reason to reject the grasp, or None if it passes."""
+        cfg = self.config
+        X_WG = np.asarray(X_WG, float)
+        if not 0 < width <= MAX_OPENING + 1e-9:
+            return "width_out_of_range"
+        R, t = X_WG[:3, :3], X_WG[:3, 3]
+        p_G = (np.asarray(p_W, float) - t) @ R
+        boxes = gripper_boxes(width)
+        at_grasp = np.zeros(len(p_G), bool)
+        for b in boxes:
+            at_grasp |= b.contains(p_G, cfg.margin)
+        if at_grasp.sum() > cfg.max_points_in_gripper:
+            return "collision_at_grasp"
+        approach = np.zeros(len(p_G), bool)
+        for b in boxes:  # the gripper at the grasp, swept back to the pre-grasp (-z of G)
+            approach |= _swept_box_mask(p_G, b, [0, 0, -1], cfg.pregrasp_distance, cfg.margin)
+        if approach.sum() > cfg.max_points_in_gripper:
+            return "collision_on_approach"
+        pre = X_WG.copy()
+        pre[:3, 3] = t - cfg.pregrasp_distance * R[:, 2]
+        drop = cfg.safe_height - pre[2, 3]
+        if drop > 0:
+            up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
+            p_pre = p_G + cfg.pregrasp_distance * np.array([0, 0, 1.0])  # points in pre-grasp G
+            descent = np.zeros(len(p_G), bool)
+            for b in boxes:
+                descent |= _swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
+            if descent.sum() > cfg.max_points_in_gripper:
+                return "collision_on_descent"
+        if closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
+            return "too_few_points_between_pads"
+        if self.scene is not None:
+            n = max(2, cfg.approach_samples)
+            for s in np.linspace(0.0, 1.0, n):
+                X = X_WG.copy()
+                X[:3, 3] = t - s * cfg.pregrasp_distance * R[:, 2]
+                if self.scene.collides(X, width):
+                    return "collision_with_scene"
+            if drop > 0:
+                top = pre.copy()
+                top[2, 3] = cfg.safe_height
+                if self.scene.collides(top, width):
+                    return "collision_with_scene"
+        return None
+
+    def filter(self, candidates, p_W, max_accepted: int | None = None) -> FilterResult:
+        """Checks candidates in rank order; stops after ``max_accepted`` pass."""
+        accepted, rejected = [], []
+        for c in candidates:
+            if max_accepted is not None and len(accepted) >= max_accepted:
+                break
+            reason = self.check(c.X_WG, c.width, p_W)
+            if reason is None:
+                accepted.append(c)
+            else:
+                rejected.append((c, reason))
+        return FilterResult(accepted, rejected, dict(Counter(r for _, r in rejected)))

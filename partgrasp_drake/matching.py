@@ -1,0 +1,526 @@
+"""Fitting prototype parts to an observed point cloud (paper Sec. V, Fig. 10).
+
+Given a single-view cloud ``p_WQ`` of an object and a set of *templates* (the
+dictionary's prototypes; or, for baselines, its candidates or whole-object
+clouds), ``PartMatcher.match`` returns gripper poses ``X_WG`` ranked by how
+well a template fits the cloud there:
+
+1. Preprocess: drop non-finite points and the table, voxel-downsample, estimate
+   normals (oriented toward the camera) and local principal directions.
+2. Hypotheses: at seed points spread over the cloud (farthest-point sampling),
+   put the template's *anchor* -- the point where the approach axis z_G first
+   meets the part, normal facing the palm -- on the seed, its normal along the
+   seed's normal, and its tangent directions along the seed's (four turns about
+   the normal). So the palm is always on the observed side.
+3. Score (lower is better) with the paper's dissimilarity, made one-sided where
+   the view is partial, per point so that parts of any size compare:
+
+       cost = [ sum_{o in ROI} f(o, P) + sum_{p in P visible} f(p, O)
+                + w_c * #(observed points inside the fingers or palm) ]
+              / (#o in ROI + #p visible)
+
+   ``o`` are observed points inside the template's ROI placed at the pose;
+   a template point ``p`` counts only if the camera could have seen it: its
+   normal faces one of the view points (``MatchingConfig.view_points``). So
+   the back of a part -- which a single view never shows -- is not punished,
+   while observed surface the part does not explain, and surface the part
+   needs but the camera shows is not there, are.
+4. Refine the best hypotheses with truncated symmetric ICP (correspondences
+   closer than T both ways, Kabsch), and score them exactly.
+5. Rank by cost plus small preferences for grasps near the observed centroid
+   (horizontally) and with clearance beside the open fingers.
+
+Pure numpy/scipy. ``cloud_from_drake`` converts a Drake ``PointCloud``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from scipy import ndimage
+from scipy.spatial import cKDTree
+
+from .gripper import FINGER_TIP_Z, MAX_OPENING, PAD_WIDTH_Y, PALM_FACE_Z, gripper_boxes
+from .parts import ROI
+
+T_DEFAULT = 0.02
+
+
+@dataclass(frozen=True)
+class Template:
+    """A part to fit: points and outward normals in G, its ROI, and its grasp."""
+
+    points: np.ndarray
+    normals: np.ndarray
+    roi: ROI
+    width: float
+    index: int
+    grasp_type: str = ""
+    name: str = ""
+
+
+def templates_from_dictionary(dictionary) -> list[Template]:
+    """The dictionary's prototypes as templates."""
+    return [Template(p.points, p.normals, p.roi, p.width, p.index, p.grasp_type,
+                     f"prototype {p.index}") for p in dictionary.prototypes]
+
+
+@dataclass
+class MatchingConfig:
+    """Parameters of ``PartMatcher`` (lengths in metres)."""
+
+    T: float = T_DEFAULT
+    #: Observed points are averaged on this voxel grid before matching ...
+    voxel_size: float = 0.005
+    #: ... and on this coarser one for the pre-score of all hypotheses.
+    coarse_voxel_size: float = 0.008
+    #: Cell size of the tabulated distance fields used by the pre-score.
+    grid_size: float = 0.004
+    #: Points below table_z + table_margin are the table, not the object (None: keep all).
+    table_z: float | None = 0.0
+    table_margin: float = 0.006
+    #: Camera positions in W. A template point counts in the score only if its normal
+    #: faces one of them; with none, every template point counts (the paper's symmetric d).
+    view_points: tuple[tuple[float, float, float], ...] = ()
+    n_seeds: int = 16
+    #: Template points used for the hypothesis pre-score (all are used when refining).
+    n_template_points: int = 80
+    #: Template points used by ICP.
+    n_icp_points: int = 250
+    #: Hypotheses refined with ICP and scored exactly, at most ``max_refine_per_template``
+    #: of them from any one template (so that different parts compete).
+    n_refine: int = 5
+    max_refine_per_template: int = 2
+    icp_iterations: int = 4
+    #: Cost per observed point inside the solid gripper (palm, fingers) at the grasp.
+    collision_weight: float = 2.0
+    #: Ranking: added cost per 10 cm between G and the observed centroid, horizontally.
+    centroid_weight: float = 0.05
+    #: Wanted free space between the grasped surface and each open finger pad.
+    clearance: float = 0.01
+    clearance_weight: float = 0.1
+    #: Open wider than the template's width (up to the stroke) when that gives clearance.
+    adapt_width: bool = True
+    #: Fewer observed points than this in the cloud: nothing to match.
+    min_points: int = 30
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class GraspCandidate:
+    """A fitted template: where to put the gripper, and how good the fit is."""
+
+    X_WG: np.ndarray
+    width: float
+    prototype: int
+    score: float          # fit cost: mean truncated cost per point, 0 (perfect) .. ~1
+    rank_key: float       # score plus preferences; candidates are sorted by it
+    n_observed: int       # observed points inside the ROI
+    n_visible: int        # template points the camera could see
+    clearance: float      # free space beside the grasped surface, per side (m)
+    distance_to_centroid: float
+
+    def to_dict(self) -> dict:
+        return {"X_WG": np.asarray(self.X_WG).tolist(), "width": self.width,
+                "prototype": self.prototype, "score": self.score, "rank_key": self.rank_key,
+                "n_observed": self.n_observed, "n_visible": self.n_visible,
+                "clearance": self.clearance, "distance_to_centroid": self.distance_to_centroid}
+
+
+# --- observed cloud ------------------------------------------------------------------------------
+
+@dataclass
+class ObservedCloud:
+    """The preprocessed observation: points, normals, tangents (unit), and a KD-tree."""
+
+    points: np.ndarray
+    normals: np.ndarray
+    tangents: np.ndarray
+    anisotropy: np.ndarray  # largest over second-largest local spread
+    centroid: np.ndarray
+    tree: cKDTree = field(repr=False)
+
+
+def cloud_from_drake(point_cloud) -> np.ndarray:
+    """(N, 3) array of the points of a Drake ``PointCloud`` (non-finite points kept)."""
+    return np.asarray(point_cloud.xyzs(), dtype=float).T.copy()
+
+
+def clean_points(p_WQ, config: MatchingConfig) -> np.ndarray:
+    p = np.asarray(p_WQ, dtype=float).reshape(-1, 3)
+    p = p[np.all(np.isfinite(p), axis=1)]
+    if config.table_z is not None:
+        p = p[p[:, 2] > config.table_z + config.table_margin]
+    return p
+
+
+def voxel_downsample(p, h):
+    """Centroid of the points in each occupied cell of an h grid (order: by cell)."""
+    if len(p) == 0:
+        return p
+    ijk = np.floor((p - p.min(axis=0)) / h).astype(np.int64)
+    key = (ijk[:, 0] * (ijk[:, 1].max() + 1) + ijk[:, 1]) * (ijk[:, 2].max() + 1) + ijk[:, 2]
+    _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+    out = np.zeros((len(cnt), 3))
+    np.add.at(out, inv, p)
+    return out / cnt[:, None]
+
+
+def _local_frames(p, tree, k=12):
+    """Per point: unit normal (smallest spread), tangent (largest), anisotropy ratio."""
+    k = min(k, len(p))
+    _, idx = tree.query(p, k=k)
+    nb = p[idx] - p[idx].mean(axis=1, keepdims=True)
+    cov = np.einsum("nki,nkj->nij", nb, nb) / k
+    w, v = np.linalg.eigh(cov)  # ascending
+    normals, tangents = v[:, :, 0], v[:, :, 2]
+    aniso = np.sqrt(np.maximum(w[:, 2], 0) / np.maximum(w[:, 1], 1e-12))
+    return normals, tangents, aniso
+
+
+def preprocess(p_WQ, config: MatchingConfig) -> ObservedCloud | None:
+    """Cleans, downsamples and annotates the cloud; None if too few points remain."""
+    p = clean_points(p_WQ, config)
+    if len(p) < config.min_points:
+        return None
+    p = voxel_downsample(p, config.voxel_size)
+    if len(p) < config.min_points:
+        return None
+    tree = cKDTree(p)
+    n, t, aniso = _local_frames(p, tree)
+    centroid = p.mean(axis=0)
+    if config.view_points:
+        # Orient normals toward the nearest view point: the side the camera saw.
+        views = np.asarray(config.view_points, float).reshape(-1, 3)
+        v = views[np.argmin(np.linalg.norm(p[:, None] - views[None], axis=2), axis=1)]
+        toward = v - p
+    else:
+        toward = p - centroid  # no camera known: outward from the centroid
+    n = np.where(np.einsum("ij,ij->i", n, toward)[:, None] < 0, -n, n)
+    return ObservedCloud(p, n, t, aniso, centroid, tree)
+
+
+def farthest_point_seeds(p, n, start=0):
+    n = min(n, len(p))
+    chosen = [start % len(p)]
+    d = np.linalg.norm(p - p[chosen[0]], axis=1)
+    for _ in range(n - 1):
+        i = int(np.argmax(d))
+        chosen.append(i)
+        d = np.minimum(d, np.linalg.norm(p - p[i], axis=1))
+    return np.array(chosen)
+
+
+# --- distance grids -------------------------------------------------------------------------------
+
+class DistanceGrid:
+    """Truncated cost ``f = min(d / T, 1)`` to a point set, tabulated on a grid.
+
+    Built once (for a template, or per observed cloud) so that scoring many
+    poses is a gather instead of a nearest-neighbour search. Values are exact
+    at the cell centres and read at the nearest centre (error below
+    ``h * sqrt(3) / 2`` in distance); outside the grid f = 1.
+    """
+
+    def __init__(self, points, T, h, tree=None):
+        self.T, self.h = float(T), float(h)
+        self.lo = points.min(axis=0) - T
+        dims = np.ceil((points.max(axis=0) + T - self.lo) / h).astype(int) + 1
+        self.dims = dims
+        ijk = np.indices(dims).reshape(3, -1).T
+        centres = self.lo + ijk * h
+        tree = tree or cKDTree(points)
+        d, _ = tree.query(centres, k=1, distance_upper_bound=T)
+        self.values = np.minimum(d / T, 1.0).astype(np.float32).reshape(tuple(dims))
+
+    def lookup(self, q) -> np.ndarray:
+        ijk = np.rint((q - self.lo.astype(q.dtype)) / q.dtype.type(self.h)).astype(np.int32)
+        inside = np.all((ijk >= 0) & (ijk < self.dims), axis=-1)
+        flat = np.ravel_multi_index(np.moveaxis(np.clip(ijk, 0, self.dims - 1), -1, 0),
+                                    tuple(self.dims))
+        return np.where(inside, self.values.ravel()[flat], np.float32(1.0))
+
+
+# --- templates -------------------------------------------------------------------------------------
+
+@dataclass
+class _PreparedTemplate:
+    template: Template
+    roi: ROI
+    tree: cKDTree                 # all template points, in G
+    grid: DistanceGrid            # f to the template, in G
+    sub_points: np.ndarray        # subsample for the pre-score
+    sub_normals: np.ndarray
+    icp_points: np.ndarray        # larger subsample for ICP
+    icp_normals: np.ndarray
+    anchor: np.ndarray            # point, in G
+    anchor_frame: np.ndarray      # columns: tangent, normal x tangent, normal (normal faces palm)
+
+    def __post_init__(self):
+        self.sub_points32 = self.sub_points.astype(np.float32)
+        self.sub_normals32 = self.sub_normals.astype(np.float32)
+
+
+def _anchor(points, normals):
+    """The template point where the approach axis first meets the part (normal to the palm)."""
+    facing = normals[:, 2] < -0.5
+    cand = np.flatnonzero(facing) if facing.any() else np.arange(len(points))
+    r2 = points[cand, 0] ** 2 + points[cand, 1] ** 2
+    near_axis = cand[r2 <= r2.min() + 0.01 ** 2]
+    i = near_axis[np.argmin(points[near_axis, 2])]
+    nb = np.linalg.norm(points - points[i], axis=1) < 0.025
+    n = normals[nb].mean(axis=0)
+    n /= np.linalg.norm(n)
+    q = points[nb] - points[nb].mean(axis=0)
+    q -= np.outer(q @ n, n)
+    w, v = np.linalg.eigh(q.T @ q)
+    t = v[:, 2] - np.dot(v[:, 2], n) * n
+    t /= np.linalg.norm(t)
+    return points[i], np.column_stack([t, np.cross(n, t), n])
+
+
+def prepare_template(t: Template, config: MatchingConfig, rng) -> _PreparedTemplate:
+    roi = t.roi.bounded(t.width)
+    order = rng.permutation(len(t.points))
+    sub = order[:min(config.n_template_points, len(t.points))]
+    icp = order[:min(config.n_icp_points, len(t.points))]
+    a, F = _anchor(t.points, t.normals)
+    tree = cKDTree(t.points)
+    grid = DistanceGrid(t.points, config.T, config.grid_size, tree)
+    return _PreparedTemplate(t, roi, tree, grid, t.points[sub], t.normals[sub],
+                             t.points[icp], t.normals[icp], a, F)
+
+
+# --- scoring -------------------------------------------------------------------------------------
+
+def _visible(n_W, p_W, views):
+    """Mask of points whose normal faces at least one view point (all, if none are known)."""
+    if len(views) == 0:
+        return np.ones(p_W.shape[:-1], bool)
+    vis = np.zeros(p_W.shape[:-1], bool)
+    for v in views:
+        vis |= np.einsum("...j,...j->...", n_W, v - p_W) > 0
+    return vis
+
+
+def _in_gripper(p_G, width):
+    """Mask of points inside the solid gripper (palm, fingers) opened to ``width``.
+
+    Uses that the boxes are axis-aligned in G and the fingers mirror each other in x.
+    """
+    palm, finger, _ = gripper_boxes(width)
+    ax, ay, z = np.abs(p_G[..., 0]), np.abs(p_G[..., 1]), p_G[..., 2]
+    in_palm = ((ax <= palm.half_extents[0]) & (ay <= palm.half_extents[1])
+               & (np.abs(z - palm.center[2]) <= palm.half_extents[2]))
+    in_finger = ((np.abs(ax - abs(finger.center[0])) <= finger.half_extents[0])
+                 & (ay <= finger.half_extents[1])
+                 & (np.abs(z - finger.center[2]) <= finger.half_extents[2]))
+    return in_palm | in_finger
+
+
+class _CoarseView:
+    """The observation for the pre-score: a coarse point subset and f to the fine cloud."""
+
+    def __init__(self, obs: ObservedCloud, config: MatchingConfig):
+        self.points = voxel_downsample(obs.points, config.coarse_voxel_size)
+        self.points32 = self.points.astype(np.float32)
+        # Each coarse point stands for this many fine ones (keeps the score's balance).
+        self.weight = len(obs.points) / len(self.points)
+        h = max(config.grid_size, config.voxel_size)
+        self.grid = _edt_grid(obs.points, config.T, h)
+
+
+def _edt_grid(points, T, h):
+    """A DistanceGrid of f to ``points`` from a Euclidean distance transform (fast)."""
+    g = object.__new__(DistanceGrid)
+    g.T, g.h = float(T), float(h)
+    g.lo = points.min(axis=0) - T
+    g.dims = np.ceil((points.max(axis=0) + T - g.lo) / h).astype(int) + 1
+    occ = np.ones(tuple(g.dims), bool)
+    ijk = np.rint((points - g.lo) / h).astype(int)
+    occ[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = False
+    d = ndimage.distance_transform_edt(occ, sampling=h)
+    g.values = np.minimum(d / T, 1.0).astype(np.float32)
+    return g
+
+
+def prescore(pt: _PreparedTemplate, view: _CoarseView, Rs, ts, config, views) -> np.ndarray:
+    """Approximate fit cost of template ``pt`` for H poses at once (Rs (H,3,3), ts (H,3))."""
+    Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
+    tR = np.einsum("hj,hjk->hk", ts32, Rs32)
+    p_G = np.matmul(view.points32[None], Rs32) - tR[:, None, :]
+    c, he = np.asarray(pt.roi.center, np.float32), np.asarray(pt.roi.half_extents, np.float32)
+    in_roi = np.all(np.abs(p_G - c) <= he, axis=-1)
+    f_o = np.where(in_roi, pt.grid.lookup(p_G), 0.0).sum(axis=1) * view.weight
+    n_o = in_roi.sum(axis=1) * view.weight
+    hit = _in_gripper(p_G, pt.template.width).sum(axis=1) * view.weight
+    Rt = np.transpose(Rs32, (0, 2, 1))
+    p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
+    n_W = np.matmul(pt.sub_normals32[None], Rt)
+    vis = _visible(n_W, p_W, views)
+    scale = len(pt.template.points) / len(pt.sub_points)
+    f_p = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1) * scale
+    n_v = vis.sum(axis=1) * scale
+    denom = n_o + n_v
+    cost = (f_o + f_p + config.collision_weight * hit) / np.maximum(denom, 1e-9)
+    return np.where(denom > 0, cost, 1.0)
+
+
+@dataclass
+class _Fit:
+    cost: float
+    n_obs: int
+    n_vis: int
+
+
+def score_pose(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config, views,
+               width=None) -> _Fit:
+    """The exact fit cost of template ``pt`` with G at (R, t) in W (see module docstring)."""
+    T = config.T
+    width = pt.template.width if width is None else width
+    p_G = (obs.points - t) @ R
+    o = p_G[pt.roi.contains(p_G)]
+    d_o, _ = pt.tree.query(o, k=1, distance_upper_bound=T)
+    cost = np.minimum(d_o / T, 1.0).sum()
+    P, N = pt.template.points, pt.template.normals
+    p_W, n_W = P @ R.T + t, N @ R.T
+    vis = _visible(n_W, p_W, views)
+    d_p, _ = obs.tree.query(p_W[vis], k=1, distance_upper_bound=T)
+    cost += np.minimum(d_p / T, 1.0).sum()
+    cost += config.collision_weight * _in_gripper(p_G, width).sum()
+    denom = len(o) + vis.sum()
+    return _Fit(float(cost / denom) if denom > 0 else 1.0, int(len(o)), int(vis.sum()))
+
+
+def _kabsch(A, B):
+    """R, t minimizing sum |R a + t - b|^2."""
+    ca, cb = A.mean(axis=0), B.mean(axis=0)
+    U, _, Vt = np.linalg.svd((A - ca).T @ (B - cb))
+    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U.T))])
+    R = Vt.T @ D @ U.T
+    return R, cb - R @ ca
+
+
+def refine_icp(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config, views):
+    """Truncated symmetric point-to-point ICP from (R, t), on the ICP subsample of the template."""
+    T = config.T
+    c, he = np.asarray(pt.roi.center), np.asarray(pt.roi.half_extents) + T
+    # Only observed points that can come near the ROI during refinement matter.
+    near = obs.tree.query_ball_point(R @ c + t, np.linalg.norm(he) + 0.03)
+    O = obs.points[near]
+    if len(O) < 6:
+        return R, t
+    o_tree = cKDTree(O)
+    P, N = pt.icp_points, pt.icp_normals
+    for _ in range(config.icp_iterations):
+        p_G = (O - t) @ R
+        o_idx = np.flatnonzero(np.all(np.abs(p_G - c) <= he, axis=1))
+        d1, j1 = pt.tree.query(p_G[o_idx], k=1, distance_upper_bound=T)
+        ok1 = np.isfinite(d1)
+        p_W = P @ R.T + t
+        vis = np.flatnonzero(_visible(N @ R.T, p_W, views))
+        d2, j2 = o_tree.query(p_W[vis], k=1, distance_upper_bound=T)
+        ok2 = np.isfinite(d2)
+        A = np.vstack([pt.template.points[j1[ok1]], P[vis[ok2]]])  # template points, in G
+        B = np.vstack([O[o_idx[ok1]], O[j2[ok2]]])                 # their matches, in W
+        if len(A) < 6:
+            break
+        R_new, t_new = _kabsch(A, B)
+        done = np.linalg.norm(t_new - t) < 2e-4 and np.abs(R_new - R).max() < 2e-4
+        R, t = R_new, t_new
+        if done:
+            break
+    return R, t
+
+
+def clearance_and_width(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config):
+    """Free space beside the observed part between the pads, and the opening to use."""
+    p_G = (obs.points - t) @ R
+    between = ((np.abs(p_G[:, 1]) <= PAD_WIDTH_Y / 2 + 0.005)
+               & (p_G[:, 2] >= PALM_FACE_Z) & (p_G[:, 2] <= FINGER_TIP_Z)
+               & (np.abs(p_G[:, 0]) <= MAX_OPENING / 2))
+    width = pt.template.width
+    if not between.any():
+        return width / 2, width
+    half_span = float(np.max(np.abs(p_G[between, 0])))
+    if config.adapt_width and half_span + config.clearance > width / 2:
+        width = min(MAX_OPENING, 2 * (half_span + config.clearance))
+    return width / 2 - half_span, width
+
+
+class PartMatcher:
+    """Fits templates to observed clouds. Build once per dictionary, call ``match`` per view."""
+
+    def __init__(self, templates: list[Template], config: MatchingConfig | None = None):
+        if not templates:
+            raise ValueError("no templates to match (empty dictionary?)")
+        self.config = config or MatchingConfig()
+        rng = np.random.default_rng(self.config.seed)
+        self._templates = [prepare_template(t, self.config, rng) for t in templates]
+
+    @property
+    def templates(self) -> list[Template]:
+        return [p.template for p in self._templates]
+
+    def with_config(self, **changes) -> "PartMatcher":
+        new = object.__new__(PartMatcher)
+        new.config = replace(self.config, **changes)
+        new._templates = self._templates
+        return new
+
+    def _hypotheses(self, obs: ObservedCloud, pt: _PreparedTemplate, seeds):
+        """Rotations (H, 3, 3) and translations (H, 3) putting the anchor on each seed."""
+        n = obs.normals[seeds]
+        tng = obs.tangents[seeds] - np.einsum("ij,ij->i", obs.tangents[seeds], n)[:, None] * n
+        tng /= np.linalg.norm(tng, axis=1, keepdims=True)
+        Fs = np.stack([tng, np.cross(n, tng), n], axis=2)            # (S, 3, 3)
+        turns = [np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+                 for a in np.arange(4) * np.pi / 2]
+        Rs = np.concatenate([Fs @ Rz @ pt.anchor_frame.T for Rz in turns])   # (4S, 3, 3)
+        ts = np.tile(obs.points[seeds], (4, 1)) - Rs @ pt.anchor
+        return Rs, ts
+
+    def match(self, p_WQ) -> list[GraspCandidate]:
+        """Ranked grasp candidates for an (N, 3) cloud in W (or a Drake PointCloud)."""
+        if hasattr(p_WQ, "xyzs"):
+            p_WQ = cloud_from_drake(p_WQ)
+        cfg = self.config
+        obs = preprocess(p_WQ, cfg)
+        if obs is None:
+            return []
+        views = np.asarray(cfg.view_points, float).reshape(-1, 3)
+        seeds = farthest_point_seeds(obs.points, cfg.n_seeds, start=cfg.seed)
+        view = _CoarseView(obs, cfg)
+        scored = []  # (cost, template, R, t)
+        for ti, pt in enumerate(self._templates):
+            Rs, ts = self._hypotheses(obs, pt, seeds)
+            costs = prescore(pt, view, Rs, ts, cfg, views)
+            order = np.argsort(costs, kind="stable")[:cfg.n_refine]
+            scored.extend((float(costs[i]), ti, Rs[i], ts[i]) for i in order)
+        scored.sort(key=lambda x: x[0])
+        chosen, per = [], {}
+        for item in scored:
+            if per.get(item[1], 0) < cfg.max_refine_per_template:
+                per[item[1]] = per.get(item[1], 0) + 1
+                chosen.append(item)
+                if len(chosen) == cfg.n_refine:
+                    break
+        out = []
+        for _, ti, R, t in chosen:
+            pt = self._templates[ti]
+            R, t = refine_icp(pt, obs, R, t, cfg, views)
+            clearance, width = clearance_and_width(pt, obs, R, t, cfg)
+            fit = score_pose(pt, obs, R, t, cfg, views, width=width)
+            # Offset from the centroid, not counting the part along the approach axis: a
+            # top grasp sits above the centroid, a side grasp in front of it.
+            off = obs.centroid - t
+            dist = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+            deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
+            key = fit.cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
+            X = np.eye(4)
+            X[:3, :3], X[:3, 3] = R, t
+            out.append(GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),
+                                      fit.n_obs, fit.n_vis, float(clearance), dist))
+        out.sort(key=lambda c: c.rank_key)
+        return out
