@@ -16,5 +16,15 @@ from .dictionary import PartDictionary, PartDictionaryLearner, Prototype  # noqa
 from .demos import Demonstrations, GraspExample, load_demos  # noqa: E402
 from .errors import PartGraspError  # noqa: E402
 
-__all__ = ["PartDictionary", "PartDictionaryLearner", "Prototype", "Demonstrations",
+
+def __getattr__(name):
+    # The planner is a Drake system: import pydrake only when it is asked for.
+    if name == "PartGraspPlanner":
+        from .systems.planner import PartGraspPlanner
+        return PartGraspPlanner
+    raise AttributeError(f"module 'partgrasp_drake' has no attribute {name!r}")
+
+
+__all__ = ["PartDictionary", "PartDictionaryLearner", "PartGraspPlanner", "Prototype",
+           "Demonstrations",
            "GraspExample", "load_demos", "PartGraspError", "__version__"]

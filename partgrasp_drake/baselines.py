@@ -109,7 +109,8 @@ def antipodal_grasps(p_W, config: MatchingConfig, n_samples: int = 300,
     if obs is None:
         return []
     rng = np.random.default_rng(config.seed)
-    pts, nrm = obs.points, obs.normals
+    pts = obs.points
+    nrm, _ = obs.local_frames()
     cos_max = np.cos(np.radians(max_angle_deg))
     idx = rng.choice(len(pts), min(n_samples, len(pts)), replace=False)
     out = []

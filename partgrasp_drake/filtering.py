@@ -86,22 +86,23 @@ class FilterResult:
 
 
 class StaticScene:
-    """Drake geometry queries of our gripper against a static scene (by default the table).
+    """Drake geometry queries of our gripper against the known static scene.
 
-    ``models`` are SDF/URDF files (or package:// URIs) of static objects, each
-    welded at its pose; the default is our table. Only gripper-vs-scene pairs count.
+    The scene is a table (a box whose top is at ``table_z``; ``None`` for no
+    table) plus optional ``models``: (SDF/URDF path or package:// URI, 4x4 pose
+    X_WM) pairs, welded to the world. Only gripper-vs-scene pairs count.
     """
 
-    def __init__(self, models=None, margin: float = 0.003):
+    def __init__(self, table_z: float | None = 0.0, models=(), margin: float = 0.003):
+        from pydrake.geometry import Box as DrakeBox, ProximityProperties
         from pydrake.math import RigidTransform
         from pydrake.multibody.parsing import Parser
         from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
         from pydrake.systems.framework import DiagramBuilder
 
-        from .models import GRIPPER_URI, TABLE_URI, add_package
+        from .models import GRIPPER_URI, add_package
 
         self.margin = float(margin)
-        models = [(TABLE_URI, np.eye(4))] if models is None else list(models)
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         parser = Parser(plant)
@@ -109,6 +110,10 @@ class StaticScene:
         parser.SetAutoRenaming(True)
         (gripper,) = parser.AddModels(url=GRIPPER_URI)
         static_ids = []
+        if table_z is not None:
+            static_ids.append(plant.RegisterCollisionGeometry(
+                plant.world_body(), RigidTransform([0.0, 0.0, float(table_z) - 0.05]),
+                DrakeBox(4.0, 4.0, 0.1), "table", ProximityProperties()))
         for uri, X_WM in models:
             added = (parser.AddModels(url=str(uri)) if "://" in str(uri)
                      else parser.AddModels(str(uri)))
@@ -118,7 +123,7 @@ class StaticScene:
                     plant.WeldFrames(plant.world_frame(), bodies[0].body_frame(),
                                      RigidTransform(np.asarray(X_WM, float)))
                 except RuntimeError:
-                    pass  # static in its own file already (like our table)
+                    pass  # static in its own file already
                 for b in bodies:
                     static_ids += plant.GetCollisionGeometriesForBody(b)
         plant.Finalize()

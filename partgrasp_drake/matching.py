@@ -132,14 +132,32 @@ class GraspCandidate:
 
 @dataclass
 class ObservedCloud:
-    """The preprocessed observation: points, normals, tangents (unit), and a KD-tree."""
+    """The preprocessed observation: voxel-averaged points, their centroid, a KD-tree."""
 
     points: np.ndarray
-    normals: np.ndarray
-    tangents: np.ndarray
-    anisotropy: np.ndarray  # largest over second-largest local spread
     centroid: np.ndarray
     tree: cKDTree = field(repr=False)
+    view_points: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 3)))
+
+    def local_frames(self, idx=None, k: int = 12):
+        """Unit normals (facing the camera) and tangents (largest spread) at points ``idx``.
+
+        Computed on demand: matching needs them only at its seed points.
+        """
+        idx = np.arange(len(self.points)) if idx is None else np.asarray(idx)
+        p = self.points[idx]
+        _, nn = self.tree.query(p, k=min(k, len(self.points)))
+        nb = self.points[nn] - self.points[nn].mean(axis=1, keepdims=True)
+        _, v = np.linalg.eigh(np.einsum("nki,nkj->nij", nb, nb))  # ascending
+        n, t = v[:, :, 0], v[:, :, 2]
+        if len(self.view_points):
+            # Orient normals toward the nearest view point: the side the camera saw.
+            d = np.linalg.norm(p[:, None] - self.view_points[None], axis=2)
+            toward = self.view_points[np.argmin(d, axis=1)] - p
+        else:
+            toward = p - self.centroid  # no camera known: outward from the centroid
+        n = np.where(np.einsum("ij,ij->i", n, toward)[:, None] < 0, -n, n)
+        return n, t
 
 
 def cloud_from_drake(point_cloud) -> np.ndarray:
@@ -148,11 +166,13 @@ def cloud_from_drake(point_cloud) -> np.ndarray:
 
 
 def clean_points(p_WQ, config: MatchingConfig) -> np.ndarray:
+    """Finite points above the table (all finite points when ``table_z`` is None)."""
     p = np.asarray(p_WQ, dtype=float).reshape(-1, 3)
-    p = p[np.all(np.isfinite(p), axis=1)]
     if config.table_z is not None:
+        # A comparison is False for NaN: this drops the table and most invalid pixels in
+        # one cheap pass over the (often mostly invalid) raw snapshot.
         p = p[p[:, 2] > config.table_z + config.table_margin]
-    return p
+    return p[np.all(np.isfinite(p), axis=1)]
 
 
 def voxel_downsample(p, h):
@@ -167,38 +187,16 @@ def voxel_downsample(p, h):
     return out / cnt[:, None]
 
 
-def _local_frames(p, tree, k=12):
-    """Per point: unit normal (smallest spread), tangent (largest), anisotropy ratio."""
-    k = min(k, len(p))
-    _, idx = tree.query(p, k=k)
-    nb = p[idx] - p[idx].mean(axis=1, keepdims=True)
-    cov = np.einsum("nki,nkj->nij", nb, nb) / k
-    w, v = np.linalg.eigh(cov)  # ascending
-    normals, tangents = v[:, :, 0], v[:, :, 2]
-    aniso = np.sqrt(np.maximum(w[:, 2], 0) / np.maximum(w[:, 1], 1e-12))
-    return normals, tangents, aniso
-
-
 def preprocess(p_WQ, config: MatchingConfig) -> ObservedCloud | None:
-    """Cleans, downsamples and annotates the cloud; None if too few points remain."""
+    """Cleans and downsamples the cloud; None if too few points remain."""
     p = clean_points(p_WQ, config)
     if len(p) < config.min_points:
         return None
     p = voxel_downsample(p, config.voxel_size)
     if len(p) < config.min_points:
         return None
-    tree = cKDTree(p)
-    n, t, aniso = _local_frames(p, tree)
-    centroid = p.mean(axis=0)
-    if config.view_points:
-        # Orient normals toward the nearest view point: the side the camera saw.
-        views = np.asarray(config.view_points, float).reshape(-1, 3)
-        v = views[np.argmin(np.linalg.norm(p[:, None] - views[None], axis=2), axis=1)]
-        toward = v - p
-    else:
-        toward = p - centroid  # no camera known: outward from the centroid
-    n = np.where(np.einsum("ij,ij->i", n, toward)[:, None] < 0, -n, n)
-    return ObservedCloud(p, n, t, aniso, centroid, tree)
+    views = np.asarray(config.view_points, float).reshape(-1, 3)
+    return ObservedCloud(p, p.mean(axis=0), cKDTree(p), views)
 
 
 def farthest_point_seeds(p, n, start=0):
@@ -471,8 +469,8 @@ class PartMatcher:
 
     def _hypotheses(self, obs: ObservedCloud, pt: _PreparedTemplate, seeds):
         """Rotations (H, 3, 3) and translations (H, 3) putting the anchor on each seed."""
-        n = obs.normals[seeds]
-        tng = obs.tangents[seeds] - np.einsum("ij,ij->i", obs.tangents[seeds], n)[:, None] * n
+        n, tng = obs.local_frames(seeds)
+        tng = tng - np.einsum("ij,ij->i", tng, n)[:, None] * n
         tng /= np.linalg.norm(tng, axis=1, keepdims=True)
         Fs = np.stack([tng, np.cross(n, tng), n], axis=2)            # (S, 3, 3)
         turns = [np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])

@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 import time
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +24,7 @@ from ..baselines import METHODS, make_generator
 from ..dictionary import PartDictionary
 from ..errors import ConfigError
 from ..filtering import FilterConfig, GraspFilter, StaticScene
-from ..matching import GraspCandidate, MatchingConfig, clean_points
+from ..matching import GraspCandidate, MatchingConfig, clean_points, voxel_downsample
 
 log = logging.getLogger(__name__)
 
@@ -41,7 +41,8 @@ class PlannerConfig:
     filtering: FilterConfig = field(default_factory=FilterConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 10
-    #: Check the gripper against the known static scene (the table) with Drake queries.
+    #: Check the gripper against the known static scene with Drake queries: the table,
+    #: whose top is at ``matching.table_z`` (the height below which points are table).
     check_static_scene: bool = True
 
     def validate(self, where: str = "planner") -> None:
@@ -88,39 +89,54 @@ def points_from_cloud(cloud) -> np.ndarray:
     return a
 
 
-def plan_grasps(points, generator, grasp_filter: GraspFilter, config: PlannerConfig
-                ) -> tuple[list[GraspCandidate], PlannerStatus]:
-    """Candidates from ``generator``, filtered, best first; and the status."""
-    t0 = time.perf_counter()
+def observe(points, config: PlannerConfig):
+    """The object points of a cloud, voxel-averaged: ``(obs, n_object_points, status)``.
 
-    def status(code, message, **kw):
-        return PlannerStatus(code, message, planning_ms=(time.perf_counter() - t0) * 1e3, **kw)
-
+    ``status`` is None when the cloud is usable; otherwise it says why not.
+    """
     try:
         p = points_from_cloud(points)
     except ValueError as e:
-        return [], status(INVALID_INPUT, str(e))
+        return None, 0, PlannerStatus(INVALID_INPUT, str(e))
     if len(p) == 0:
-        return [], status(INVALID_INPUT, "the point cloud is empty")
-    finite = np.all(np.isfinite(p), axis=1)
-    if not finite.any():
-        return [], status(INVALID_INPUT, f"all {len(p)} points are NaN or infinite")
-    obs = clean_points(p[finite], config.matching)
-    if len(obs) < config.matching.min_points:
-        return [], status(NO_GRASP, f"only {len(obs)} object points above the table "
-                          f"(need {config.matching.min_points})", n_points=len(obs))
+        return None, 0, PlannerStatus(INVALID_INPUT, "the point cloud is empty")
+    above = clean_points(p, config.matching)
+    if len(above) == 0 and not np.isfinite(p).all(axis=1).any():
+        return None, 0, PlannerStatus(INVALID_INPUT, f"all {len(p)} points are NaN or infinite")
+    if len(above) < config.matching.min_points:
+        return None, len(above), PlannerStatus(
+            NO_GRASP, f"only {len(above)} object points above the table "
+            f"(need {config.matching.min_points})", n_points=len(above))
+    # One voxel-averaged cloud for matching and filtering alike: a dense snapshot
+    # (two fused 640x480 views hold ~15k object points) costs no more than a sparse one.
+    return voxel_downsample(above, config.matching.voxel_size), len(above), None
+
+
+def plan_grasps(points, generator, grasp_filter: GraspFilter, config: PlannerConfig,
+                observation=None) -> tuple[list[GraspCandidate], PlannerStatus]:
+    """Candidates from ``generator``, filtered, best first; and the status.
+
+    ``observation`` is ``observe(points, config)`` when the caller has it already.
+    """
+    t0 = time.perf_counter()
+    obs, n_points, bad = observation or observe(points, config)
+
+    def status(code, message, **kw):
+        return PlannerStatus(code, message, n_points=n_points,
+                             planning_ms=(time.perf_counter() - t0) * 1e3, **kw)
+
+    if bad is not None:
+        return [], status(bad.code, bad.message)
     candidates = generator(obs)
     if not candidates:
-        return [], status(NO_GRASP, "no grasp hypothesis fits the cloud", n_points=len(obs))
+        return [], status(NO_GRASP, "no grasp hypothesis fits the cloud")
     result = grasp_filter.filter(candidates, obs, config.max_candidates)
     if not result.accepted:
         counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))
         return [], status(NO_GRASP, f"all {len(candidates)} candidates rejected ({counts})",
-                          n_points=len(obs), n_candidates=len(candidates),
-                          rejections=result.counts)
+                          n_candidates=len(candidates), rejections=result.counts)
     return result.accepted, status(PLANNED, f"{len(result.accepted)} grasps",
-                                   n_points=len(obs), n_candidates=len(candidates),
-                                   rejections=result.counts)
+                                   n_candidates=len(candidates), rejections=result.counts)
 
 
 def _fingerprint(points: np.ndarray) -> int:
@@ -175,7 +191,8 @@ class PartGraspPlanner(LeafSystem):
             self._dictionary = dictionary
             self._generator = make_generator(self._config.method, dictionary,
                                              self._config.matching)
-            scene = (StaticScene(margin=self._config.filtering.margin)
+            scene = (StaticScene(self._config.matching.table_z,
+                                 margin=self._config.filtering.margin)
                      if self._config.check_static_scene else None)
             self._filter = GraspFilter(self._config.filtering, scene)
         self._last = None  # (fingerprint, plan, points): the same cloud gets the same plan
@@ -215,7 +232,7 @@ class PartGraspPlanner(LeafSystem):
 
     @property
     def last_cloud(self) -> np.ndarray | None:
-        """The points (N, 3) of the cloud that ``last_plan`` was planned on."""
+        """The object points (voxel-averaged, (N, 3)) that ``last_plan`` was planned on."""
         return self._last[2] if self._last is not None else None
 
     @property
@@ -224,19 +241,23 @@ class PartGraspPlanner(LeafSystem):
 
     def plan(self, cloud) -> tuple[list[GraspCandidate], PlannerStatus]:
         """Plans for a cloud outside any diagram (a PointCloud or an (N, 3) array)."""
+        t0 = time.perf_counter()
         try:
-            points = points_from_cloud(cloud)
-        except ValueError as e:
-            return [], PlannerStatus(INVALID_INPUT, str(e))
-        key = _fingerprint(points)
-        if self._last is not None and self._last[0] == key:
-            return self._last[1]
-        try:
-            result = plan_grasps(points, self._generator, self._filter, self._config)
+            observation = observe(cloud, self._config)
+            obs = observation[0]
+            key = None if obs is None else _fingerprint(obs)
+            if key is not None and self._last is not None and self._last[0] == key:
+                return self._last[1]
+            result = plan_grasps(None, self._generator, self._filter, self._config, observation)
         except Exception as e:  # never let a bad cloud take the simulation down
             log.warning("planning failed", exc_info=True)
+            obs, key = None, None
             result = ([], PlannerStatus(INVALID_INPUT, f"planning failed: {e}"))
-        self._last = (key, result, points)
+        # Report the time from the raw cloud, observation included.
+        cands, status = result
+        status = replace(status, planning_ms=(time.perf_counter() - t0) * 1e3)
+        result = (cands, status)
+        self._last = (key, result, obs)
         return result
 
     def _calc_plan(self, context, value):

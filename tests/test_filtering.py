@@ -1,0 +1,124 @@
+"""Collision and support checks of grasp candidates."""
+
+import numpy as np
+import pytest
+
+from partgrasp_drake.filtering import (FilterConfig, GraspFilter, StaticScene, _swept_box_mask,
+                                       points_in_gripper)
+from partgrasp_drake.gripper import Box, gripper_boxes
+from partgrasp_drake.transforms import make_pose
+
+
+def box_cloud(center, size, spacing=0.004):
+    """Points on the surface of an axis-aligned box."""
+    c, s = np.asarray(center, float), np.asarray(size, float)
+    g = [np.arange(-v / 2, v / 2 + 1e-9, spacing) for v in s]
+    pts = []
+    for ax in range(3):
+        a, b = [i for i in range(3) if i != ax]
+        A, B = np.meshgrid(g[a], g[b], indexing="ij")
+        for sign in (-1, 1):
+            p = np.zeros((A.size, 3))
+            p[:, a], p[:, b], p[:, ax] = A.ravel(), B.ravel(), sign * s[ax] / 2
+            pts.append(p)
+    return np.vstack(pts) + c
+
+
+TOP_DOWN = [np.pi, 0, 0]  # z_G = -z_W, x_G = x_W
+
+
+@pytest.fixture(scope="module")
+def grasp_filter():
+    return GraspFilter(FilterConfig(), StaticScene())
+
+
+def test_swept_box_matches_sampled_sweep():
+    rng = np.random.default_rng(0)
+    box = Box("b", np.array([0.01, -0.02, 0.03]), np.array([0.02, 0.01, 0.015]))
+    d = np.array([0.3, -0.5, 0.8])
+    d /= np.linalg.norm(d)
+    pts = rng.uniform(-0.02, 0.12, size=(20000, 3))
+    exact = _swept_box_mask(pts, box, d, 0.1, 0.0)
+    sampled = np.zeros(len(pts), bool)
+    for s in np.linspace(0, 0.1, 801):
+        sampled |= np.all(np.abs(pts - s * d - box.center) <= box.half_extents, axis=1)
+    assert exact.sum() > 100
+    assert np.sum(exact != sampled) <= 3  # only points within a sampling step of the border
+
+
+def test_a_good_top_grasp_on_a_box_passes(grasp_filter):
+    cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
+    X = make_pose([0, 0, 0.10], rpy=TOP_DOWN)  # 2 cm below the top, closing across 5 cm
+    assert grasp_filter.check(X, 0.08, cloud) is None
+
+
+@pytest.mark.parametrize("X, width, reason", [
+    (make_pose([0, 0, 0.10], rpy=TOP_DOWN), 0.04, "collision_at_grasp"),      # fingers in it
+    (make_pose([0, 0, 0.10], rpy=TOP_DOWN), 0.2, "width_out_of_range"),
+    (make_pose([0, 0, 0.10], rpy=[np.pi, 0, np.pi / 2]), 0.08, "collision_at_grasp"),  # 8 cm side
+    (make_pose([0.3, 0, 0.10], rpy=TOP_DOWN), 0.08, "too_few_points_between_pads"),
+    (make_pose([0, 0, 0.015], rpy=TOP_DOWN), 0.11, "collision_at_grasp"),  # palm in the box
+])
+def test_bad_grasps_are_rejected_with_their_reason(grasp_filter, X, width, reason):
+    cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
+    assert grasp_filter.check(X, width, cloud) == reason
+
+
+def test_an_obstacle_on_the_approach_is_rejected(grasp_filter):
+    cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
+    X = make_pose([0, 0, 0.10], rpy=TOP_DOWN)
+    # Small blocks at 24 cm, where the open fingers pass on the way down from the
+    # pre-grasp (fingers from 18.2 to 26.2 cm there) but above the whole gripper at the
+    # grasp (palm top at 22.2 cm).
+    bars = np.vstack([box_cloud([sx * 0.0485, 0, 0.24], [0.01, 0.01, 0.01], 0.002)
+                      for sx in (-1, 1)])
+    assert grasp_filter.check(X, 0.08, cloud) is None
+    assert grasp_filter.check(X, 0.08, np.vstack([cloud, bars])) == "collision_on_approach"
+
+
+def test_descent_through_an_overhang_is_rejected(grasp_filter):
+    # A side grasp on a post under a shelf: the approach is clear, but coming down to the
+    # pre-grasp (10 cm back along -z of G) the gripper passes through the shelf.
+    post = box_cloud([0, 0, 0.06], [0.04, 0.04, 0.12])
+    shelf = box_cloud([-0.10, 0, 0.20], [0.12, 0.12, 0.01])
+    X = make_pose([0, 0, 0.06], rpy=[np.pi / 2, 0, np.pi / 2])  # z_G = +x_W, x_G = +y_W
+    np.testing.assert_allclose(X[:3, 2], [1, 0, 0], atol=1e-12)
+    X[:3, 3] = [0, 0, 0.06]
+    # Approach from -x: z_G = +x_W means the pre-grasp is at x = -0.10, under the shelf.
+    assert grasp_filter.check(X, 0.07, post) is None
+    assert grasp_filter.check(X, 0.07, np.vstack([post, shelf])) == "collision_on_descent"
+
+
+def test_fingers_below_the_table_collide_with_the_scene(grasp_filter):
+    cloud = box_cloud([0, 0, 0.02], [0.05, 0.08, 0.04])
+    X = make_pose([0, 0, 0.005], rpy=TOP_DOWN)  # fingertips 13 mm below the table top
+    assert grasp_filter.check(X, 0.08, cloud) == "collision_with_scene"
+    X[2, 3] = 0.03  # tips 12 mm above it
+    assert grasp_filter.check(X, 0.08, cloud) is None
+
+
+def test_static_scene_agrees_with_the_table_plane():
+    scene = StaticScene(margin=0.0)
+    rng = np.random.default_rng(2)
+    for _ in range(30):
+        X = make_pose([*rng.uniform(-0.2, 0.2, 2), rng.uniform(0.0, 0.15)],
+                      rpy=rng.uniform(-np.pi, np.pi, 3))
+        width = rng.uniform(0.02, 0.11)
+        lowest = min(np.min((X[:3, :3] @ (b.center[:, None] + np.array(
+            [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]).T
+            * b.half_extents[:, None]) + X[:3, 3:4])[2]) for b in gripper_boxes(width))
+        # The studs stand 1.5 mm out of the finger boxes: ambiguous within that band.
+        if abs(lowest) > 0.004:
+            assert scene.collides(X, width) == (lowest < 0), (lowest, X)
+
+
+def test_filter_stops_after_enough_accepted(grasp_filter):
+    from partgrasp_drake.matching import GraspCandidate
+    cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
+    good = make_pose([0, 0, 0.10], rpy=TOP_DOWN)
+    c = [GraspCandidate(good, 0.04, 0, 0.1, 0.1, 0, 0, 0, 0)] + \
+        [GraspCandidate(good, 0.08, i, 0.1, 0.1, 0, 0, 0, 0) for i in range(1, 6)]
+    r = grasp_filter.filter(c, cloud, max_accepted=2)
+    assert [x.prototype for x in r.accepted] == [1, 2]
+    assert r.counts == {"collision_at_grasp": 1}
+    assert points_in_gripper(np.array([[0, 0, -0.09], [0, 0, 0.0]]), 0.08).tolist() == [True, False]

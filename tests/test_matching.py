@@ -1,0 +1,133 @@
+"""Fitting prototypes to partial single-view clouds."""
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from partgrasp_drake.matching import (DistanceGrid, MatchingConfig, PartMatcher, cloud_from_drake,
+                                      prepare_template, score_pose, preprocess,
+                                      templates_from_dictionary)
+from partgrasp_drake.objects import load_object
+from partgrasp_drake.transforms import invert, make_pose, rotate_vectors, transform_points
+
+CAMERA = np.array([0.45, 0.0, 0.45])
+
+
+def single_view(uri, X_WO=None, camera=CAMERA, spacing=0.003, noise=0.001, seed=0):
+    """Surface samples of a model that face the camera (a convex object's visible side)."""
+    m = load_object(uri)
+    p, n = m.sample_surface(spacing, seed=seed)
+    if X_WO is None:
+        X_WO = np.eye(4)
+        X_WO[2, 3] = -m.lowest_point_z(np.eye(3))
+    p_W, n_W = transform_points(X_WO, p), rotate_vectors(X_WO, n)
+    vis = np.einsum("ij,ij->i", n_W, camera - p_W) > 0
+    rng = np.random.default_rng(seed)
+    return p_W[vis] + rng.normal(scale=noise, size=(vis.sum(), 3)), X_WO
+
+
+@pytest.fixture(scope="module")
+def dictionary(poc_learner):
+    return poc_learner.dictionary_
+
+
+@pytest.fixture(scope="module")
+def matcher(dictionary):
+    return PartMatcher(templates_from_dictionary(dictionary),
+                       MatchingConfig(view_points=(tuple(CAMERA),)))
+
+
+def test_distance_grid_matches_kd_tree():
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(-0.03, 0.03, size=(300, 3))
+    grid = DistanceGrid(pts, 0.02, 0.004)
+    q = rng.uniform(-0.06, 0.06, size=(2000, 3))
+    d, _ = cKDTree(pts).query(q)
+    exact = np.minimum(d / 0.02, 1)
+    assert np.abs(grid.lookup(q) - exact).max() <= 0.004 * np.sqrt(3) / 2 / 0.02 + 1e-6
+
+
+def test_upright_cylinder_is_grasped_around_its_axis(matcher, dictionary):
+    cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/cylinder_medium.sdf")
+    cands = matcher.match(cloud)
+    assert cands and cands == sorted(cands, key=lambda c: c.rank_key)
+    best = cands[0]
+    assert best.score < 0.2
+    X = best.X_WG
+    axis_xy = X_WO[:2, 3]
+    z_G, x_G = X[:3, 2], X[:3, 0]
+    if dictionary[best.prototype].grasp_type == "parallel":   # from the side
+        assert abs(z_G[2]) < 0.2 and abs(x_G[2]) < 0.2
+        assert np.linalg.norm(X[:2, 3] - axis_xy) < 0.01    # G on the axis
+        assert 0.02 < X[2, 3] < 0.14                          # and along the body
+    else:                                                     # from the top
+        assert z_G[2] < -0.9 and np.linalg.norm(X[:2, 3] - axis_xy) < 0.01
+
+
+def _prototype_on_its_object(dictionary, poc_demos_path, index):
+    """The prototype's own training object in W, posed so that G is at a known X_WG."""
+    from partgrasp_drake.demos import load_demos
+    p = dictionary[index]
+    demos = load_demos(poc_demos_path)
+    g = dictionary.grasps[p.source_grasp]
+    model = demos.objects[g.object]
+    X_WO = np.eye(4)
+    X_WO[2, 3] = -load_object(model).lowest_point_z(np.eye(3))
+    return p, model, X_WO, X_WO @ g.X_OG
+
+
+def test_unseen_back_of_a_part_is_not_punished(dictionary, poc_demos_path):
+    p, model, X_WO, X_WG = _prototype_on_its_object(dictionary, poc_demos_path, 0)
+    cloud, _ = single_view(model, X_WO)
+    partial = MatchingConfig(view_points=(tuple(CAMERA),))
+    symmetric = MatchingConfig()
+    obs_p, obs_s = preprocess(cloud, partial), preprocess(cloud, symmetric)
+    rng = np.random.default_rng(0)
+    tp = prepare_template(templates_from_dictionary(dictionary)[0], partial, rng)
+    R, t = X_WG[:3, :3], X_WG[:3, 3]
+    with_views = score_pose(tp, obs_p, R, t, partial, np.array([CAMERA]))
+    without = score_pose(tp, obs_s, R, t, symmetric, np.zeros((0, 3)))
+    assert with_views.cost < 0.15
+    assert without.cost > with_views.cost + 0.2   # the hidden half of the band costs 1 a point
+    assert with_views.n_vis < 0.7 * len(p.points)
+
+
+def test_observed_points_inside_the_fingers_are_punished(dictionary, poc_demos_path):
+    p, model, X_WO, X_WG = _prototype_on_its_object(dictionary, poc_demos_path, 0)
+    cloud, _ = single_view(model, X_WO)
+    cfg = MatchingConfig(view_points=(tuple(CAMERA),))
+    obs = preprocess(cloud, cfg)
+    tp = prepare_template(templates_from_dictionary(dictionary)[0], cfg, np.random.default_rng(0))
+    R, t = X_WG[:3, :3], X_WG[:3, 3]
+    base = score_pose(tp, obs, R, t, cfg, np.array([CAMERA]), width=p.width)
+    # The same pose with the fingers closed to 2 cm: they are now inside the cylinder.
+    squeezed = score_pose(tp, obs, R, t, cfg, np.array([CAMERA]), width=0.02)
+    free = score_pose(tp, obs, R, t, MatchingConfig(view_points=(tuple(CAMERA),),
+                                                    collision_weight=0.0),
+                      np.array([CAMERA]), width=0.02)
+    assert squeezed.cost > base.cost + 0.1
+    assert free.cost == pytest.approx(base.cost, abs=1e-9)
+
+
+def test_matching_is_deterministic_and_accepts_drake_clouds(matcher):
+    from pydrake.perception import PointCloud
+    cloud, _ = single_view("package://partgrasp_drake/objects/poc/box.sdf")
+    a = matcher.match(cloud)
+    b = matcher.match(cloud)
+    pc = PointCloud(len(cloud))
+    pc.mutable_xyzs()[:] = cloud.T
+    c = matcher.match(pc)
+    np.testing.assert_array_equal(cloud_from_drake(pc), cloud.astype(np.float32))
+    assert [x.prototype for x in a] == [x.prototype for x in b]
+    np.testing.assert_array_equal(a[0].X_WG, b[0].X_WG)
+    np.testing.assert_allclose(a[0].X_WG, c[0].X_WG, atol=1e-5)
+
+
+def test_too_few_points_and_junk_give_no_candidates(matcher):
+    assert matcher.match(np.zeros((0, 3))) == []
+    assert matcher.match(np.full((500, 3), np.nan)) == []
+    assert matcher.match(np.random.default_rng(0).normal(size=(10, 3)) * 0.01 + 0.1) == []
+    # The table alone (everything at its height) is removed, leaving nothing.
+    flat = np.column_stack([np.random.default_rng(1).uniform(-0.1, 0.1, (2000, 2)),
+                            np.zeros(2000)])
+    assert matcher.match(flat) == []
