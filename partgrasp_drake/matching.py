@@ -233,11 +233,17 @@ class DistanceGrid:
         self.values = np.minimum(d / T, 1.0).astype(np.float32).reshape(tuple(dims))
 
     def lookup(self, q) -> np.ndarray:
-        ijk = np.rint((q - self.lo.astype(q.dtype)) / q.dtype.type(self.h)).astype(np.int32)
-        inside = np.all((ijk >= 0) & (ijk < self.dims), axis=-1)
-        flat = np.ravel_multi_index(np.moveaxis(np.clip(ijk, 0, self.dims - 1), -1, 0),
-                                    tuple(self.dims))
-        return np.where(inside, self.values.ravel()[flat], np.float32(1.0))
+        # The grid reaches T beyond every point, so its border cells hold f = 1: points
+        # outside can simply be clamped onto the border.
+        dt = q.dtype.type
+        i = np.rint((q[..., 0] - dt(self.lo[0])) / dt(self.h)).astype(np.int32)
+        j = np.rint((q[..., 1] - dt(self.lo[1])) / dt(self.h)).astype(np.int32)
+        k = np.rint((q[..., 2] - dt(self.lo[2])) / dt(self.h)).astype(np.int32)
+        nx, ny, nz = (int(n) for n in self.dims)
+        np.clip(i, 0, nx - 1, out=i)
+        np.clip(j, 0, ny - 1, out=j)
+        np.clip(k, 0, nz - 1, out=k)
+        return self.values.ravel()[(i * ny + j) * nz + k]
 
 
 # --- templates -------------------------------------------------------------------------------------
@@ -258,6 +264,11 @@ class _PreparedTemplate:
     def __post_init__(self):
         self.sub_points32 = self.sub_points.astype(np.float32)
         self.sub_normals32 = self.sub_normals.astype(np.float32)
+        # Farthest ROI corner from the anchor. (The pre-score sees collisions with the
+        # gripper only inside this reach; the exact score and the filter see all.)
+        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        pts = np.asarray(self.roi.center) + corners * np.asarray(self.roi.half_extents)
+        self.reach = float(np.max(np.linalg.norm(pts - self.anchor, axis=1)))
 
 
 def _anchor(points, normals):
@@ -322,19 +333,31 @@ class _CoarseView:
 
     def __init__(self, obs: ObservedCloud, config: MatchingConfig):
         self.points = voxel_downsample(obs.points, config.coarse_voxel_size)
-        self.points32 = self.points.astype(np.float32)
+        # A far point to pad neighbourhoods with: outside every ROI and gripper.
+        self.points32 = np.vstack([self.points, [[1e3, 1e3, 1e3]]]).astype(np.float32)
+        self.tree = cKDTree(self.points)
         # Each coarse point stands for this many fine ones (keeps the score's balance).
         self.weight = len(obs.points) / len(self.points)
         h = max(config.grid_size, config.voxel_size)
         self.grid = _edt_grid(obs.points, config.T, h)
+
+    def neighbourhoods(self, centres, radius) -> np.ndarray:
+        """(S, K) indices of the coarse points within ``radius`` of each centre, padded
+        with the index of the far point."""
+        lists = self.tree.query_ball_point(centres, radius)
+        k = max(1, max(len(x) for x in lists))
+        out = np.full((len(lists), k), len(self.points), dtype=np.int64)
+        for i, x in enumerate(lists):
+            out[i, :len(x)] = x
+        return out
 
 
 def _edt_grid(points, T, h):
     """A DistanceGrid of f to ``points`` from a Euclidean distance transform (fast)."""
     g = object.__new__(DistanceGrid)
     g.T, g.h = float(T), float(h)
-    g.lo = points.min(axis=0) - T
-    g.dims = np.ceil((points.max(axis=0) + T - g.lo) / h).astype(int) + 1
+    g.lo = points.min(axis=0) - T - h  # one more cell, so the border is surely f = 1
+    g.dims = np.ceil((points.max(axis=0) + T + h - g.lo) / h).astype(int) + 1
     occ = np.ones(tuple(g.dims), bool)
     ijk = np.rint((points - g.lo) / h).astype(int)
     occ[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = False
@@ -343,13 +366,19 @@ def _edt_grid(points, T, h):
     return g
 
 
-def prescore(pt: _PreparedTemplate, view: _CoarseView, Rs, ts, config, views) -> np.ndarray:
-    """Approximate fit cost of template ``pt`` for H poses at once (Rs (H,3,3), ts (H,3))."""
+def prescore(pt: _PreparedTemplate, view: _CoarseView, Rs, ts, config, views,
+             neighbours) -> np.ndarray:
+    """Approximate fit cost of template ``pt`` for H poses at once (Rs (H,3,3), ts (H,3)).
+
+    ``neighbours`` (H, K) are the coarse observed points that can fall in the
+    ROI (or the gripper) of each pose; the others cannot change its score.
+    """
     Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
-    tR = np.einsum("hj,hjk->hk", ts32, Rs32)
-    p_G = np.matmul(view.points32[None], Rs32) - tR[:, None, :]
-    c, he = np.asarray(pt.roi.center, np.float32), np.asarray(pt.roi.half_extents, np.float32)
-    in_roi = np.all(np.abs(p_G - c) <= he, axis=-1)
+    p_G = np.matmul(view.points32[neighbours] - ts32[:, None, :], Rs32)
+    c, he = pt.roi.center, pt.roi.half_extents
+    in_roi = ((np.abs(p_G[..., 0] - np.float32(c[0])) <= np.float32(he[0]))
+              & (np.abs(p_G[..., 1] - np.float32(c[1])) <= np.float32(he[1]))
+              & (np.abs(p_G[..., 2] - np.float32(c[2])) <= np.float32(he[2])))
     f_o = np.where(in_roi, pt.grid.lookup(p_G), 0.0).sum(axis=1) * view.weight
     n_o = in_roi.sum(axis=1) * view.weight
     hit = _in_gripper(p_G, pt.template.width).sum(axis=1) * view.weight
@@ -493,7 +522,9 @@ class PartMatcher:
         scored = []  # (cost, template, R, t)
         for ti, pt in enumerate(self._templates):
             Rs, ts = self._hypotheses(obs, pt, seeds)
-            costs = prescore(pt, view, Rs, ts, cfg, views)
+            # Every hypothesis puts the anchor on its seed: the ROI lies within reach.
+            nb = view.neighbourhoods(obs.points[seeds], pt.reach)
+            costs = prescore(pt, view, Rs, ts, cfg, views, np.tile(nb, (4, 1)))
             order = np.argsort(costs, kind="stable")[:cfg.n_refine]
             scored.extend((float(costs[i]), ti, Rs[i], ts[i]) for i in order)
         scored.sort(key=lambda x: x[0])
