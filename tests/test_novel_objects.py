@@ -1,0 +1,220 @@
+"""The novel-object set (examples/novel/objects.yaml, models/objects/novel/): fast checks
+without simulation, plus one simulated handle grasp (marked ``sim``)."""
+
+import importlib.util
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from partgrasp_drake.gripper import MAX_OPENING, closing_region, gripper_boxes
+from partgrasp_drake.models import add_package, resolve_uri
+from partgrasp_drake.objects import load_object
+from partgrasp_drake.transforms import invert, make_pose, transform_points
+
+ROOT = Path(__file__).resolve().parents[1]
+OBJECTS_YAML = ROOT / "examples" / "novel" / "objects.yaml"
+GENERATOR = ROOT / "examples" / "novel" / "make_objects.py"
+
+#: name -> (group, bounding box in cm (x, y, z) of the collision surface)
+EXPECTED = {
+    "soda_bottle": ("easy", (6.8, 6.8, 20.6)),
+    "tin_can": ("easy", (7.6, 7.6, 11.0)),
+    "jam_jar": ("easy", (7.2, 7.2, 11.8)),
+    "thermos": ("easy", (7.4, 7.4, 22.5)),
+    "juice_carton": ("easy", (5.5, 8.5, 16.5)),
+    "spray_can": ("easy", (6.5, 6.5, 19.5)),
+    "table_lamp": ("hard", (15.0, 15.0, 22.0)),
+    "saucepan": ("hard", (30.3, 18.6, 9.5)),
+    "stock_pot": ("hard", (24.0, 16.6, 14.0)),
+    "jerrycan": ("hard", (19.0, 12.5, 21.8)),
+    "flared_vase": ("hard", (14.0, 14.0, 21.2)),
+}
+#: Hard objects whose body is wider than the gripper's opening in every horizontal direction.
+WIDER_THAN_OPENING = ("table_lamp", "saucepan", "stock_pot", "jerrycan", "flared_vase")
+
+
+@pytest.fixture(scope="module")
+def entries():
+    data = yaml.safe_load(OBJECTS_YAML.read_text())
+    assert isinstance(data, dict) and list(data) == ["objects"]
+    return data["objects"]
+
+
+@pytest.fixture(scope="module")
+def generator():
+    spec = importlib.util.spec_from_file_location("novel_make_objects", GENERATOR)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # dataclasses look their module up while being built
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        del sys.modules[spec.name]
+    return module
+
+
+@pytest.fixture(scope="module")
+def specs(generator):
+    return {s.name: s for s in generator.build_set()}
+
+
+@pytest.fixture(scope="module")
+def models(entries):
+    return {e["name"]: load_object(e["model"]) for e in entries}
+
+
+@pytest.fixture(scope="module")
+def surfaces(models):
+    return {name: m.sample_surface(0.003, seed=0)[0] for name, m in models.items()}
+
+
+def test_yaml_lists_every_object_with_its_group(entries):
+    allowed = {"name", "model", "group", "rest_rpy_deg"}
+    for e in entries:
+        assert {"name", "model", "group"} <= set(e) <= allowed, e
+        assert e["group"] in ("easy", "hard")
+        assert e["model"] == f"package://partgrasp_drake/objects/novel/{e['name']}.sdf"
+        assert resolve_uri(e["model"]).is_file()
+        if "rest_rpy_deg" in e:
+            assert len(e["rest_rpy_deg"]) == 3
+    names = [e["name"] for e in entries]
+    assert len(set(names)) == len(names)
+    assert {e["name"]: e["group"] for e in entries} == {k: v[0] for k, v in EXPECTED.items()}
+    assert sum(e["group"] == "hard" for e in entries) >= 4
+    assert sum(e["group"] == "easy" for e in entries) >= 5
+
+
+def test_every_sdf_in_the_folder_is_listed(entries):
+    folder = ROOT / "models" / "objects" / "novel"
+    assert {p.stem for p in folder.glob("*.sdf")} == {e["name"] for e in entries}
+
+
+def test_committed_sdfs_match_the_generator(generator, specs):
+    folder = ROOT / "models" / "objects" / "novel"
+    for name, spec in specs.items():
+        assert (folder / f"{name}.sdf").read_text() == generator.sdf_text(spec), (
+            f"{name}.sdf is stale: run examples/novel/make_objects.py")
+
+
+def test_surface_extents_and_frame(surfaces):
+    for name, (_, size_cm) in EXPECTED.items():
+        p = surfaces[name]
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        np.testing.assert_allclose((hi - lo) * 100, size_cm, atol=0.3, err_msg=name)
+        # O is the centre of the bounding box.
+        np.testing.assert_allclose((hi + lo) / 2, 0.0, atol=0.003, err_msg=name)
+        assert hi[2] - lo[2] < 0.25, f"{name}: too tall for the 0.40 m safe height"
+
+
+def test_hard_objects_are_wider_than_the_opening(surfaces):
+    for name in WIDER_THAN_OPENING:
+        ext = np.ptp(surfaces[name][:, :2], axis=0)
+        assert ext.min() > MAX_OPENING + 0.01, f"{name}: {ext}"
+    for name, (group, _) in EXPECTED.items():
+        if group == "easy":
+            assert np.ptp(surfaces[name][:, :2], axis=0).min() < 0.09, name
+
+
+def _drake_plant():
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    parser = Parser(plant)
+    add_package(parser)
+    return plant, scene_graph, parser
+
+
+def test_masses_inertias_friction_and_colours(entries, specs):
+    from pydrake.geometry import Role
+
+    plant, scene_graph, parser = _drake_plant()
+    instances = {e["name"]: parser.AddModels(url=e["model"])[0] for e in entries}
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    inspector = scene_graph.model_inspector()
+    for name, inst in instances.items():
+        (index,) = plant.GetBodyIndices(inst)
+        body = plant.get_body(index)
+        M = body.CalcSpatialInertiaInBodyFrame(context)
+        assert 0.1 <= M.get_mass() <= 0.7, name
+        assert M.IsPhysicallyValid(), name
+        # The composite inertia equals the generator's sum of solid parts.
+        mass, com, I_cm = specs[name].inertia_about_com()
+        assert math.isclose(M.get_mass(), mass, rel_tol=1e-9)
+        np.testing.assert_allclose(M.get_com(), com, atol=1e-6)
+        np.testing.assert_allclose(M.Shift(com).CalcRotationalInertia().CopyToFullMatrix3(),
+                                   I_cm, rtol=1e-4, atol=1e-9)
+        frame_id = plant.GetBodyFrameIdOrThrow(index)
+        collisions = inspector.GetGeometries(frame_id, Role.kProximity)
+        assert collisions, name
+        for gid in collisions:
+            friction = inspector.GetProximityProperties(gid).GetProperty(
+                "material", "coulomb_friction")
+            assert friction.static_friction() == pytest.approx(0.8)
+            assert friction.dynamic_friction() == pytest.approx(0.8)
+        visuals = inspector.GetGeometries(frame_id, Role.kPerception)
+        assert len(visuals) == len(collisions), name  # the camera sees what collides
+        for gid in inspector.GetGeometries(frame_id, Role.kIllustration):
+            assert inspector.GetIllustrationProperties(gid).HasProperty("phong", "diffuse")
+
+
+def _points_in(boxes, p_G, margin):
+    return {b.name: int(b.contains(p_G, margin).sum()) for b in boxes}
+
+
+def _X(g):
+    return make_pose(g["translation"], rpy=np.radians(g["rpy_deg"]))
+
+
+def test_hand_grasps_fit_around_their_part(specs, surfaces):
+    """The gripper opened to the grasp width is clear of the object (3 mm margin) and
+    there is surface between the pads: the intended part is where the spec says."""
+    for name, spec in specs.items():
+        assert spec.grasps, name
+        for g in spec.grasps:
+            gX = spec.grasp_X_OG(g)
+            p_G = transform_points(invert(_X(gX)), surfaces[name])
+            hits = _points_in(gripper_boxes(gX["width"]), p_G, 0.003)
+            assert not any(hits.values()), f"{name} {g.name}: gripper hits the object {hits}"
+            between = closing_region(gX["width"]).contains(p_G).sum()
+            assert between > 20, f"{name} {g.name}: nothing between the pads"
+
+
+def test_naive_centroid_grasp_is_blocked_or_empty_on_hard_objects(specs, surfaces):
+    """Top-down at the bounding-box centre, 2 cm below the top, 110 mm open: on every hard
+    object the open gripper collides with it or closes on nothing; on the easy ones it is
+    clear and has the object between its pads."""
+    for name, spec in specs.items():
+        cX = spec.centroid_grasp_X_OG()
+        assert cX["width"] == pytest.approx(0.110)
+        p_G = transform_points(invert(_X(cX)), surfaces[name])
+        blocked = any(_points_in(gripper_boxes(cX["width"]), p_G, 0.0).values())
+        between = int(closing_region(cX["width"]).contains(p_G).sum())
+        if spec.group == "hard":
+            assert blocked or between == 0, f"{name}: the centroid grasp looks feasible"
+        else:
+            assert not blocked and between > 20, f"{name}: blocked={blocked}, {between}"
+
+
+@pytest.mark.sim
+def test_saucepan_lifts_by_its_handle_but_not_from_the_centre(specs):
+    from partgrasp_drake.sim.trial import run_trial
+    from partgrasp_drake.systems.scene import SceneConfig
+
+    spec = specs["saucepan"]
+    config = SceneConfig()
+    config.cameras = []
+    config.object.model = "package://partgrasp_drake/objects/novel/saucepan.sdf"
+    config.object.x, config.object.y, config.object.yaw_deg = 0.02, -0.03, 60.0
+    g = spec.grasp_X_OG(spec.grasps[0])
+    handle = run_trial(config, X_OG=_X(g), grasp_width=g["width"])
+    assert handle.success, handle.message
+    c = spec.centroid_grasp_X_OG()
+    centre = run_trial(config, X_OG=_X(c), grasp_width=c["width"])
+    assert not centre.success
