@@ -22,7 +22,7 @@ import numpy as np
 
 from .gripper import MAX_OPENING
 from .matching import (GraspCandidate, MatchingConfig, PartMatcher, Template, clean_points,
-                       preprocess, templates_from_dictionary)
+                       demonstrated_up, preprocess, templates_from_dictionary)
 from .parts import ROI
 from .transforms import look_at_rotation
 
@@ -35,7 +35,7 @@ def per_example_templates(dictionary) -> list[Template]:
     for i, c in enumerate(dictionary.candidates):
         g = dictionary.grasps[c.grasp_index]
         out.append(Template(c.points, c.normals, c.roi, g.width, i, g.grasp_type,
-                            f"candidate {i}"))
+                            f"candidate {i}", demonstrated_up(g.X_OG)))
     return out
 
 
@@ -47,7 +47,8 @@ def whole_object_templates(dictionary) -> list[Template]:
         roi = ROI("whole_object", tuple((lo + hi) / 2), tuple((hi - lo) / 2 + 0.005))
         # The ROI spans the whole object; it is not clipped to the finger opening.
         out.append(Template(g.whole_object, g.whole_object_normals,
-                            _unclipped(roi, g.width), g.width, i, g.grasp_type, f"grasp {i}"))
+                            _unclipped(roi, g.width), g.width, i, g.grasp_type, f"grasp {i}",
+                            demonstrated_up(g.X_OG)))
     return out
 
 

@@ -9,9 +9,10 @@
    ``C = X X^T + k_i + k_j - k``, with ``k_i`` the row means of K and ``k`` its
    grand mean. Truncation can leave small negative entries; weights must be
    non-negative for normalized cuts, so they are clipped to 0 (a missing edge).
-4. Normalized cuts (Shi & Malik) on that graph: scikit-learn's
-   ``SpectralClustering`` with a precomputed affinity and Yu & Shi's
-   multiclass discretization.
+4. Normalized cuts (Shi & Malik) on that graph: the spectral relaxation
+   (scikit-learn's ``spectral_embedding``), rounded by k-means and by Yu &
+   Shi's multiclass discretization from several starts; the partition with
+   the lowest k-way normalized cut wins.
 5. Each cluster's prototype is its medoid under D.
 
 The number of clusters is given or chosen by the eigengap of the normalized
@@ -23,8 +24,9 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.linalg import eigh
-from sklearn.cluster import SpectralClustering
+from sklearn.cluster import KMeans
 from sklearn.decomposition import KernelPCA
+from sklearn.manifold import spectral_embedding
 
 SIGMA_NEIGHBOUR = 4  # the default sigma is set by each candidate's 4th-nearest neighbour
 
@@ -132,18 +134,70 @@ def eigengap_n_clusters(W, max_clusters: int | None = None) -> int:
     return int(np.argmax(gaps) + 2)
 
 
-def normalized_cuts(W, n_clusters: int, random_state: int = 0) -> np.ndarray:
-    """Labels (N,) of the normalized-cut partition of the graph with weights W."""
+def ncut_value(W, labels) -> float:
+    """The k-way normalized cut: sum over clusters A of cut(A, V - A) / assoc(A, V) (Eq. 8)."""
+    W = np.array(W, dtype=float)
+    np.fill_diagonal(W, 0.0)
+    labels = np.asarray(labels)
+    total = 0.0
+    for c in np.unique(labels):
+        m = labels == c
+        assoc = W[m].sum()
+        total += W[np.ix_(m, ~m)].sum() / assoc if assoc > 0 else 1.0
+    return float(total)
+
+
+def _discretize(V, rng, n_iter: int = 50) -> np.ndarray:
+    """Yu & Shi's multiclass rounding: the indicator matrix nearest to a rotation of V."""
+    n, k = V.shape
+    X = V / np.maximum(np.linalg.norm(V, axis=1, keepdims=True), 1e-12)
+    R = np.zeros((k, k))
+    R[:, 0] = X[rng.integers(n)]
+    c = np.zeros(n)
+    for j in range(1, k):
+        c += np.abs(X @ R[:, j - 1])
+        R[:, j] = X[np.argmin(c)]
+    last = np.inf
+    labels = np.zeros(n, dtype=int)
+    for _ in range(n_iter):
+        labels = np.argmax(X @ R, axis=1)
+        Xd = np.zeros((n, k))
+        Xd[np.arange(n), labels] = 1.0
+        U, S, Vh = np.linalg.svd(Xd.T @ X)
+        value = 2.0 * (n - S.sum())
+        if abs(value - last) < 1e-12:
+            break
+        last = value
+        R = Vh.T @ U.T
+    return labels
+
+
+def normalized_cuts(W, n_clusters: int, random_state: int = 0, n_restarts: int = 6
+                    ) -> np.ndarray:
+    """Labels (N,) of a normalized-cut partition of the graph with weights W.
+
+    The k-way normalized cut (Shi & Malik; the paper's Eq. 8 generalized to k
+    sets) is relaxed to the leading eigenvectors of the normalized affinity.
+    Several roundings of that embedding -- k-means, and Yu & Shi's
+    discretization from ``n_restarts`` seeded starts -- are computed, and the
+    partition with the lowest normalized cut and exactly ``n_clusters``
+    non-empty clusters is returned: the objective decides, not the rounding.
+    """
     W = np.asarray(W, float)
     if n_clusters < 1 or n_clusters > len(W):
         raise ValueError(f"n_clusters must be in [1, {len(W)}], got {n_clusters}")
     if n_clusters == 1:
         return np.zeros(len(W), dtype=int)
-    sc = SpectralClustering(n_clusters=n_clusters, affinity="precomputed",
-                            assign_labels="kmeans", n_init=100,
-                            random_state=random_state)
-    labels = sc.fit_predict(W)
-    return relabel_by_first_member(labels)
+    if n_clusters == len(W):
+        return np.arange(len(W))
+    V = spectral_embedding(W, n_components=n_clusters, drop_first=False,
+                           random_state=random_state)
+    rng = np.random.default_rng(random_state)
+    candidates = [KMeans(n_clusters, n_init=50, random_state=random_state).fit_predict(V)]
+    candidates += [_discretize(V, rng) for _ in range(n_restarts)]
+    full = [c for c in candidates if len(np.unique(c)) == n_clusters] or candidates
+    best = min(full, key=lambda c: ncut_value(W, c))  # min keeps the first of equals
+    return relabel_by_first_member(best)
 
 
 def relabel_by_first_member(labels) -> np.ndarray:

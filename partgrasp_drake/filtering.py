@@ -47,6 +47,15 @@ class FilterConfig:
     #: Poses sampled along the approach for the static-scene query (grasp and pre-grasp
     #: included).
     approach_samples: int = 3
+    #: A candidate rejected for a collision is retried shifted by these offsets (in G,
+    #: metres; tried in order): along y (the fingers' depth), x (closing) and back along -z.
+    #: The first collision-free shift is kept. Empty: no repair.
+    repair_offsets: tuple[tuple[float, float, float], ...] = (
+        (0, 0.006, 0), (0, -0.006, 0), (0.005, 0, 0), (-0.005, 0, 0), (0, 0, -0.006),
+        (0, 0.012, 0), (0, -0.012, 0), (0.01, 0, 0), (-0.01, 0, 0), (0, 0, -0.012),
+        (0, 0.018, 0), (0, -0.018, 0))
+    #: Only the best ranked this many candidates are repaired (each repair costs checks).
+    max_repairs: int = 8
 
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
@@ -204,13 +213,36 @@ class GraspFilter:
                     return "collision_with_scene"
         return None
 
+    def repair(self, X_WG, width, p_W):
+        """The first of ``repair_offsets`` that makes the grasp pass, as a new X_WG, or None."""
+        X_WG = np.asarray(X_WG, float)
+        for offset in self.config.repair_offsets:
+            X = X_WG.copy()
+            X[:3, 3] = X_WG[:3, 3] + X_WG[:3, :3] @ np.asarray(offset, float)
+            if self.check(X, width, p_W) is None:
+                return X
+        return None
+
     def filter(self, candidates, p_W, max_accepted: int | None = None) -> FilterResult:
-        """Checks candidates in rank order; stops after ``max_accepted`` pass."""
+        """Checks candidates in rank order; stops after ``max_accepted`` pass.
+
+        A candidate rejected for a collision (or for closing on too little) among the
+        first ``max_repairs`` is shifted slightly (``repair``) and kept if that clears it.
+        """
+        from dataclasses import replace
+
         accepted, rejected = [], []
-        for c in candidates:
+        repairable = {"collision_at_grasp", "collision_on_approach", "collision_on_descent",
+                      "collision_with_scene", "too_few_points_between_pads"}
+        for i, c in enumerate(candidates):
             if max_accepted is not None and len(accepted) >= max_accepted:
                 break
             reason = self.check(c.X_WG, c.width, p_W)
+            if reason in repairable and i < self.config.max_repairs:
+                X = self.repair(c.X_WG, c.width, p_W)
+                if X is not None:
+                    accepted.append(replace(c, X_WG=X))
+                    continue
             if reason is None:
                 accepted.append(c)
             else:

@@ -36,12 +36,14 @@ Pure numpy/scipy. ``cloud_from_drake`` converts a Drake ``PointCloud``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from .gripper import FINGER_TIP_Z, MAX_OPENING, PAD_WIDTH_Y, PALM_FACE_Z, gripper_boxes
+from .gripper import (FINGER_TIP_Z, MAX_OPENING, PAD_LENGTH_Z, PAD_WIDTH_Y, PALM_FACE_Z,
+                      PREGRASP_DISTANCE, gripper_boxes)
 from .parts import ROI
 
 T_DEFAULT = 0.02
@@ -58,12 +60,21 @@ class Template:
     index: int
     grasp_type: str = ""
     name: str = ""
+    #: Unit "up" (against gravity) in G when the grasp was demonstrated, or None.
+    up: np.ndarray | None = None
+
+
+def demonstrated_up(X_OG) -> np.ndarray:
+    """Up in G for a grasp demonstrated on an object resting with its z axis up."""
+    return np.asarray(X_OG, float)[:3, :3].T @ np.array([0.0, 0.0, 1.0])
 
 
 def templates_from_dictionary(dictionary) -> list[Template]:
     """The dictionary's prototypes as templates."""
     return [Template(p.points, p.normals, p.roi, p.width, p.index, p.grasp_type,
-                     f"prototype {p.index}") for p in dictionary.prototypes]
+                     f"prototype {p.index}",
+                     demonstrated_up(dictionary.grasps[p.source_grasp].X_OG))
+            for p in dictionary.prototypes]
 
 
 @dataclass
@@ -84,6 +95,8 @@ class MatchingConfig:
     #: faces one of them; with none, every template point counts (the paper's symmetric d).
     view_points: tuple[tuple[float, float, float], ...] = ()
     n_seeds: int = 16
+    #: Seeds are moved toward the centre of the surface around them (see surface_seeds).
+    seed_shift_radius: float = 0.025
     #: Template points used for the hypothesis pre-score (all are used when refining).
     n_template_points: int = 80
     #: Template points used by ICP.
@@ -93,6 +106,15 @@ class MatchingConfig:
     n_refine: int = 5
     max_refine_per_template: int = 2
     icp_iterations: int = 4
+    #: The best this many refined fits are polished: turns about z of G (degrees), then
+    #: slides toward the centroid (metres), kept when they rank better.
+    n_polish: int = 2
+    polish_turns_deg: tuple[float, ...] = (-30.0, -15.0, 15.0, 30.0)
+    polish_slides: tuple[float, ...] = (0.015, 0.03, 0.05, 0.08)
+    #: Further hypotheses returned as they are (pre-scored, not refined), ranked after the
+    #: refined ones by ``unrefined_penalty``: alternatives for the collision filter.
+    n_alternatives: int = 20
+    unrefined_penalty: float = 0.03
     #: Cost per observed point inside the solid gripper (palm, fingers) at the grasp.
     collision_weight: float = 2.0
     #: Ranking: added cost per 10 cm between G and the observed centroid, horizontally.
@@ -100,8 +122,21 @@ class MatchingConfig:
     #: Wanted free space between the grasped surface and each open finger pad.
     clearance: float = 0.01
     clearance_weight: float = 0.1
+    #: Ranking: added cost for the fraction of the fingers' volume that lies where no
+    #: camera could see (behind the observed surface): hidden parts of the object may be
+    #: there. Needs ``view_points``.
+    occlusion_weight: float = 0.5
+    #: Ranking: added cost for pads that would not close square onto the surface,
+    #: weight * (1 - mean |n . x_G|) at the first contacts (edges and corners slip).
+    alignment_weight: float = 0.3
     #: Open wider than the template's width (up to the stroke) when that gives clearance.
     adapt_width: bool = True
+    #: Hypotheses with more observed points inside the gripper are refined last.
+    max_points_in_gripper: int = 2
+    #: Ranking: added cost for tilting a template away from how it was demonstrated,
+    #: weight * (1 - |cos|) of the angle between its demonstrated up and the world's up
+    #: (sign-free: a part may be symmetric). Training objects are taken to rest z up.
+    upright_weight: float = 0.2
     #: Fewer observed points than this in the cloud: nothing to match.
     min_points: int = 30
     seed: int = 0
@@ -138,6 +173,26 @@ class ObservedCloud:
     centroid: np.ndarray
     tree: cKDTree = field(repr=False)
     view_points: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 3)))
+    buffers: list = field(repr=False, default_factory=list)  # a DepthBuffer per view point
+    _normals: dict = field(repr=False, default_factory=dict)  # point index -> normal
+
+    def normals_at(self, idx) -> np.ndarray:
+        """Normals at points ``idx``, each estimated once per observation (memoized)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        new = np.array([i for i in np.unique(idx) if i not in self._normals], dtype=np.int64)
+        if len(new):
+            n, _ = self.local_frames(new)
+            self._normals.update(zip(new.tolist(), n))
+        return np.array([self._normals[i] for i in idx.tolist()]).reshape(-1, 3)
+
+    def occluded(self, q) -> np.ndarray:
+        """Mask of points hidden from every camera (unknown space); none without cameras."""
+        if not self.buffers:
+            return np.zeros(np.shape(q)[:-1], bool)
+        m = self.buffers[0].occluded(q)
+        for b in self.buffers[1:]:
+            m &= b.occluded(q)
+        return m
 
     def local_frames(self, idx=None, k: int = 12):
         """Unit normals (facing the camera) and tangents (largest spread) at points ``idx``.
@@ -196,7 +251,26 @@ def preprocess(p_WQ, config: MatchingConfig) -> ObservedCloud | None:
     if len(p) < config.min_points:
         return None
     views = np.asarray(config.view_points, float).reshape(-1, 3)
-    return ObservedCloud(p, p.mean(axis=0), cKDTree(p), views)
+    buffers = [DepthBuffer(p, v) for v in views] if config.occlusion_weight > 0 else []
+    return ObservedCloud(p, p.mean(axis=0), cKDTree(p), views, buffers)
+
+
+def surface_seeds(obs: ObservedCloud, n: int, shift_radius: float, start: int = 0):
+    """Seed points spread over the cloud and moved off its rims.
+
+    Farthest-point sampling spreads the seeds but favours extremities (a
+    handle's far corner); templates are anchored at face centres, so each seed
+    is moved to the observed point nearest the centroid of its neighbourhood
+    (one mean-shift step of radius ``shift_radius``).
+    """
+    seeds = farthest_point_seeds(obs.points, n, start)
+    if shift_radius <= 0:
+        return seeds
+    out = []
+    for i, nb in zip(seeds, obs.tree.query_ball_point(obs.points[seeds], shift_radius)):
+        _, j = obs.tree.query(obs.points[nb].mean(axis=0))
+        out.append(int(j))
+    return np.array(list(dict.fromkeys(out)))
 
 
 def farthest_point_seeds(p, n, start=0):
@@ -244,6 +318,59 @@ class DistanceGrid:
         np.clip(j, 0, ny - 1, out=j)
         np.clip(k, 0, nz - 1, out=k)
         return self.values.ravel()[(i * ny + j) * nz + k]
+
+
+class DepthBuffer:
+    """What a camera at ``view`` saw: the nearest observed range in each direction.
+
+    Rebuilt from the cloud itself (directions binned by azimuth and elevation,
+    holes of a bin closed by a 3x3 minimum), so that any point can be asked
+    whether it lies behind the observed surface -- in space the camera could
+    not see, where hidden parts of the object may be.
+    """
+
+    def __init__(self, points, view, bin_rad: float = 0.01, margin: float = 0.01):
+        self.view, self.bin, self.margin = np.asarray(view, float), float(bin_rad), float(margin)
+        az, el, r = self._polar(points)
+        self.lo = np.array([az.min(), el.min()]) - 2 * self.bin
+        ij = np.floor((np.column_stack([az, el]) - self.lo) / self.bin).astype(int)
+        self.shape = tuple(ij.max(axis=0) + 3)
+        buf = np.full(self.shape, np.inf)
+        np.minimum.at(buf, (ij[:, 0], ij[:, 1]), r)
+        self.buffer = ndimage.minimum_filter(buf, size=3, mode="constant", cval=np.inf)
+
+    def _polar(self, q):
+        d = np.asarray(q, float) - self.view
+        r = np.linalg.norm(d, axis=-1)
+        return (np.arctan2(d[..., 1], d[..., 0]), np.arcsin(np.clip(d[..., 2] / r, -1, 1)), r)
+
+    def occluded(self, q) -> np.ndarray:
+        """Mask of points farther from the camera than the surface it saw in their direction."""
+        az, el, r = self._polar(q)
+        ij = np.floor((np.stack([az, el], axis=-1) - self.lo) / self.bin).astype(int)
+        inside = np.all((ij >= 0) & (ij < self.shape), axis=-1)
+        ij = np.clip(ij, 0, np.array(self.shape) - 1)
+        seen = self.buffer[ij[..., 0], ij[..., 1]]
+        return inside & (r > seen + self.margin)
+
+
+@lru_cache(maxsize=256)
+def _finger_samples(width_mm: int, step: float) -> np.ndarray:
+    from .gripper import finger_boxes
+    out = []
+    width = width_mm / 1000
+    for b in finger_boxes(width):
+        axes = [np.linspace(c - h, c + h, max(2, int(np.ceil(2 * h / step)) + 1))
+                for c, h in zip(b.center, b.half_extents)]
+        out.append(np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3))
+    pts = np.vstack(out)
+    pts.setflags(write=False)
+    return pts
+
+
+def finger_samples(width: float, step: float = 0.006) -> np.ndarray:
+    """Points (N, 3) filling both finger boxes at opening ``width`` (to the mm), in G."""
+    return _finger_samples(int(round(width * 1000)), step)
 
 
 # --- templates -------------------------------------------------------------------------------------
@@ -391,7 +518,15 @@ def prescore(pt: _PreparedTemplate, view: _CoarseView, Rs, ts, config, views,
     n_v = vis.sum(axis=1) * scale
     denom = n_o + n_v
     cost = (f_o + f_p + config.collision_weight * hit) / np.maximum(denom, 1e-9)
-    return np.where(denom > 0, cost, 1.0)
+    return np.where(denom > 0, cost, 1.0) + upright_penalty(pt.template, Rs, config)
+
+
+def upright_penalty(template: Template, Rs, config) -> np.ndarray:
+    """``upright_weight * (1 - |cos|)`` of the tilt of the demonstrated up, per pose."""
+    if template.up is None or config.upright_weight == 0:
+        return np.zeros(len(Rs))
+    up_W = np.asarray(Rs) @ template.up  # (H, 3)
+    return config.upright_weight * (1.0 - np.abs(up_W[:, 2]))
 
 
 @dataclass
@@ -418,6 +553,23 @@ def score_pose(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config, views,
     cost += config.collision_weight * _in_gripper(p_G, width).sum()
     denom = len(o) + vis.sum()
     return _Fit(float(cost / denom) if denom > 0 else 1.0, int(len(o)), int(vis.sum()))
+
+
+def _collision_free(points, Rs, ts, width, config) -> np.ndarray:
+    """Mask of poses whose gripper holds (almost) no observed point and clears the table,
+    at the grasp and at the pre-grasp (a cheap version of the filter's main checks)."""
+    p_G = np.matmul((points[None] - ts[:, None, :]).astype(np.float32),
+                    Rs.astype(np.float32))
+    hits = _in_gripper(p_G, width).sum(axis=1)
+    ok = hits <= config.max_points_in_gripper
+    if config.table_z is not None:
+        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        pts = np.vstack([b.center + corners * b.half_extents for b in gripper_boxes(width)])
+        pre = pts - [0.0, 0.0, PREGRASP_DISTANCE]
+        for q in (pts, pre):  # world z of the box corners: q . (row z of R) + t_z
+            lowest = (np.einsum("nj,hj->hn", q, Rs[:, 2, :]) + ts[:, 2:3]).min(axis=1)
+            ok &= lowest > config.table_z
+    return ok
 
 
 def _kabsch(A, B):
@@ -461,19 +613,38 @@ def refine_icp(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config, views):
     return R, t
 
 
-def clearance_and_width(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config):
-    """Free space beside the observed part between the pads, and the opening to use."""
+def grasp_contacts(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config):
+    """Where the pads would close: (clearance per side, opening to use, contact alignment).
+
+    Clearance is the free space beside the observed part between the open
+    fingers; with ``adapt_width`` the opening grows (up to the stroke) to keep
+    ``config.clearance``. Alignment is the mean |n . x_G| of the observed
+    surface where each pad would first touch it: 1 when the pads close square
+    onto the surface, small when they would squeeze an edge or a corner.
+    """
     p_G = (obs.points - t) @ R
-    between = ((np.abs(p_G[:, 1]) <= PAD_WIDTH_Y / 2 + 0.005)
-               & (p_G[:, 2] >= PALM_FACE_Z) & (p_G[:, 2] <= FINGER_TIP_Z)
-               & (np.abs(p_G[:, 0]) <= MAX_OPENING / 2))
+    between = np.flatnonzero((np.abs(p_G[:, 1]) <= PAD_WIDTH_Y / 2 + 0.005)
+                             & (p_G[:, 2] >= PALM_FACE_Z) & (p_G[:, 2] <= FINGER_TIP_Z)
+                             & (np.abs(p_G[:, 0]) <= MAX_OPENING / 2))
     width = pt.template.width
-    if not between.any():
-        return width / 2, width
-    half_span = float(np.max(np.abs(p_G[between, 0])))
+    if len(between) == 0:
+        return width / 2, width, 0.0
+    x = p_G[between, 0]
+    half_span = float(np.max(np.abs(x)))
     if config.adapt_width and half_span + config.clearance > width / 2:
         width = min(MAX_OPENING, 2 * (half_span + config.clearance))
-    return width / 2 - half_span, width
+    at_pads = np.abs(p_G[between, 2]) <= PAD_LENGTH_Z / 2 + 0.005
+    sides = []
+    for side in (x < 0, x > 0):
+        m = side & at_pads
+        if m.any():
+            xs = x[m]
+            extreme = np.abs(xs) >= np.abs(xs).max() - 0.005  # the first surface each pad meets
+            sides.append(between[np.flatnonzero(m)[extreme]])
+    if not sides:
+        return width / 2 - half_span, width, 0.0
+    alignment = [float(np.mean(np.abs(obs.normals_at(idx) @ R[:, 0]))) for idx in sides]
+    return width / 2 - half_span, width, float(np.mean(alignment))
 
 
 class PartMatcher:
@@ -485,6 +656,7 @@ class PartMatcher:
         self.config = config or MatchingConfig()
         rng = np.random.default_rng(self.config.seed)
         self._templates = [prepare_template(t, self.config, rng) for t in templates]
+        self._template_index = {p.template.index: i for i, p in enumerate(self._templates)}
 
     @property
     def templates(self) -> list[Template]:
@@ -494,6 +666,7 @@ class PartMatcher:
         new = object.__new__(PartMatcher)
         new.config = replace(self.config, **changes)
         new._templates = self._templates
+        new._template_index = self._template_index
         return new
 
     def _hypotheses(self, obs: ObservedCloud, pt: _PreparedTemplate, seeds):
@@ -517,7 +690,7 @@ class PartMatcher:
         if obs is None:
             return []
         views = np.asarray(cfg.view_points, float).reshape(-1, 3)
-        seeds = farthest_point_seeds(obs.points, cfg.n_seeds, start=cfg.seed)
+        seeds = surface_seeds(obs, cfg.n_seeds, cfg.seed_shift_radius, cfg.seed)
         view = _CoarseView(obs, cfg)
         scored = []  # (cost, template, R, t)
         for ti, pt in enumerate(self._templates):
@@ -525,8 +698,13 @@ class PartMatcher:
             # Every hypothesis puts the anchor on its seed: the ROI lies within reach.
             nb = view.neighbourhoods(obs.points[seeds], pt.reach)
             costs = prescore(pt, view, Rs, ts, cfg, views, np.tile(nb, (4, 1)))
-            order = np.argsort(costs, kind="stable")[:cfg.n_refine]
-            scored.extend((float(costs[i]), ti, Rs[i], ts[i]) for i in order)
+            order = np.argsort(costs, kind="stable")[:max(cfg.n_refine, cfg.n_alternatives)]
+            # A hypothesis whose gripper would sit in the observed surface or in the table
+            # is not worth refining: the filter would reject it.
+            free = _collision_free(view.points, Rs[order], ts[order], pt.template.width, cfg)
+            # Colliding ones stay only as a last resort.
+            scored.extend((float(costs[i]) + (0.0 if f else 1.0), ti, Rs[i], ts[i])
+                          for i, f in zip(order, free))
         scored.sort(key=lambda x: x[0])
         chosen, per = [], {}
         for item in scored:
@@ -535,21 +713,69 @@ class PartMatcher:
                 chosen.append(item)
                 if len(chosen) == cfg.n_refine:
                     break
-        out = []
-        for _, ti, R, t in chosen:
-            pt = self._templates[ti]
-            R, t = refine_icp(pt, obs, R, t, cfg, views)
-            clearance, width = clearance_and_width(pt, obs, R, t, cfg)
-            fit = score_pose(pt, obs, R, t, cfg, views, width=width)
-            # Offset from the centroid, not counting the part along the approach axis: a
-            # top grasp sits above the centroid, a side grasp in front of it.
-            off = obs.centroid - t
-            dist = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
-            deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
-            key = fit.cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
-            X = np.eye(4)
-            X[:3, :3], X[:3, 3] = R, t
-            out.append(GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),
-                                      fit.n_obs, fit.n_vis, float(clearance), dist))
+        out = [self._candidate(obs, ti, *refine_icp(self._templates[ti], obs, R, t, cfg, views),
+                               views) for _, ti, R, t in chosen]
+        out.sort(key=lambda c: c.rank_key)
+        out = [self._polish(obs, c, views) if i < cfg.n_polish else c for i, c in enumerate(out)]
+        # Behind the refined fits, the next best hypotheses as they are: alternatives for
+        # when the filter rejects the best ones (a finger would hit the pot beside a handle).
+        taken = {id(c) for c in chosen}
+        rest = [x for x in scored if id(x) not in taken][:cfg.n_alternatives]
+        out += [self._candidate(obs, ti, R, t, views, prescored=cost) for cost, ti, R, t in rest]
         out.sort(key=lambda c: c.rank_key)
         return out
+
+    def _polish(self, obs, cand: GraspCandidate, views) -> GraspCandidate:
+        """Local search on the ranking key around a refined fit.
+
+        ICP aligns a part but cannot tell where along a symmetric part (a handle,
+        a long body) to grasp, nor fix a rotation about the approach axis that the
+        tolerant T hides; the preferences can. Try small turns about z of G, then
+        slides toward the centroid (across the approach), keeping what ranks better.
+        """
+        ti = self._template_index[cand.prototype]
+        best = cand
+        R0, t0 = cand.X_WG[:3, :3], cand.X_WG[:3, 3]
+        for deg in self.config.polish_turns_deg:
+            a = np.radians(deg)
+            Rz = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1.0]])
+            c = self._candidate(obs, ti, R0 @ Rz, t0, views)
+            if c.rank_key < best.rank_key:
+                best = c
+        R, t = best.X_WG[:3, :3], best.X_WG[:3, 3]
+        off = obs.centroid - t
+        off -= np.dot(off, R[:, 2]) * R[:, 2]
+        dist = np.linalg.norm(off)
+        for step in self.config.polish_slides:
+            if step >= dist:
+                break
+            c = self._candidate(obs, ti, R, t + off / dist * step, views)
+            if c.rank_key < best.rank_key:
+                best = c
+        return best
+
+    def _candidate(self, obs, ti, R, t, views, prescored=None) -> GraspCandidate:
+        cfg, pt = self.config, self._templates[ti]
+        clearance, width, alignment = grasp_contacts(pt, obs, R, t, cfg)
+        if prescored is None:
+            fit = score_pose(pt, obs, R, t, cfg, views, width=width)
+            cost, n_obs, n_vis, penalty = fit.cost, fit.n_obs, fit.n_vis, 0.0
+        else:  # ranked after refined fits of the same cost
+            cost, n_obs, n_vis, penalty = float(prescored), 0, 0, cfg.unrefined_penalty
+        # Offset from the centroid, not counting the part along the approach axis: a
+        # top grasp sits above the centroid, a side grasp in front of it.
+        off = obs.centroid - t
+        dist = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+        deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
+        # Fingers in space no camera saw may meet hidden parts of the object there.
+        hidden = 0.0
+        if obs.buffers:
+            hidden = float(obs.occluded(finger_samples(width) @ R.T + t).mean())
+        key = (cost + penalty + cfg.centroid_weight * dist / 0.1
+               + cfg.clearance_weight * deficit + cfg.occlusion_weight * hidden
+               + cfg.alignment_weight * (1.0 - alignment)
+               + float(upright_penalty(pt.template, R[None], cfg)[0]))
+        X = np.eye(4)
+        X[:3, :3], X[:3, 3] = R, t
+        return GraspCandidate(X, float(width), pt.template.index, cost, float(key), n_obs, n_vis,
+                              float(clearance), dist)
