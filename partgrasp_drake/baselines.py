@@ -96,15 +96,16 @@ def centroid_grasps(p_W, config: MatchingConfig) -> list[GraspCandidate]:
     return [GraspCandidate(X, MAX_OPENING, -1, 0.0, 0.0, 0, 0, 0.0, 0.0)]
 
 
-def antipodal_grasps(p_W, config: MatchingConfig, n_samples: int = 300,
-                     max_angle_deg: float = 20.0, n_best: int = 30) -> list[GraspCandidate]:
+def antipodal_grasps(p_W, config: MatchingConfig, n_samples: int = 400,
+                     max_angle_deg: float = 25.0, n_best: int = 30) -> list[GraspCandidate]:
     """Normal-based antipodal sampling on the observed cloud.
 
     A grasp is a pair (p, q) of observed points with the segment between them
-    along both normals (within ``max_angle_deg``) and short enough for the
-    opening; the approach is the direction perpendicular to the closing axis
-    closest to straight down. Ranked by antipodality, then by distance to the
-    centroid.
+    along both (outward) normals within ``max_angle_deg`` and short enough for
+    the opening. Each pair gives two approaches perpendicular to the closing
+    axis: the one closest to straight down, and the horizontal one from the
+    camera's side. The opening leaves 2 cm per side. Ranked by antipodality,
+    then by distance to the centroid.
     """
     obs = preprocess(p_W, config)
     if obs is None:
@@ -113,15 +114,13 @@ def antipodal_grasps(p_W, config: MatchingConfig, n_samples: int = 300,
     pts = obs.points
     nrm, _ = obs.local_frames()
     cos_max = np.cos(np.radians(max_angle_deg))
+    views = np.asarray(config.view_points, float).reshape(-1, 3)
+    toward = (obs.centroid - views.mean(axis=0)) if len(views) else np.array([1.0, 0, 0])
     idx = rng.choice(len(pts), min(n_samples, len(pts)), replace=False)
     out = []
-    tree = obs.tree
     for i in idx:
         p, n = pts[i], nrm[i]
-        # Candidates q: points within the opening along -n (normals face the camera,
-        # so the partner across the part is the far side, seen only at silhouettes).
-        cand = tree.query_ball_point(p, MAX_OPENING - 0.02)
-        cand = np.asarray(cand)
+        cand = np.asarray(obs.tree.query_ball_point(p, MAX_OPENING - 0.04))
         if len(cand) < 2:
             continue
         d = pts[cand] - p
@@ -137,28 +136,28 @@ def antipodal_grasps(p_W, config: MatchingConfig, n_samples: int = 300,
             continue
         j = np.argmax((c1 + c2) * good)
         q, x_axis = pts[cand[j]], axis[j]
-        down = np.array([0.0, 0.0, -1.0])
-        z = down - np.dot(down, x_axis) * x_axis
-        if np.linalg.norm(z) < 0.2:
-            continue  # closing axis near vertical: no sensible approach from above
-        R = look_at_rotation(z, x_axis)
-        X = np.eye(4)
-        X[:3, :3], X[:3, 3] = R, (p + q) / 2
-        width = min(MAX_OPENING, float(dist[j]) + 0.02)
-        off = obs.centroid - X[:3, 3]
-        dc = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+        width = min(MAX_OPENING, float(dist[j]) + 0.04)
         cost = float(1 - (c1[j] + c2[j]) / 2)
-        key = cost + config.centroid_weight * dc / 0.1
-        out.append(GraspCandidate(X, width, -1, cost, key, 0, 0, 0.0, dc))
+        down = np.array([0.0, 0.0, -1.0])
+        side = np.cross(x_axis, [0.0, 0.0, 1.0])
+        side = side if np.dot(side, toward) >= 0 else -side
+        for z in (down - np.dot(down, x_axis) * x_axis, side):
+            if np.linalg.norm(z) < 0.2:
+                continue  # closing axis (near) vertical: no such approach
+            R = look_at_rotation(z, x_axis)
+            X = np.eye(4)
+            X[:3, :3], X[:3, 3] = R, (p + q) / 2
+            off = obs.centroid - X[:3, 3]
+            dc = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+            out.append(GraspCandidate(X, width, -1, cost, cost + config.centroid_weight * dc / 0.1,
+                                      0, 0, 0.0, dc))
     out.sort(key=lambda c: c.rank_key)
     # Drop near-duplicates so the list offers real alternatives.
-    kept, centres = [], []
+    kept = []
     for c in out:
-        t = c.X_WG[:3, 3]
-        if all(np.linalg.norm(t - s) > 0.01 for s in centres):
+        if all(np.linalg.norm(c.X_WG[:3, 3] - k.X_WG[:3, 3]) > 0.01
+               or abs(np.dot(c.X_WG[:3, 2], k.X_WG[:3, 2])) < 0.9 for k in kept):
             kept.append(c)
-            centres.append(t)
         if len(kept) == n_best:
             break
     return kept
-

@@ -108,7 +108,7 @@ class MatchingConfig:
     icp_iterations: int = 4
     #: The best this many refined fits are polished: turns about z of G (degrees), then
     #: slides toward the centroid (metres), kept when they rank better.
-    n_polish: int = 2
+    n_polish: int = 1
     polish_turns_deg: tuple[float, ...] = (-30.0, -15.0, 15.0, 30.0)
     polish_slides: tuple[float, ...] = (0.015, 0.03, 0.05, 0.08)
     #: Further hypotheses returned as they are (pre-scored, not refined), ranked after the
@@ -545,14 +545,17 @@ def score_pose(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config, views,
     o = p_G[pt.roi.contains(p_G)]
     d_o, _ = pt.tree.query(o, k=1, distance_upper_bound=T)
     cost = np.minimum(d_o / T, 1.0).sum()
-    P, N = pt.template.points, pt.template.normals
+    # The template side is estimated on its ICP subsample, scaled to all its points.
+    P, N = pt.icp_points, pt.icp_normals
+    scale = len(pt.template.points) / len(P)
     p_W, n_W = P @ R.T + t, N @ R.T
     vis = _visible(n_W, p_W, views)
     d_p, _ = obs.tree.query(p_W[vis], k=1, distance_upper_bound=T)
-    cost += np.minimum(d_p / T, 1.0).sum()
+    cost += np.minimum(d_p / T, 1.0).sum() * scale
     cost += config.collision_weight * _in_gripper(p_G, width).sum()
-    denom = len(o) + vis.sum()
-    return _Fit(float(cost / denom) if denom > 0 else 1.0, int(len(o)), int(vis.sum()))
+    n_vis = vis.sum() * scale
+    denom = len(o) + n_vis
+    return _Fit(float(cost / denom) if denom > 0 else 1.0, int(len(o)), int(round(n_vis)))
 
 
 def _collision_free(points, Rs, ts, width, config) -> np.ndarray:
@@ -619,8 +622,9 @@ def grasp_contacts(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config):
     Clearance is the free space beside the observed part between the open
     fingers; with ``adapt_width`` the opening grows (up to the stroke) to keep
     ``config.clearance``. Alignment is the mean |n . x_G| of the observed
-    surface where each pad would first touch it: 1 when the pads close square
-    onto the surface, small when they would squeeze an edge or a corner.
+    surface where a pad would first touch it, on the better-seen side: 1 when
+    the pads close square onto the surface, small when they would squeeze an
+    edge or a corner.
     """
     p_G = (obs.points - t) @ R
     between = np.flatnonzero((np.abs(p_G[:, 1]) <= PAD_WIDTH_Y / 2 + 0.005)
@@ -643,8 +647,9 @@ def grasp_contacts(pt: _PreparedTemplate, obs: ObservedCloud, R, t, config):
             sides.append(between[np.flatnonzero(m)[extreme]])
     if not sides:
         return width / 2 - half_span, width, 0.0
+    # The better side counts: a single view often shows only the rim of the far face.
     alignment = [float(np.mean(np.abs(obs.normals_at(idx) @ R[:, 0]))) for idx in sides]
-    return width / 2 - half_span, width, float(np.mean(alignment))
+    return width / 2 - half_span, width, float(np.max(alignment))
 
 
 class PartMatcher:
@@ -756,26 +761,29 @@ class PartMatcher:
 
     def _candidate(self, obs, ti, R, t, views, prescored=None) -> GraspCandidate:
         cfg, pt = self.config, self._templates[ti]
-        clearance, width, alignment = grasp_contacts(pt, obs, R, t, cfg)
-        if prescored is None:
-            fit = score_pose(pt, obs, R, t, cfg, views, width=width)
-            cost, n_obs, n_vis, penalty = fit.cost, fit.n_obs, fit.n_vis, 0.0
-        else:  # ranked after refined fits of the same cost
-            cost, n_obs, n_vis, penalty = float(prescored), 0, 0, cfg.unrefined_penalty
         # Offset from the centroid, not counting the part along the approach axis: a
         # top grasp sits above the centroid, a side grasp in front of it.
         off = obs.centroid - t
         dist = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+        X = np.eye(4)
+        X[:3, :3], X[:3, 3] = R, t
+        if prescored is not None:
+            # An unrefined fallback (its pre-score holds the upright term already), ranked
+            # after refined fits of the same cost; contacts and visibility are left to the
+            # filter.
+            key = prescored + cfg.unrefined_penalty + cfg.centroid_weight * dist / 0.1
+            return GraspCandidate(X, float(pt.template.width), pt.template.index,
+                                  float(prescored), float(key), 0, 0, 0.0, dist)
+        up = float(upright_penalty(pt.template, R[None], cfg)[0])
+        clearance, width, alignment = grasp_contacts(pt, obs, R, t, cfg)
+        fit = score_pose(pt, obs, R, t, cfg, views, width=width)
+        cost, n_obs, n_vis = fit.cost, fit.n_obs, fit.n_vis
         deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
         # Fingers in space no camera saw may meet hidden parts of the object there.
         hidden = 0.0
         if obs.buffers:
             hidden = float(obs.occluded(finger_samples(width) @ R.T + t).mean())
-        key = (cost + penalty + cfg.centroid_weight * dist / 0.1
-               + cfg.clearance_weight * deficit + cfg.occlusion_weight * hidden
-               + cfg.alignment_weight * (1.0 - alignment)
-               + float(upright_penalty(pt.template, R[None], cfg)[0]))
-        X = np.eye(4)
-        X[:3, :3], X[:3, 3] = R, t
+        key = (cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
+               + cfg.occlusion_weight * hidden + cfg.alignment_weight * (1.0 - alignment) + up)
         return GraspCandidate(X, float(width), pt.template.index, cost, float(key), n_obs, n_vis,
                               float(clearance), dist)

@@ -122,3 +122,17 @@ def test_filter_stops_after_enough_accepted(grasp_filter):
     assert [x.prototype for x in r.accepted] == [1, 2]
     assert r.counts == {"collision_at_grasp": 1}
     assert points_in_gripper(np.array([[0, 0, -0.09], [0, 0, 0.0]]), 0.08).tolist() == [True, False]
+
+
+def test_a_near_miss_is_repaired_by_a_small_shift(grasp_filter):
+    from partgrasp_drake.matching import GraspCandidate
+    cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
+    # Off by 5 mm along x (closing): a finger grazes the box at this opening.
+    X = make_pose([0.0055, 0, 0.10], rpy=TOP_DOWN)
+    assert grasp_filter.check(X, 0.062, cloud) == "collision_at_grasp"
+    r = grasp_filter.filter([GraspCandidate(X, 0.062, 0, 0.1, 0.1, 0, 0, 0, 0)], cloud)
+    assert len(r.accepted) == 1
+    fixed = r.accepted[0].X_WG
+    assert grasp_filter.check(fixed, 0.062, cloud) is None
+    assert np.linalg.norm(fixed[:3, 3] - X[:3, 3]) <= 0.0101
+    np.testing.assert_array_equal(fixed[:3, :3], X[:3, :3])

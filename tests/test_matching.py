@@ -131,3 +131,49 @@ def test_too_few_points_and_junk_give_no_candidates(matcher):
     flat = np.column_stack([np.random.default_rng(1).uniform(-0.1, 0.1, (2000, 2)),
                             np.zeros(2000)])
     assert matcher.match(flat) == []
+
+
+def test_depth_buffer_knows_what_lies_behind_the_seen_surface():
+    from partgrasp_drake.matching import DepthBuffer
+    # A wall at x = 0 seen from x = 1: points behind it (x < 0) are hidden, in front not.
+    g = np.linspace(-0.1, 0.1, 41)
+    wall = np.array([[0.0, y, z] for y in g for z in g])
+    buf = DepthBuffer(wall, [1.0, 0.0, 0.0])
+    q = np.array([[-0.05, 0.0, 0.0], [0.05, 0.0, 0.0], [-0.05, 0.5, 0.0]])
+    assert buf.occluded(q).tolist() == [True, False, False]  # the last is beside the wall
+
+
+def test_contact_alignment_prefers_closing_square_onto_faces(matcher):
+    from partgrasp_drake.matching import grasp_contacts, preprocess
+    cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/box.sdf")
+    obs = preprocess(cloud, matcher.config)
+    pt = matcher._templates[0]
+    top = X_WO[2, 3] + 0.06
+    square = make_pose([X_WO[0, 3], X_WO[1, 3], top - 0.02], rpy=[np.pi, 0, 0])    # across 5 cm
+    skew = make_pose([X_WO[0, 3], X_WO[1, 3], top - 0.02], rpy=[np.pi, 0, 0.6])
+    _, _, a_square = grasp_contacts(pt, obs, square[:3, :3], square[:3, 3], matcher.config)
+    _, _, a_skew = grasp_contacts(pt, obs, skew[:3, :3], skew[:3, 3], matcher.config)
+    assert a_square > 0.9 and a_skew < a_square - 0.1
+
+
+def test_upright_penalty_follows_the_demonstrated_up(dictionary):
+    from partgrasp_drake.matching import upright_penalty
+    t = templates_from_dictionary(dictionary)[0]
+    cfg = MatchingConfig()
+    g = dictionary.grasps[dictionary[0].source_grasp]
+    X_WG = g.X_OG  # the object standing upright at the origin: as demonstrated
+    tilted = make_pose([0, 0, 0], rpy=[np.pi / 2, 0, 0]) @ X_WG
+    assert upright_penalty(t, X_WG[None, :3, :3], cfg)[0] == pytest.approx(0, abs=1e-9)
+    assert upright_penalty(t, tilted[None, :3, :3], cfg)[0] == pytest.approx(cfg.upright_weight)
+
+
+def test_seeds_move_off_the_rims():
+    from partgrasp_drake.matching import ObservedCloud, surface_seeds
+    g = np.linspace(-0.05, 0.05, 26)
+    plate = np.array([[x, y, 0.1] for x in g for y in g])
+    obs = ObservedCloud(plate, plate.mean(axis=0), cKDTree(plate))
+    raw = surface_seeds(obs, 8, 0.0)
+    moved = surface_seeds(obs, 8, 0.025)
+    # Farthest-point seeds sit on the plate's rim (5 cm out); shifted ones are inside it.
+    assert np.all(np.max(np.abs(plate[raw][:, :2]), axis=1)[:4] > 0.049)
+    assert np.all(np.max(np.abs(plate[moved][:, :2]), axis=1) < 0.044)
