@@ -21,8 +21,9 @@ from __future__ import annotations
 import numpy as np
 
 from .gripper import MAX_OPENING
-from .matching import (GraspCandidate, MatchingConfig, PartMatcher, Template, clean_points,
-                       demonstrated_up, preprocess, templates_from_dictionary)
+from .matching import (GraspCandidate, MatchingConfig, PartMatcher, Template, demonstrated_up,
+                       templates_from_dictionary)
+from .observation import clean_points, preprocess
 from .parts import ROI
 from .transforms import look_at_rotation
 

@@ -61,10 +61,24 @@ def test_dictionary_is_much_smaller_than_the_candidate_set(poc_learner):
 
 def test_auto_cluster_count_matches_inspection(poc_learner):
     # By inspection of the PoC embedding (README, Fig. 7) the candidates form 8 groups:
-    # side grasps with short ROIs (all three cylinders), the longer side ROIs of the small
-    # cylinder, of the medium cylinder and of the large one, shallow top ROIs (all three),
-    # 10 cm deep top ROIs, 18 cm deep top ROIs, and the box's widest, deepest pinch ROI.
+    # the short side ROIs (all three cylinders), the shallow top ROIs (all three), the deep
+    # top ROIs of the medium and large cylinders, the box's pinch ROIs, and, one object
+    # each, the long side ROIs of the small, of the medium and of the large cylinder and
+    # the deep top ROIs of the small one (which hold all of it).
     assert poc_learner.n_clusters_ == 8
+    from sklearn.metrics import adjusted_rand_score
+    groups = [{(3, "par_y04"), (4, "par_y04"), (4, "par_y08"), (5, "par_y04"), (5, "par_y08")},
+              {(0, "cyl_z08"), (1, "cyl_z08"), (2, "cyl_z08")},
+              {(1, "cyl_z14"), (1, "cyl_z22"), (2, "cyl_z14"), (2, "cyl_z22")},
+              {(6, r) for r in ("pin_y04_z05", "pin_y04_z08", "pin_y04_z14", "pin_y10_z05",
+                                "pin_y10_z08", "pin_y10_z14")},
+              {(3, "par_y08"), (3, "par_y14"), (3, "par_y22")},
+              {(0, "cyl_z14"), (0, "cyl_z22")},
+              {(4, "par_y14"), (4, "par_y22")},
+              {(5, "par_y14"), (5, "par_y22")}]
+    expected = [next(i for i, g in enumerate(groups) if (c.grasp_index, c.roi.name) in g)
+                for c in poc_learner.candidates_]
+    assert adjusted_rand_score(expected, poc_learner.labels_) > 0.8
     # The eigengap is clear, not a near-tie with another count.
     spec = normalized_affinity_spectrum(poc_learner.gram_)
     gaps = spec[1:13] - spec[2:14]

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from partgrasp_drake.matching import (DistanceGrid, MatchingConfig, PartMatcher, cloud_from_drake,
-                                      prepare_template, score_pose, preprocess,
+from partgrasp_drake.matching import (MatchingConfig, PartMatcher, prepare_template, score_pose,
                                       templates_from_dictionary)
+from partgrasp_drake.observation import DistanceGrid, cloud_from_drake, preprocess
 from partgrasp_drake.objects import load_object
-from partgrasp_drake.transforms import invert, make_pose, rotate_vectors, transform_points
+from partgrasp_drake.transforms import make_pose, rotate_vectors, transform_points
 
 CAMERA = np.array([0.45, 0.0, 0.45])
 
@@ -134,7 +134,7 @@ def test_too_few_points_and_junk_give_no_candidates(matcher):
 
 
 def test_depth_buffer_knows_what_lies_behind_the_seen_surface():
-    from partgrasp_drake.matching import DepthBuffer
+    from partgrasp_drake.observation import DepthBuffer
     # A wall at x = 0 seen from x = 1: points behind it (x < 0) are hidden, in front not.
     g = np.linspace(-0.1, 0.1, 41)
     wall = np.array([[0.0, y, z] for y in g for z in g])
@@ -144,7 +144,7 @@ def test_depth_buffer_knows_what_lies_behind_the_seen_surface():
 
 
 def test_contact_alignment_prefers_closing_square_onto_faces(matcher):
-    from partgrasp_drake.matching import grasp_contacts, preprocess
+    from partgrasp_drake.matching import grasp_contacts
     cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/box.sdf")
     obs = preprocess(cloud, matcher.config)
     pt = matcher._templates[0]
@@ -168,7 +168,7 @@ def test_upright_penalty_follows_the_demonstrated_up(dictionary):
 
 
 def test_seeds_move_off_the_rims():
-    from partgrasp_drake.matching import ObservedCloud, surface_seeds
+    from partgrasp_drake.observation import ObservedCloud, surface_seeds
     g = np.linspace(-0.05, 0.05, 26)
     plate = np.array([[x, y, 0.1] for x in g for y in g])
     obs = ObservedCloud(plate, plate.mean(axis=0), cKDTree(plate))

@@ -5,7 +5,7 @@ import pytest
 
 from partgrasp_drake.errors import ModelError
 from partgrasp_drake.objects import ObjectModel, Shape, load_object, mesh_shape
-from partgrasp_drake.transforms import make_pose, rotation_from_rpy
+from partgrasp_drake.transforms import rotation_from_rpy
 
 CUBE_OBJ = """\
 v -0.05 -0.05 -0.05

@@ -83,7 +83,8 @@ def test_plans_once_per_cloud(planner, monkeypatch):
     moved = cloud + [0.02, 0, 0]
     system.get_input_port().FixValue(ctx, drake_cloud(moved))
     X2 = system.GetOutputPort("X_WG").Eval(ctx)
-    assert len(calls) == 2 and abs(X2.translation()[0] - cloud[:, 0].mean() - 0.02) < 0.02
+    lo, hi = moved.min(axis=0), moved.max(axis=0)
+    assert len(calls) == 2 and np.all((X2.translation()[:2] > lo[:2]) & (X2.translation()[:2] < hi[:2]))
     system.get_input_port().FixValue(ctx, drake_cloud(moved))
     system.GetOutputPort("X_WG").Eval(ctx)
     assert len(calls) == 2

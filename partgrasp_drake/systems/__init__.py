@@ -6,6 +6,7 @@
 - ``GantryPoseController``: commanded gripper pose -> the gantry's desired joint state.
 - ``PointCloudProcessor``, ``DepthNoise``, ``add_cameras``: depth cameras -> a cloud in W.
 - ``TrialMonitor``: samples poses and contacts for judging a trial.
+- ``PartGraspPlanner`` (``planner``): point cloud -> ranked, collision-free grasps.
 """
 
 from .gantry import GantryConfig, GantryPoseController, add_gantry
@@ -14,6 +15,7 @@ from .perception import (CameraConfig, DepthNoise, DepthNoiseConfig, PerceptionC
                          PointCloudProcessor, add_cameras, camera_pose_look_at)
 from .scene import (TABLE_TOP_Z, GraspOkFromStatus, ObjectConfig, PlantConfig, Scene,
                     SceneConfig, WsgConfig, build_scene, load_scene_config, object_rest_pose)
+from .planner import PartGraspPlanner, PlannerConfig, PlannerStatus
 from .sequencer import GraspSequencer
 
 __all__ = ["GantryConfig", "GantryPoseController", "add_gantry", "Sample", "TrialMonitor",
@@ -21,4 +23,4 @@ __all__ = ["GantryConfig", "GantryPoseController", "add_gantry", "Sample", "Tria
            "PointCloudProcessor", "add_cameras", "camera_pose_look_at", "TABLE_TOP_Z",
            "GraspOkFromStatus", "ObjectConfig", "PlantConfig", "Scene", "SceneConfig",
            "WsgConfig", "build_scene", "load_scene_config", "object_rest_pose",
-           "GraspSequencer"]
+           "GraspSequencer", "PartGraspPlanner", "PlannerConfig", "PlannerStatus"]

@@ -24,7 +24,8 @@ from ..baselines import METHODS, make_generator
 from ..dictionary import PartDictionary
 from ..errors import ConfigError
 from ..filtering import FilterConfig, GraspFilter, StaticScene
-from ..matching import GraspCandidate, MatchingConfig, clean_points, voxel_downsample
+from ..matching import GraspCandidate, MatchingConfig
+from ..observation import clean_points, voxel_downsample
 
 log = logging.getLogger(__name__)
 
@@ -40,7 +41,7 @@ class PlannerConfig:
     matching: MatchingConfig = field(default_factory=MatchingConfig)
     filtering: FilterConfig = field(default_factory=FilterConfig)
     #: Length of the ranked, filtered candidate list.
-    max_candidates: int = 10
+    max_candidates: int = 5
     #: Check the gripper against the known static scene with Drake queries: the table,
     #: whose top is at ``matching.table_z`` (the height below which points are table).
     check_static_scene: bool = True
