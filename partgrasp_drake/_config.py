@@ -14,10 +14,8 @@ from __future__ import annotations
 import dataclasses
 import types
 import typing
-from pathlib import Path
 from typing import Any
 
-from ._io import load_yaml
 from .errors import ConfigError
 
 T = typing.TypeVar("T")
@@ -49,17 +47,6 @@ def from_mapping(cls: type[T], data: Any, where: str) -> T:
         except ValueError as e:
             raise ConfigError(str(e)) from None
     return obj
-
-
-def load_config(cls: type[T], path: str | Path, key: str | None = None) -> T:
-    """Reads a YAML file into dataclass ``cls`` (from the mapping under ``key``, if given)."""
-    data = load_yaml(path, ConfigError)
-    where = str(path)
-    if key is not None:
-        if not isinstance(data, dict) or key not in data:
-            raise ConfigError(f"{path}: expected a top-level '{key}:' mapping")
-        data, where = data[key], f"{path}: {key}"
-    return from_mapping(cls, data, where)
 
 
 def to_mapping(obj) -> Any:

@@ -41,7 +41,7 @@ Pure numpy/scipy. ``observation.cloud_from_drake`` converts a Drake ``PointCloud
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -448,13 +448,6 @@ class PartMatcher:
     @property
     def templates(self) -> list[Template]:
         return [p.template for p in self._templates]
-
-    def with_config(self, **changes) -> "PartMatcher":
-        new = object.__new__(PartMatcher)
-        new.config = replace(self.config, **changes)
-        new._templates = self._templates
-        new._template_index = self._template_index
-        return new
 
     def _hypotheses(self, obs: ObservedCloud, pt: _PreparedTemplate, seeds):
         """Rotations (H, 3, 3) and translations (H, 3) putting the anchor on each seed."""

@@ -182,10 +182,6 @@ class ObjectModel:
         """Lowest world z of the collision geometry for orientation ``R_WO``, with O at z = 0."""
         return min(s.lowest_point_z(R_WO) for s in self.shapes)
 
-    def bounding_box(self, spacing: float = DEFAULT_SPACING) -> tuple[np.ndarray, np.ndarray]:
-        pts, _ = self.sample_surface(spacing)
-        return pts.min(axis=0), pts.max(axis=0)
-
 
 # --- sampling helpers (shape frame S) ---------------------------------------------------------
 
