@@ -26,7 +26,6 @@ on a Dask cluster unchanged.
 
 from __future__ import annotations
 
-import logging
 import time
 from dataclasses import dataclass
 from typing import Callable, Sequence
@@ -36,8 +35,6 @@ import scipy.sparse as sp
 from joblib import Parallel, delayed
 from scipy import ndimage
 from scipy.spatial import cKDTree
-
-log = logging.getLogger(__name__)
 
 T_DEFAULT = 0.02  # metres, the paper's truncation threshold
 

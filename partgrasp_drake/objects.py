@@ -12,7 +12,6 @@ Everything below ``load_object`` is pure numpy.
 
 from __future__ import annotations
 
-import logging
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,8 +21,6 @@ from scipy.spatial import ConvexHull
 
 from .errors import ModelError
 from .transforms import rotate_vectors, transform_points
-
-log = logging.getLogger(__name__)
 
 DEFAULT_SPACING = 0.004  # metres between neighbouring surface samples, on average
 _ON_SURFACE_TOL = 1e-6   # a point this close to another geometry's boundary counts as inside

@@ -15,7 +15,6 @@ sources (a scripted ``X_OG``). ``build_scene`` returns a ``Scene`` handle.
 
 from __future__ import annotations
 
-import logging
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -42,8 +41,6 @@ from .gantry import GantryConfig, GantryPoseController, add_gantry, set_gantry_d
 from .monitor import TrialMonitor
 from .perception import CameraConfig, CameraRig, PerceptionConfig, add_cameras
 from .sequencer import GraspSequencer
-
-log = logging.getLogger(__name__)
 
 #: World height of the table's top surface (models/scene/table.sdf).
 TABLE_TOP_Z = 0.0
