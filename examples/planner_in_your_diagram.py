@@ -4,8 +4,10 @@
 A diagram unlike partgrasp_drake's own scene: a table whose top is 0.75 m
 high, a canister built from Drake shapes right here (in no training file),
 two depth cameras whose clouds are fused with ``pydrake.perception.Concatenate``,
-and the planner reading the fused cloud. Nothing from partgrasp_drake is used
-but the planner system and a dictionary file.
+and the planner reading the fused cloud and the cameras' poses (from the
+sensors' ``body_pose_in_world`` ports). Nothing from partgrasp_drake is used
+but the planner system, its camera-pose collector and a dictionary file; the
+planner is told only the table's height.
 
     partgrasp learn examples/poc/demos.yaml -o dict.npz
     python examples/planner_in_your_diagram.py dict.npz
@@ -31,7 +33,7 @@ from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.sensors import CameraInfo, PixelType, RgbdSensor
 
 from partgrasp_drake import PartGraspPlanner
-from partgrasp_drake.systems.planner import PlannerConfig
+from partgrasp_drake.systems.planner import CameraPoseList, PlannerConfig
 
 TABLE_TOP = 0.75
 CAMERAS = [((0.55, 0.25, 1.20), (0.0, 0.0, TABLE_TOP + 0.07)),
@@ -89,6 +91,7 @@ def build(dictionary_path):
     info = CameraInfo(640, 480, np.radians(45))
     core = RenderCameraCore("vtk", info, ClippingRange(0.05, 3.0), RigidTransform())
     fuse = builder.AddSystem(FuseClouds(len(CAMERAS)))
+    poses = builder.AddSystem(CameraPoseList(len(CAMERAS)))
     for i, (eye, target) in enumerate(CAMERAS):
         sensor = builder.AddSystem(RgbdSensor(
             scene_graph.world_frame_id(), look_at(eye, target),
@@ -101,13 +104,13 @@ def build(dictionary_path):
         builder.Connect(sensor.body_pose_in_world_output_port(),
                         to_cloud.camera_pose_input_port())
         builder.Connect(to_cloud.point_cloud_output_port(), fuse.get_input_port(i))
+        builder.Connect(sensor.body_pose_in_world_output_port(), poses.get_input_port(i))
 
-    # The planner: the table top and the cameras are all it needs to know of the scene.
-    config = PlannerConfig()
-    config.matching.table_z = TABLE_TOP
-    config.matching.view_points = tuple(eye for eye, _ in CAMERAS)
-    planner = builder.AddSystem(PartGraspPlanner(dictionary_path, config))
+    # The planner: the table's height is all it needs to be told; the cameras' poses come
+    # through its camera_poses port.
+    planner = builder.AddSystem(PartGraspPlanner(dictionary_path, PlannerConfig(table_z=TABLE_TOP)))
     builder.Connect(fuse.GetOutputPort("point_cloud"), planner.GetInputPort("point_cloud"))
+    builder.Connect(poses.get_output_port(), planner.GetInputPort("camera_poses"))
     return builder.Build(), planner
 
 
@@ -125,7 +128,8 @@ def main(argv=None) -> int:
     width = planner.GetOutputPort("grasp_width").Eval(pctx)[0]
     candidates = planner.GetOutputPort("grasp_candidates").Eval(pctx)
     print(f"status: {status.code} ({status.message}), {status.n_points} object points, "
-          f"{status.planning_ms:.0f} ms; rejected: {status.rejections}")
+          f"cameras from {status.view_source}, {status.planning_ms:.0f} ms; "
+          f"rejected: {status.rejections}")
     if candidates:
         p = X_WG.translation()
         print(f"best grasp: prototype {candidates[0].prototype}, fit cost "

@@ -173,7 +173,7 @@ def _add_simulate(sub):
 
 
 def _planner_choices():
-    from .baselines import METHODS
+    from .generators import METHODS
     return list(METHODS)
 
 
@@ -208,20 +208,23 @@ def _simulate_grasp(args, config) -> dict:
         raise ConfigError("give either --grasp (a scripted grasp) or --dictionary (a planned "
                           "one), not both")
     if args.grasp is None and planned:
-        from .systems.planner import PartGraspPlanner, PlannerConfig
+        from .generators import LEARNED
+        from .systems.planner import PartGraspPlanner, planner_config_for
 
-        pc = PlannerConfig(method=args.planner)
-        pc.matching.seed = args.seed
-        pc.matching.view_points = tuple(tuple(c.eye) for c in config.cameras)
-        if args.planner in ("part", "per-example", "whole-object") and args.dictionary is None:
+        pc = planner_config_for(config, args.planner)
+        pc.matching.seed = pc.baselines.seed = args.seed
+        if args.planner in LEARNED and args.dictionary is None:
             raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
         return {"grasp_source": PartGraspPlanner(args.dictionary, pc)}
     if args.grasp is None:
         raise ConfigError("give the grasp as --grasp \"x y z roll pitch yaw\", or plan it "
                           "with --dictionary DICT.npz")
     x, y, z, roll, pitch, yaw = _numbers(args.grasp, 6, "--grasp", "x y z roll pitch yaw")
-    if args.width is not None and not 0 <= args.width <= 0.110:
-        raise ConfigError(f"--width: expected an opening in [0, 0.110] m, got {args.width}")
+    from .gripper import DEFAULT_GRIPPER
+
+    stroke = DEFAULT_GRIPPER.stroke  # the scene's gripper is ours
+    if args.width is not None and not 0 <= args.width <= stroke:
+        raise ConfigError(f"--width: expected an opening in [0, {stroke}] m, got {args.width}")
     return {"X_OG": make_pose((x, y, z), rpy=[math.radians(a) for a in (roll, pitch, yaw)]),
             "grasp_width": args.width}
 
@@ -242,7 +245,7 @@ def _cmd_simulate(args) -> int:
     record = result.to_dict()
     source = grasp.get("grasp_source")
     if source is not None:
-        record["plan"] = _plan_record(source)
+        record["plan"] = {**(record.get("plan") or {}), "planner": source.config.method}
     print(json.dumps(record))
     sys.stdout.flush()
     if args.meshcat and sys.stdin.isatty():
@@ -252,16 +255,6 @@ def _cmd_simulate(args) -> int:
         except EOFError:
             pass
     return 0
-
-
-def _plan_record(planner) -> dict:
-    """What the planner chose, for the trial record."""
-    cands, status = planner.last_plan or ([], None)
-    out = status.to_dict() if status is not None else {"code": None}
-    out["planner"] = planner.config.method
-    if cands:
-        out.update(best=cands[0].to_dict(), n_accepted=len(cands))
-    return out
 
 
 # --- evaluate ---------------------------------------------------------------------------------
@@ -294,7 +287,9 @@ def _add_evaluate(sub):
 def _cmd_evaluate(args) -> int:
     from .sim.evaluate import evaluate, format_summary
 
-    if args.planner in ("part", "per-example", "whole-object") and not args.dictionary:
+    from .generators import LEARNED
+
+    if args.planner in LEARNED and not args.dictionary:
         raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
 
     def progress(done, total, row, elapsed):

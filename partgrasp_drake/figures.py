@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ._io import atomic_path  # noqa: E402
-from .gripper import Box, gripper_boxes  # noqa: E402
+from .gripper import DEFAULT_GRIPPER, Box, GripperModel  # noqa: E402
 from .transforms import transform_points  # noqa: E402
 
 _CMAP = plt.get_cmap("tab10")
@@ -36,8 +36,7 @@ def _thin(points, n=900, seed=0):
 
 
 def _box_edges(box: Box, X=None):
-    c, h = box.center, box.half_extents
-    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h + c
+    corners = box.corners()
     if X is not None:
         corners = transform_points(X, corners)
     edges = [(i, j) for i in range(8) for j in range(i + 1, 8)
@@ -45,9 +44,10 @@ def _box_edges(box: Box, X=None):
     return [(corners[i], corners[j]) for i, j in edges]
 
 
-def draw_gripper(ax, width: float, X=None, color="0.35", lw=1.0):
-    """Wireframe of our gripper at opening ``width``, in G or posed by ``X`` (4x4)."""
-    for box in gripper_boxes(width):
+def draw_gripper(ax, width: float, X=None, color="0.35", lw=1.0,
+                 gripper: GripperModel = DEFAULT_GRIPPER):
+    """Wireframe of a gripper (ours by default) at opening ``width``, in G or posed by ``X``."""
+    for box in gripper.boxes(gripper.clip_width(width)):
         for a, b in _box_edges(box, X):
             ax.plot(*zip(a, b), color=color, lw=lw)
 
@@ -142,8 +142,7 @@ def plot_prototypes(dictionary, path) -> Path:
         q = _thin(p.points, 700)
         ax.scatter(q[:, 0], q[:, 1], q[:, 2], s=0.8, color=_CMAP(i % 10))
         draw_gripper(ax, p.width)
-        boxes = np.vstack([b.center + s * b.half_extents for b in gripper_boxes(p.width)
-                           for s in (-1, 1)])
+        boxes = np.vstack([b.corners() for b in DEFAULT_GRIPPER.boxes(p.width)])
         _equal_3d(ax, np.vstack([p.points, boxes]))
         ax.set_xlabel("x (closing)", fontsize=7)
         ax.set_ylabel("y", fontsize=7)
@@ -179,8 +178,9 @@ def plot_grasp_on_cloud(p_WQ, X_WG, width, path, title="", matched_points_W=None
         ax.scatter(m[:, 0], m[:, 1], m[:, 2], s=1.5, color="tab:red", label="matched prototype")
         ax.legend(fontsize=7)
     draw_gripper(ax, width, np.asarray(X_WG), color="tab:orange", lw=1.4)
-    corners = np.vstack([transform_points(X_WG, [b.center + s * b.half_extents])
-                         for b in gripper_boxes(width) for s in (-1, 1)])
+    g = DEFAULT_GRIPPER
+    corners = transform_points(X_WG, np.vstack([b.corners()
+                                                for b in g.boxes(g.clip_width(width))]))
     _equal_3d(ax, np.vstack([q, corners]))
     ax.set_xlabel("x")
     ax.set_ylabel("y")

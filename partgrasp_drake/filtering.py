@@ -3,42 +3,44 @@
 A candidate ``X_WG`` with opening ``width`` is executed as (``schedule``): turn
 at the safe height above the pre-grasp, go straight down to the pre-grasp
 (``pregrasp_distance`` back along -z of G), approach along +z of G, close.
+The safe height and pre-grasp distance are the executor's
+(``schedule.SequencerConfig``), the gripper a ``gripper.GripperModel``.
 ``GraspFilter.check`` rejects it, with one reason, when
 
-- ``width_out_of_range``: the opening is outside (0, 110 mm];
+- ``width_out_of_range``: the opening is outside (0, the gripper's stroke];
 - ``collision_at_grasp``: observed points lie inside the palm or fingers at the grasp;
 - ``collision_on_approach``: ... inside the volume they sweep from the pre-grasp;
 - ``collision_on_descent``: ... inside the volume they sweep coming down to the pre-grasp;
 - ``too_few_points_between_pads``: the pads would close on fewer than
   ``min_points_between_pads`` observed points;
-- ``collision_with_scene``: the gripper's collision geometry (our SDF: palm,
-  fingers, studs), queried with Drake's SceneGraph, comes within ``margin``
-  of the known static scene (the table, or anything else given) at the
-  grasp, along the approach or at the top of the descent.
+- ``collision_with_scene``: the gripper's collision geometry (its Drake
+  model: for ours palm, fingers, studs), queried with Drake's SceneGraph,
+  comes within ``margin`` of the known static scene (the table model, or
+  anything else given) at the grasp, along the approach or at the top of the
+  descent.
 
-Observed-point tests are exact box tests in G on the same boxes as the
-gripper's SDF (``gripper.py``; a test keeps the two identical); swept volumes
-are boxes swept along a line, tested exactly with slab intervals.
+Observed-point tests are exact box tests in G on the gripper model's boxes
+(for ours, a test keeps them identical to the SDF); swept volumes are boxes
+swept along a line, tested exactly with slab intervals.
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .gripper import MAX_OPENING, PREGRASP_DISTANCE, closing_region, gripper_boxes
+from .gripper import DEFAULT_GRIPPER, GripperModel
+from .schedule import SequencerConfig
 
-REASONS = ("width_out_of_range", "collision_at_grasp", "collision_on_approach",
-           "collision_on_descent", "too_few_points_between_pads", "collision_with_scene")
+#: Table slab used when only the table's height is known (no model): its thickness (m),
+#: and its half-size across (m), ample for any reach of the gripper.
+_SLAB_THICKNESS, _SLAB_HALF_SIZE = 0.1, 2.0
 
 
 @dataclass
 class FilterConfig:
-    pregrasp_distance: float = PREGRASP_DISTANCE
-    #: World height of G at the top of the descent (as in the sequencer).
-    safe_height: float = 0.40
     #: Observed points closer than this to the solid gripper count as a collision.
     margin: float = 0.003
     #: A few stray points (depth noise) inside the gripper are tolerated.
@@ -80,13 +82,6 @@ def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
     return lo <= hi
 
 
-def points_in_gripper(p_G, width, margin=0.0) -> np.ndarray:
-    m = np.zeros(len(p_G), bool)
-    for b in gripper_boxes(width):
-        m |= b.contains(p_G, margin)
-    return m
-
-
 @dataclass
 class FilterResult:
     accepted: list
@@ -95,21 +90,23 @@ class FilterResult:
 
 
 class StaticScene:
-    """Drake geometry queries of our gripper against the known static scene.
+    """Drake geometry queries of a gripper against the known static scene.
 
-    The scene is a table (a box whose top is at ``table_z``; ``None`` for no
-    table) plus optional ``models``: (SDF/URDF path or package:// URI, 4x4 pose
-    X_WM) pairs, welded to the world. Only gripper-vs-scene pairs count.
+    The scene is ``models``: (SDF/URDF path or package:// URL, 4x4 pose X_WM)
+    pairs welded to the world, e.g. the table model of the scene; when there
+    are none and ``table_z`` is given, a slab whose top is at ``table_z``
+    stands for the table. Only gripper-vs-scene pairs count.
     """
 
-    def __init__(self, table_z: float | None = 0.0, models=(), margin: float = 0.003):
+    def __init__(self, gripper: GripperModel = DEFAULT_GRIPPER, table_z: float | None = 0.0,
+                 models=(), margin: float = 0.003):
         from pydrake.geometry import Box as DrakeBox, ProximityProperties
         from pydrake.math import RigidTransform
         from pydrake.multibody.parsing import Parser
         from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
         from pydrake.systems.framework import DiagramBuilder
 
-        from .models import GRIPPER_URI, add_package
+        from .models import add_package
 
         self.margin = float(margin)
         builder = DiagramBuilder()
@@ -117,16 +114,16 @@ class StaticScene:
         parser = Parser(plant)
         add_package(parser)
         parser.SetAutoRenaming(True)
-        (gripper,) = parser.AddModels(url=GRIPPER_URI)
+        (instance,) = _add_models(parser, gripper.model)
         static_ids = []
-        if table_z is not None:
+        if table_z is not None and not models:
             static_ids.append(plant.RegisterCollisionGeometry(
-                plant.world_body(), RigidTransform([0.0, 0.0, float(table_z) - 0.05]),
-                DrakeBox(4.0, 4.0, 0.1), "table", ProximityProperties()))
+                plant.world_body(),
+                RigidTransform([0.0, 0.0, float(table_z) - _SLAB_THICKNESS / 2]),
+                DrakeBox(2 * _SLAB_HALF_SIZE, 2 * _SLAB_HALF_SIZE, _SLAB_THICKNESS), "table",
+                ProximityProperties()))
         for uri, X_WM in models:
-            added = (parser.AddModels(url=str(uri)) if "://" in str(uri)
-                     else parser.AddModels(str(uri)))
-            for inst in added:
+            for inst in _add_models(parser, uri):
                 bodies = [plant.get_body(b) for b in plant.GetBodyIndices(inst)]
                 try:
                     plant.WeldFrames(plant.world_frame(), bodies[0].body_frame(),
@@ -141,16 +138,19 @@ class StaticScene:
         self._plant, self._sg = plant, scene_graph
         self._plant_context = plant.GetMyMutableContextFromRoot(self._context)
         self._sg_context = scene_graph.GetMyContextFromRoot(self._context)
-        self._palm = plant.GetBodyByName("body", gripper)
-        self._q0 = plant.GetJointByName("left_finger_sliding_joint", gripper)
-        self._q1 = plant.GetJointByName("right_finger_sliding_joint", gripper)
+        self._palm = plant.GetBodyByName(gripper.palm_body, instance)
+        # The pose asked for is that of G; the palm body is moved there through X_BG.
+        self._X_GB = plant.GetFrameByName(gripper.grasp_frame, instance) \
+            .GetFixedPoseInBodyFrame().inverse()
+        self._q0 = plant.GetJointByName(gripper.left_joint, instance)
+        self._q1 = plant.GetJointByName(gripper.right_joint, instance)
         self._static = set(static_ids)
         self._RigidTransform = RigidTransform
 
     def collides(self, X_WG, width: float) -> bool:
         """True if the gripper at X_WG, opened to width, is within ``margin`` of the scene."""
         self._plant.SetFreeBodyPose(self._plant_context, self._palm,
-                                    self._RigidTransform(np.asarray(X_WG, float)))
+                                    self._RigidTransform(np.asarray(X_WG, float)) @ self._X_GB)
         self._q0.set_translation(self._plant_context, -width / 2)
         self._q1.set_translation(self._plant_context, width / 2)
         query = self._sg.get_query_output_port().Eval(self._sg_context)
@@ -160,22 +160,34 @@ class StaticScene:
         return False
 
 
-class GraspFilter:
-    """Checks candidates against the observed cloud and the static scene (see module doc)."""
+def _add_models(parser, uri):
+    uri = str(uri)
+    return parser.AddModels(url=uri) if "://" in uri else parser.AddModels(uri)
 
-    def __init__(self, config: FilterConfig | None = None, scene: StaticScene | None = None):
+
+class GraspFilter:
+    """Checks candidates against the observed cloud and the static scene (see module doc).
+
+    ``motion`` is the executor's ``SequencerConfig`` (safe height, pre-grasp distance).
+    """
+
+    def __init__(self, config: FilterConfig | None = None, scene: StaticScene | None = None,
+                 gripper: GripperModel = DEFAULT_GRIPPER,
+                 motion: SequencerConfig | None = None):
         self.config = config or FilterConfig()
-        self.scene = scene
+        self.scene, self.gripper = scene, gripper
+        self.motion = motion or SequencerConfig()
 
     def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
         """The reason to reject the grasp, or None if it passes."""
-        cfg = self.config
+        cfg, g = self.config, self.gripper
+        pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
         X_WG = np.asarray(X_WG, float)
-        if not 0 < width <= MAX_OPENING + 1e-9:
+        if not 0 < width <= g.stroke + 1e-9:
             return "width_out_of_range"
         R, t = X_WG[:3, :3], X_WG[:3, 3]
         p_G = (np.asarray(p_W, float) - t) @ R
-        boxes = gripper_boxes(width)
+        boxes = g.boxes(width)
         at_grasp = np.zeros(len(p_G), bool)
         for b in boxes:
             at_grasp |= b.contains(p_G, cfg.margin)
@@ -183,32 +195,32 @@ class GraspFilter:
             return "collision_at_grasp"
         approach = np.zeros(len(p_G), bool)
         for b in boxes:  # the gripper at the grasp, swept back to the pre-grasp (-z of G)
-            approach |= _swept_box_mask(p_G, b, [0, 0, -1], cfg.pregrasp_distance, cfg.margin)
+            approach |= _swept_box_mask(p_G, b, [0, 0, -1], pregrasp, cfg.margin)
         if approach.sum() > cfg.max_points_in_gripper:
             return "collision_on_approach"
         pre = X_WG.copy()
-        pre[:3, 3] = t - cfg.pregrasp_distance * R[:, 2]
-        drop = cfg.safe_height - pre[2, 3]
+        pre[:3, 3] = t - pregrasp * R[:, 2]
+        drop = safe_height - pre[2, 3]
         if drop > 0:
             up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
-            p_pre = p_G + cfg.pregrasp_distance * np.array([0, 0, 1.0])  # points in pre-grasp G
+            p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
             descent = np.zeros(len(p_G), bool)
             for b in boxes:
                 descent |= _swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
             if descent.sum() > cfg.max_points_in_gripper:
                 return "collision_on_descent"
-        if closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
+        if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
             return "too_few_points_between_pads"
         if self.scene is not None:
             n = max(2, cfg.approach_samples)
             for s in np.linspace(0.0, 1.0, n):
                 X = X_WG.copy()
-                X[:3, 3] = t - s * cfg.pregrasp_distance * R[:, 2]
+                X[:3, 3] = t - s * pregrasp * R[:, 2]
                 if self.scene.collides(X, width):
                     return "collision_with_scene"
             if drop > 0:
                 top = pre.copy()
-                top[2, 3] = cfg.safe_height
+                top[2, 3] = safe_height
                 if self.scene.collides(top, width):
                     return "collision_with_scene"
         return None
@@ -229,8 +241,6 @@ class GraspFilter:
         A candidate rejected for a collision (or for closing on too little) among the
         first ``max_repairs`` is shifted slightly (``repair``) and kept if that clears it.
         """
-        from dataclasses import replace
-
         accepted, rejected = [], []
         repairable = {"collision_at_grasp", "collision_on_approach", "collision_on_descent",
                       "collision_with_scene", "too_few_points_between_pads"}

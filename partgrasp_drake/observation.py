@@ -1,30 +1,84 @@
-"""The observed cloud, as matching sees it: cleaned, voxel-averaged, with normals on
-demand, what each camera could see, seeds to start fits from, and tabulated
-distance fields.
+"""The observed cloud, as every grasp generator and the filter see it: cropped to
+the workspace, cleaned of the table and invalid points, voxel-averaged, with
+normals on demand, what each camera could see, seeds to start fits from, and
+tabulated distance fields.
 
-Part of the matching stage (``matching``); pure numpy/scipy. Functions that
-take a ``config`` read the fields of a ``matching.MatchingConfig``.
+``observe`` builds one ``ObservedCloud`` per plan; matching, the baselines
+and the collision filter all read that one. Pure numpy/scipy.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+
+@dataclass
+class ObservationConfig:
+    """How a raw cloud becomes an ``ObservedCloud`` (lengths in metres)."""
+
+    #: Observed points are averaged on this voxel grid: a dense snapshot costs no more
+    #: to match than a sparse one.
+    voxel_size: float = 0.005
+    #: Points below the table top + this are the table, not the object (depth noise).
+    table_margin: float = 0.006
+    #: Fewer object points than this: nothing to plan on.
+    min_points: int = 30
+    #: Neighbours used to estimate a normal (PCA of the neighbourhood).
+    normal_neighbours: int = 12
+    #: What each camera saw is rebuilt as a depth buffer over directions binned this
+    #: finely (radians); a point farther than the seen surface by ``occlusion_margin``
+    #: lies in space the camera could not see.
+    occlusion_bin_rad: float = 0.01
+    occlusion_margin: float = 0.01
+
+    def validate(self, where: str = "observation") -> None:
+        for name in ("voxel_size", "occlusion_bin_rad"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{where}.{name}: expected > 0, got {getattr(self, name)}")
+        for name in ("table_margin", "occlusion_margin"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{where}.{name}: expected >= 0, got {getattr(self, name)}")
+        if self.min_points < 3 or self.normal_neighbours < 3:
+            raise ValueError(f"{where}.min_points/normal_neighbours: expected >= 3")
+
+
 @dataclass
 class ObservedCloud:
-    """The preprocessed observation: voxel-averaged points, their centroid, a KD-tree."""
+    """The preprocessed observation: voxel-averaged object points in W and what is known
+    of how they were seen (camera positions, their depth buffers, the table height)."""
 
     points: np.ndarray
     centroid: np.ndarray
     tree: cKDTree = field(repr=False)
     view_points: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 3)))
     buffers: list = field(repr=False, default_factory=list)  # a DepthBuffer per view point
+    #: World height of the table top (None: no table known).
+    table_z: float | None = None
+    #: Object points before voxel averaging (after cropping and removing the table).
+    n_raw: int = 0
+    normal_neighbours: int = 12
     _normals: dict = field(repr=False, default_factory=dict)  # point index -> normal
+
+    @classmethod
+    def from_points(cls, points, view_points=(), table_z=None, occlusion=True,
+                    config: ObservationConfig | None = None, n_raw=None) -> "ObservedCloud":
+        """An observation of already cleaned, voxel-averaged object points."""
+        config = config or ObservationConfig()
+        p = np.asarray(points, float).reshape(-1, 3)
+        views = np.asarray(view_points, float).reshape(-1, 3)
+        buffers = ([DepthBuffer(p, v, config.occlusion_bin_rad, config.occlusion_margin)
+                    for v in views] if occlusion and len(p) else [])
+        return cls(p, p.mean(axis=0), cKDTree(p), views, buffers, table_z,
+                   len(p) if n_raw is None else int(n_raw), config.normal_neighbours)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lowest and highest corner of the points' axis-aligned box."""
+        return self.points.min(axis=0), self.points.max(axis=0)
 
     def normals_at(self, idx) -> np.ndarray:
         """Normals at points ``idx``, each estimated once per observation (memoized)."""
@@ -44,14 +98,15 @@ class ObservedCloud:
             m &= b.occluded(q)
         return m
 
-    def local_frames(self, idx=None, k: int = 12):
+    def local_frames(self, idx=None, k: int | None = None):
         """Unit normals (facing the camera) and tangents (largest spread) at points ``idx``.
 
         Computed on demand: matching needs them only at its seed points.
         """
         idx = np.arange(len(self.points)) if idx is None else np.asarray(idx)
         p = self.points[idx]
-        _, nn = self.tree.query(p, k=min(k, len(self.points)))
+        _, nn = self.tree.query(p, k=min(k or self.normal_neighbours, len(self.points)))
+        nn = nn.reshape(len(p), -1)
         nb = self.points[nn] - self.points[nn].mean(axis=1, keepdims=True)
         _, v = np.linalg.eigh(np.einsum("nki,nkj->nij", nb, nb))  # ascending
         n, t = v[:, :, 0], v[:, :, 2]
@@ -70,14 +125,24 @@ def cloud_from_drake(point_cloud) -> np.ndarray:
     return np.asarray(point_cloud.xyzs(), dtype=float).T.copy()
 
 
-def clean_points(p_WQ, config) -> np.ndarray:
-    """Finite points above the table (all finite points when ``table_z`` is None)."""
+def crop_points(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0):
+    """Finite points inside the box [lo, hi] and above the table: ``(points, counts)``.
+
+    ``counts`` has ``finite`` (finite points), ``in_workspace`` (of those, inside the
+    box) and ``object`` (of those, above the table). Comparisons are False for NaN,
+    so the box test drops most invalid pixels in the same pass.
+    """
     p = np.asarray(p_WQ, dtype=float).reshape(-1, 3)
-    if config.table_z is not None:
-        # A comparison is False for NaN: this drops the table and most invalid pixels in
-        # one cheap pass over the (often mostly invalid) raw snapshot.
-        p = p[p[:, 2] > config.table_z + config.table_margin]
-    return p[np.all(np.isfinite(p), axis=1)]
+    finite = np.all(np.isfinite(p), axis=1)
+    keep = finite.copy()
+    if lo is not None:
+        keep &= np.all(p >= np.asarray(lo, float), axis=1)
+    if hi is not None:
+        keep &= np.all(p <= np.asarray(hi, float), axis=1)
+    n_ws = int(keep.sum())
+    if table_z is not None:
+        keep &= p[:, 2] > table_z + table_margin
+    return p[keep], {"finite": int(finite.sum()), "in_workspace": n_ws, "object": int(keep.sum())}
 
 
 def voxel_downsample(p, h):
@@ -92,17 +157,25 @@ def voxel_downsample(p, h):
     return out / cnt[:, None]
 
 
-def preprocess(p_WQ, config) -> ObservedCloud | None:
-    """Cleans and downsamples the cloud; None if too few points remain."""
-    p = clean_points(p_WQ, config)
+def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, workspace=None,
+            view_points=(), occlusion: bool = True):
+    """The object points of a raw cloud as an ``ObservedCloud``: ``(obs, counts)``.
+
+    ``workspace`` is a (lo, hi) box in W (None: everything); points outside it,
+    non-finite points and points at or below the table are dropped, the rest
+    voxel-averaged. ``obs`` is None when fewer than ``config.min_points`` remain;
+    ``counts`` (see ``crop_points``, plus ``input``) says where the points went.
+    """
+    config = config or ObservationConfig()
+    lo, hi = (None, None) if workspace is None else workspace
+    p, counts = crop_points(p_WQ, lo, hi, table_z, config.table_margin)
+    counts["input"] = int(np.asarray(p_WQ).size // 3)
     if len(p) < config.min_points:
-        return None
-    p = voxel_downsample(p, config.voxel_size)
-    if len(p) < config.min_points:
-        return None
-    views = np.asarray(config.view_points, float).reshape(-1, 3)
-    buffers = [DepthBuffer(p, v) for v in views] if config.occlusion_weight > 0 else []
-    return ObservedCloud(p, p.mean(axis=0), cKDTree(p), views, buffers)
+        return None, counts
+    v = voxel_downsample(p, config.voxel_size)
+    if len(v) < config.min_points:
+        return None, counts
+    return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, len(p)), counts
 
 
 def surface_seeds(obs: ObservedCloud, n: int, shift_radius: float, start: int = 0):
@@ -217,22 +290,3 @@ class DepthBuffer:
         ij = np.clip(ij, 0, np.array(self.shape) - 1)
         seen = self.buffer[ij[..., 0], ij[..., 1]]
         return inside & (r > seen + self.margin)
-
-
-@lru_cache(maxsize=256)
-def _finger_samples(width_mm: int, step: float) -> np.ndarray:
-    from .gripper import finger_boxes
-    out = []
-    width = width_mm / 1000
-    for b in finger_boxes(width):
-        axes = [np.linspace(c - h, c + h, max(2, int(np.ceil(2 * h / step)) + 1))
-                for c, h in zip(b.center, b.half_extents)]
-        out.append(np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3))
-    pts = np.vstack(out)
-    pts.setflags(write=False)
-    return pts
-
-
-def finger_samples(width: float, step: float = 0.006) -> np.ndarray:
-    """Points (N, 3) filling both finger boxes at opening ``width`` (to the mm), in G."""
-    return _finger_samples(int(round(width * 1000)), step)

@@ -1,31 +1,34 @@
-"""Baseline grasp generators."""
+"""Baseline grasp generators and the generator registry."""
 
 import numpy as np
 import pytest
 
-from partgrasp_drake.baselines import (METHODS, antipodal_grasps, centroid_grasps, make_generator,
-                                       per_example_templates, whole_object_templates)
-from partgrasp_drake.matching import MatchingConfig
+from partgrasp_drake.baselines import antipodal_grasps, centroid_grasps
+from partgrasp_drake.generators import METHODS, make_generator
+from partgrasp_drake.gripper import GripperModel
+from partgrasp_drake.templates import per_example_templates, whole_object_templates
 
 from test_filtering import box_cloud
-from test_matching import CAMERA, single_view
+from test_matching import observed, single_view
 
 
 def test_centroid_grasp_is_top_down_at_the_box_centre_across_the_narrow_side():
-    cloud = box_cloud([0.01, -0.02, 0.06], [0.05, 0.09, 0.12])
-    (g,) = centroid_grasps(cloud, MatchingConfig())
+    obs = observed(box_cloud([0.01, -0.02, 0.06], [0.05, 0.09, 0.12]))
+    (g,) = centroid_grasps(obs)
     X = g.X_WG
     np.testing.assert_allclose(X[:2, 3], [0.01, -0.02], atol=2e-3)
-    assert X[2, 3] == pytest.approx(0.12 - 0.02, abs=1e-6)
+    # 2 cm below the top of the (voxel-averaged) cloud.
+    assert X[2, 3] == pytest.approx(obs.points[:, 2].max() - 0.02, abs=1e-9)
+    assert obs.points[:, 2].max() == pytest.approx(0.12, abs=3e-3)
     np.testing.assert_allclose(X[:3, 2], [0, 0, -1], atol=1e-9)
     assert abs(X[0, 0]) > 0.99  # closing along x: the 5 cm side
-    assert g.width == pytest.approx(0.11)
+    assert g.width == pytest.approx(0.11) and g.method == "centroid"
 
 
 def test_antipodal_pairs_close_across_opposite_faces():
     cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/cylinder_medium.sdf",
                               spacing=0.002)
-    cands = antipodal_grasps(cloud, MatchingConfig(view_points=(tuple(CAMERA),)))
+    cands = antipodal_grasps(observed(cloud))
     assert cands
     best = cands[0]
     # The closing axis is horizontal and the grasp centre on the cylinder's axis.
@@ -34,18 +37,38 @@ def test_antipodal_pairs_close_across_opposite_faces():
     assert 0.07 < best.width <= 0.11
 
 
+def test_geometric_generators_respect_a_smaller_gripper():
+    # All faces seen: normals point away from the centroid. 25 mm across fits a 70 mm stroke.
+    obs = observed(box_cloud([0.0, 0.0, 0.06], [0.025, 0.09, 0.12]), views=np.zeros((0, 3)))
+    small = GripperModel(stroke=0.07)
+    assert centroid_grasps(obs, gripper=small)[0].width == pytest.approx(0.07)
+    cands = antipodal_grasps(obs, gripper=small)
+    assert cands and max(c.width for c in cands) <= 0.07 + 1e-12
+
+
 def test_template_baselines_come_from_the_training_experience(poc_learner):
     d = poc_learner.dictionary_
     per = per_example_templates(d)
     whole = whole_object_templates(d)
     assert len(per) == len(d.candidates) and len(whole) == len(d.grasps)
     w = whole[0]
-    # The whole-object ROI spans the object, wider than the finger opening.
-    assert np.all(w.roi.bounded(w.width).contains(w.points))
-    assert np.ptp(w.points[:, 0]) > 0 and w.roi.bounded(0.01).half_extents == w.roi.half_extents
+    # The whole-object ROI spans the object, wider than the finger opening, and is not clipped.
+    assert np.all(w.roi.contains(w.points)) and not w.clip_roi
+    assert np.ptp(w.points[:, 0]) > 0
+
+
+def test_every_method_generates_ranked_candidates_of_its_own(poc_learner):
+    d = poc_learner.dictionary_
+    cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/cylinder_medium.sdf")
+    obs = observed(cloud)
     for m in METHODS:
-        gen = make_generator(m, d, MatchingConfig(view_points=(tuple(CAMERA),)))
-        assert callable(gen)
+        cands = make_generator(m, d)(obs)
+        assert cands, m
+        assert {c.method for c in cands} == {m}
+        keys = [c.rank_key for c in cands]
+        assert keys == sorted(keys), m
+        # Every method finds the cylinder (within its radius of the axis, horizontally).
+        assert np.linalg.norm(cands[0].X_WG[:2, 3] - X_WO[:2, 3]) < 0.05, m
     with pytest.raises(ValueError, match="needs a dictionary"):
         make_generator("part", None)
     with pytest.raises(ValueError, match="planner must be one of"):

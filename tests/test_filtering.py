@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from partgrasp_drake.filtering import (FilterConfig, GraspFilter, StaticScene, _swept_box_mask,
-                                       points_in_gripper)
-from partgrasp_drake.gripper import Box, gripper_boxes
+from partgrasp_drake.candidates import GraspCandidate
+from partgrasp_drake.filtering import FilterConfig, GraspFilter, StaticScene, _swept_box_mask
+from partgrasp_drake.gripper import DEFAULT_GRIPPER, Box, GripperModel
+from partgrasp_drake.models import TABLE_URI
+from partgrasp_drake.scoring import in_gripper
 from partgrasp_drake.transforms import make_pose
 
 
@@ -97,23 +99,35 @@ def test_fingers_below_the_table_collide_with_the_scene(grasp_filter):
     assert grasp_filter.check(X, 0.08, cloud) is None
 
 
-def test_static_scene_agrees_with_the_table_plane():
-    scene = StaticScene(margin=0.0)
+@pytest.mark.parametrize("models", [(), ((TABLE_URI, np.eye(4)),)], ids=["slab", "table_model"])
+def test_static_scene_agrees_with_the_table_plane(models):
+    scene = StaticScene(table_z=0.0, models=models, margin=0.0)
     rng = np.random.default_rng(2)
+    checked = 0
     for _ in range(30):
+        # Within the table model's 1 m x 1 m top, away from its edges.
         X = make_pose([*rng.uniform(-0.2, 0.2, 2), rng.uniform(0.0, 0.15)],
                       rpy=rng.uniform(-np.pi, np.pi, 3))
         width = rng.uniform(0.02, 0.11)
-        lowest = min(np.min((X[:3, :3] @ (b.center[:, None] + np.array(
-            [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]).T
-            * b.half_extents[:, None]) + X[:3, 3:4])[2]) for b in gripper_boxes(width))
+        lowest = min((b.corners() @ X[:3, :3].T + X[:3, 3])[:, 2].min()
+                     for b in DEFAULT_GRIPPER.boxes(width))
         # The studs stand 1.5 mm out of the finger boxes: ambiguous within that band.
         if abs(lowest) > 0.004:
             assert scene.collides(X, width) == (lowest < 0), (lowest, X)
+            checked += 1
+    assert checked > 15
+
+
+def test_a_smaller_gripper_is_checked_with_its_own_stroke():
+    cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
+    X = make_pose([0, 0, 0.10], rpy=TOP_DOWN)
+    small = GraspFilter(FilterConfig(), None, GripperModel(stroke=0.08))
+    assert small.check(X, 0.075, cloud) is None
+    assert small.check(X, 0.09, cloud) == "width_out_of_range"
+    assert GraspFilter(FilterConfig(), None).check(X, 0.09, cloud) is None
 
 
 def test_filter_stops_after_enough_accepted(grasp_filter):
-    from partgrasp_drake.matching import GraspCandidate
     cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
     good = make_pose([0, 0, 0.10], rpy=TOP_DOWN)
     c = [GraspCandidate(good, 0.04, 0, 0.1, 0.1, 0, 0, 0, 0)] + \
@@ -121,11 +135,12 @@ def test_filter_stops_after_enough_accepted(grasp_filter):
     r = grasp_filter.filter(c, cloud, max_accepted=2)
     assert [x.prototype for x in r.accepted] == [1, 2]
     assert r.counts == {"collision_at_grasp": 1}
-    assert points_in_gripper(np.array([[0, 0, -0.09], [0, 0, 0.0]]), 0.08).tolist() == [True, False]
+    inside = in_gripper(np.array([[0, 0, -0.09], [0, 0, 0.0], [0.051, 0, 0.0]]), 0.08,
+                        DEFAULT_GRIPPER)
+    assert inside.tolist() == [True, False, True]  # palm, between the pads, a finger
 
 
 def test_a_near_miss_is_repaired_by_a_small_shift(grasp_filter):
-    from partgrasp_drake.matching import GraspCandidate
     cloud = box_cloud([0, 0, 0.06], [0.05, 0.08, 0.12])
     # Off by 5 mm along x (closing): a finger grazes the box at this opening.
     X = make_pose([0.0055, 0, 0.10], rpy=TOP_DOWN)

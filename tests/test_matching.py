@@ -4,9 +4,11 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from partgrasp_drake.matching import (MatchingConfig, PartMatcher, prepare_template, score_pose,
-                                      templates_from_dictionary)
-from partgrasp_drake.observation import DistanceGrid, cloud_from_drake, preprocess
+from partgrasp_drake.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.matching import MatchingConfig, PartMatcher
+from partgrasp_drake.observation import DistanceGrid, cloud_from_drake, observe
+from partgrasp_drake.scoring import grasp_contacts, score_pose, upright_penalty
+from partgrasp_drake.templates import prepare_template, prototype_templates
 from partgrasp_drake.objects import load_object
 from partgrasp_drake.transforms import make_pose, rotate_vectors, transform_points
 
@@ -26,6 +28,11 @@ def single_view(uri, X_WO=None, camera=CAMERA, spacing=0.003, noise=0.001, seed=
     return p_W[vis] + rng.normal(scale=noise, size=(vis.sum(), 3)), X_WO
 
 
+def observed(cloud, views=(CAMERA,), table_z=0.0):
+    """The ObservedCloud the planner would make of ``cloud`` (None if too few points)."""
+    return observe(cloud, table_z=table_z, view_points=np.reshape(views, (-1, 3)))[0]
+
+
 @pytest.fixture(scope="module")
 def dictionary(poc_learner):
     return poc_learner.dictionary_
@@ -33,8 +40,7 @@ def dictionary(poc_learner):
 
 @pytest.fixture(scope="module")
 def matcher(dictionary):
-    return PartMatcher(templates_from_dictionary(dictionary),
-                       MatchingConfig(view_points=(tuple(CAMERA),)))
+    return PartMatcher(prototype_templates(dictionary), MatchingConfig())
 
 
 def test_distance_grid_matches_kd_tree():
@@ -49,7 +55,7 @@ def test_distance_grid_matches_kd_tree():
 
 def test_upright_cylinder_is_grasped_around_its_axis(matcher, dictionary):
     cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/cylinder_medium.sdf")
-    cands = matcher.match(cloud)
+    cands = matcher.match(observed(cloud))
     assert cands and cands == sorted(cands, key=lambda c: c.rank_key)
     best = cands[0]
     assert best.score < 0.2
@@ -79,14 +85,13 @@ def _prototype_on_its_object(dictionary, poc_demos_path, index):
 def test_unseen_back_of_a_part_is_not_punished(dictionary, poc_demos_path):
     p, model, X_WO, X_WG = _prototype_on_its_object(dictionary, poc_demos_path, 0)
     cloud, _ = single_view(model, X_WO)
-    partial = MatchingConfig(view_points=(tuple(CAMERA),))
-    symmetric = MatchingConfig()
-    obs_p, obs_s = preprocess(cloud, partial), preprocess(cloud, symmetric)
+    cfg = MatchingConfig()
+    obs_p, obs_s = observed(cloud), observed(cloud, views=np.zeros((0, 3)))
     rng = np.random.default_rng(0)
-    tp = prepare_template(templates_from_dictionary(dictionary)[0], partial, rng)
+    tp = prepare_template(prototype_templates(dictionary)[0], cfg, rng)
     R, t = X_WG[:3, :3], X_WG[:3, 3]
-    with_views = score_pose(tp, obs_p, R, t, partial, np.array([CAMERA]))
-    without = score_pose(tp, obs_s, R, t, symmetric, np.zeros((0, 3)))
+    with_views = score_pose(tp, obs_p, R, t, cfg, DEFAULT_GRIPPER)
+    without = score_pose(tp, obs_s, R, t, cfg, DEFAULT_GRIPPER)
     assert with_views.cost < 0.15
     assert without.cost > with_views.cost + 0.2   # the hidden half of the band costs 1 a point
     assert with_views.n_vis < 0.7 * len(p.points)
@@ -95,16 +100,15 @@ def test_unseen_back_of_a_part_is_not_punished(dictionary, poc_demos_path):
 def test_observed_points_inside_the_fingers_are_punished(dictionary, poc_demos_path):
     p, model, X_WO, X_WG = _prototype_on_its_object(dictionary, poc_demos_path, 0)
     cloud, _ = single_view(model, X_WO)
-    cfg = MatchingConfig(view_points=(tuple(CAMERA),))
-    obs = preprocess(cloud, cfg)
-    tp = prepare_template(templates_from_dictionary(dictionary)[0], cfg, np.random.default_rng(0))
+    cfg = MatchingConfig()
+    obs = observed(cloud)
+    tp = prepare_template(prototype_templates(dictionary)[0], cfg, np.random.default_rng(0))
     R, t = X_WG[:3, :3], X_WG[:3, 3]
-    base = score_pose(tp, obs, R, t, cfg, np.array([CAMERA]), width=p.width)
+    g = DEFAULT_GRIPPER
+    base = score_pose(tp, obs, R, t, cfg, g, width=p.width)
     # The same pose with the fingers closed to 2 cm: they are now inside the cylinder.
-    squeezed = score_pose(tp, obs, R, t, cfg, np.array([CAMERA]), width=0.02)
-    free = score_pose(tp, obs, R, t, MatchingConfig(view_points=(tuple(CAMERA),),
-                                                    collision_weight=0.0),
-                      np.array([CAMERA]), width=0.02)
+    squeezed = score_pose(tp, obs, R, t, cfg, g, width=0.02)
+    free = score_pose(tp, obs, R, t, MatchingConfig(collision_weight=0.0), g, width=0.02)
     assert squeezed.cost > base.cost + 0.1
     assert free.cost == pytest.approx(base.cost, abs=1e-9)
 
@@ -112,25 +116,30 @@ def test_observed_points_inside_the_fingers_are_punished(dictionary, poc_demos_p
 def test_matching_is_deterministic_and_accepts_drake_clouds(matcher):
     from pydrake.perception import PointCloud
     cloud, _ = single_view("package://partgrasp_drake/objects/poc/box.sdf")
-    a = matcher.match(cloud)
-    b = matcher.match(cloud)
+    a = matcher.match(observed(cloud))
+    b = matcher.match(observed(cloud))
     pc = PointCloud(len(cloud))
     pc.mutable_xyzs()[:] = cloud.T
-    c = matcher.match(pc)
+    c = matcher.match(observed(cloud_from_drake(pc)))
     np.testing.assert_array_equal(cloud_from_drake(pc), cloud.astype(np.float32))
     assert [x.prototype for x in a] == [x.prototype for x in b]
     np.testing.assert_array_equal(a[0].X_WG, b[0].X_WG)
     np.testing.assert_allclose(a[0].X_WG, c[0].X_WG, atol=1e-5)
 
 
-def test_too_few_points_and_junk_give_no_candidates(matcher):
-    assert matcher.match(np.zeros((0, 3))) == []
-    assert matcher.match(np.full((500, 3), np.nan)) == []
-    assert matcher.match(np.random.default_rng(0).normal(size=(10, 3)) * 0.01 + 0.1) == []
+def test_too_few_points_and_junk_give_no_observation():
+    assert observed(np.zeros((0, 3))) is None
+    assert observed(np.full((500, 3), np.nan)) is None
+    assert observed(np.random.default_rng(0).normal(size=(10, 3)) * 0.01 + 0.1) is None
     # The table alone (everything at its height) is removed, leaving nothing.
     flat = np.column_stack([np.random.default_rng(1).uniform(-0.1, 0.1, (2000, 2)),
                             np.zeros(2000)])
-    assert matcher.match(flat) == []
+    obs, counts = observe(flat, table_z=0.0)
+    assert obs is None and counts["object"] == 0 and counts["finite"] == 2000
+    # Outside the workspace box nothing counts, however many points.
+    far = flat + [1000.0, 0.0, 0.1]
+    obs, counts = observe(far, table_z=0.0, workspace=([-0.6] * 3, [0.6] * 3))
+    assert obs is None and counts["in_workspace"] == 0
 
 
 def test_depth_buffer_knows_what_lies_behind_the_seen_surface():
@@ -144,21 +153,20 @@ def test_depth_buffer_knows_what_lies_behind_the_seen_surface():
 
 
 def test_contact_alignment_prefers_closing_square_onto_faces(matcher):
-    from partgrasp_drake.matching import grasp_contacts
     cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/box.sdf")
-    obs = preprocess(cloud, matcher.config)
+    obs = observed(cloud)
     pt = matcher._templates[0]
     top = X_WO[2, 3] + 0.06
     square = make_pose([X_WO[0, 3], X_WO[1, 3], top - 0.02], rpy=[np.pi, 0, 0])    # across 5 cm
     skew = make_pose([X_WO[0, 3], X_WO[1, 3], top - 0.02], rpy=[np.pi, 0, 0.6])
-    _, _, a_square = grasp_contacts(pt, obs, square[:3, :3], square[:3, 3], matcher.config)
-    _, _, a_skew = grasp_contacts(pt, obs, skew[:3, :3], skew[:3, 3], matcher.config)
+    g = DEFAULT_GRIPPER
+    _, _, a_square = grasp_contacts(pt, obs, square[:3, :3], square[:3, 3], matcher.config, g)
+    _, _, a_skew = grasp_contacts(pt, obs, skew[:3, :3], skew[:3, 3], matcher.config, g)
     assert a_square > 0.9 and a_skew < a_square - 0.1
 
 
 def test_upright_penalty_follows_the_demonstrated_up(dictionary):
-    from partgrasp_drake.matching import upright_penalty
-    t = templates_from_dictionary(dictionary)[0]
+    t = prototype_templates(dictionary)[0]
     cfg = MatchingConfig()
     g = dictionary.grasps[dictionary[0].source_grasp]
     X_WG = g.X_OG  # the object standing upright at the origin: as demonstrated

@@ -1,4 +1,6 @@
-"""PartGraspPlanner as a Drake system: ports, caching, bad input."""
+"""PartGraspPlanner as a Drake system: ports, caching, camera poses, the gripper, bad input."""
+
+import json
 
 import numpy as np
 import pytest
@@ -10,10 +12,15 @@ from pydrake.systems.primitives import ConstantValueSource
 
 from partgrasp_drake import PartGraspPlanner
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.systems.planner import (INVALID_INPUT, NO_GRASP, PLANNED, PlannerConfig,
-                                             PlannerStatus, planner_config_from_mapping)
+from partgrasp_drake.gripper import GripperModel
+from partgrasp_drake.planning import GraspPlanner
+from partgrasp_drake.systems.planner import (INVALID_INPUT, NO_GRASP, PLANNED, CameraPoseList,
+                                             PlannerConfig, planner_config_from_mapping)
 
 from test_matching import CAMERA, single_view
+
+CYLINDER = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
+BOX = "package://partgrasp_drake/objects/poc/box.sdf"
 
 
 def drake_cloud(points):
@@ -23,18 +30,30 @@ def drake_cloud(points):
     return pc
 
 
+def camera_pose(eye=CAMERA) -> RigidTransform:
+    return RigidTransform(np.asarray(eye, float))  # only the position matters to the planner
+
+
 @pytest.fixture(scope="module")
 def planner(poc_learner):
-    config = PlannerConfig()
-    config.matching.view_points = (tuple(CAMERA),)
-    return PartGraspPlanner(poc_learner.dictionary_, config)
+    return PartGraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
 
 
-def _diagram(planner, cloud):
+def _diagram(planner, cloud, camera_poses=None, via_collector=False):
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantValueSource(AbstractValue.Make(drake_cloud(cloud))))
     system = builder.AddSystem(planner.clone())
-    builder.Connect(source.get_output_port(), system.get_input_port())
+    builder.Connect(source.get_output_port(), system.GetInputPort("point_cloud"))
+    if camera_poses is not None:
+        if via_collector:  # the way an RgbdSensor's body_pose_in_world would be wired
+            collect = builder.AddSystem(CameraPoseList(len(camera_poses)))
+            for i, X in enumerate(camera_poses):
+                pose = builder.AddSystem(ConstantValueSource(AbstractValue.Make(X)))
+                builder.Connect(pose.get_output_port(), collect.GetInputPort(f"X_WC{i}"))
+            builder.Connect(collect.get_output_port(), system.GetInputPort("camera_poses"))
+        else:
+            poses = builder.AddSystem(ConstantValueSource(AbstractValue.Make(list(camera_poses))))
+            builder.Connect(poses.get_output_port(), system.GetInputPort("camera_poses"))
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     return diagram, system, system.GetMyContextFromRoot(context), source, context
@@ -45,14 +64,14 @@ def test_ports_are_those_of_the_docstring(planner):
     assert ".. pydrake_system::" in doc
     names_in = [planner.get_input_port(i).get_name() for i in range(planner.num_input_ports())]
     names_out = [planner.get_output_port(i).get_name() for i in range(planner.num_output_ports())]
-    assert names_in == ["point_cloud"]
+    assert names_in == ["point_cloud", "camera_poses"]
     assert names_out == ["X_WG", "grasp_width", "grasp_candidates", "status"]
     for n in names_in + names_out:
         assert f"- {n}" in doc
 
 
 def test_plans_a_grasp_on_a_cylinder(planner):
-    cloud, X_WO = single_view("package://partgrasp_drake/objects/poc/cylinder_medium.sdf")
+    cloud, X_WO = single_view(CYLINDER)
     _, system, ctx, _, _ = _diagram(planner, cloud)
     status = system.GetOutputPort("status").Eval(ctx)
     cands = system.GetOutputPort("grasp_candidates").Eval(ctx)
@@ -62,32 +81,75 @@ def test_plans_a_grasp_on_a_cylinder(planner):
     assert isinstance(X_WG, RigidTransform)
     np.testing.assert_allclose(X_WG.GetAsMatrix4(), cands[0].X_WG)
     assert width == cands[0].width and 0.07 < width <= 0.11
-    assert status.planning_ms > 0 and status.n_points > 100
     assert np.linalg.norm(X_WG.translation()[:2] - X_WO[:2, 3]) < 0.015
+    # The status describes the observation, and is JSON-ready.
+    assert status.planning_ms > 0 and status.n_points > 100
+    assert status.n_input == len(cloud) and status.n_object_points <= len(cloud)
+    assert status.view_source == "config" and status.chosen_method == "part"
+    lo, hi = np.array(status.bounds_min), np.array(status.bounds_max)
+    assert np.all(lo >= cloud.min(axis=0) - 1e-9) and np.all(hi <= cloud.max(axis=0) + 1e-9)
+    assert json.loads(json.dumps(status.to_dict()))["bounds_max"] == pytest.approx(list(hi))
 
 
-def test_plans_once_per_cloud(planner, monkeypatch):
-    cloud, _ = single_view("package://partgrasp_drake/objects/poc/box.sdf")
-    system = planner.clone()
-    ctx = system.CreateDefaultContext()
-    system.get_input_port().FixValue(ctx, drake_cloud(cloud))
+def test_plans_once_per_cloud(poc_learner):
+    cloud, _ = single_view(BOX)
+    inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
     calls = []
-    original = system._generator
-    system._generator = lambda p: calls.append(1) or original(p)
+    original = inner.generator
+    inner.generator = lambda obs: calls.append(1) or original(obs)
+    system = PartGraspPlanner(_planner=inner)
+    ctx = system.CreateDefaultContext()
+    system.GetInputPort("point_cloud").FixValue(ctx, drake_cloud(cloud))
     for _ in range(3):
         system.GetOutputPort("X_WG").Eval(ctx)
         system.GetOutputPort("status").Eval(ctx)
         ctx.SetTime(ctx.get_time() + 0.01)  # time passing does not replan
     assert len(calls) == 1
-    # A new cloud is a new plan; the same points again are not.
+    # A new cloud is a new plan.
     moved = cloud + [0.02, 0, 0]
-    system.get_input_port().FixValue(ctx, drake_cloud(moved))
+    system.GetInputPort("point_cloud").FixValue(ctx, drake_cloud(moved))
     X2 = system.GetOutputPort("X_WG").Eval(ctx)
     lo, hi = moved.min(axis=0), moved.max(axis=0)
-    assert len(calls) == 2 and np.all((X2.translation()[:2] > lo[:2]) & (X2.translation()[:2] < hi[:2]))
-    system.get_input_port().FixValue(ctx, drake_cloud(moved))
-    system.GetOutputPort("X_WG").Eval(ctx)
     assert len(calls) == 2
+    assert np.all((X2.translation()[:2] > lo[:2]) & (X2.translation()[:2] < hi[:2]))
+    # So is a new camera pose.
+    system.GetInputPort("camera_poses").FixValue(ctx, [camera_pose()])
+    assert system.GetOutputPort("status").Eval(ctx).view_source == "camera_poses"
+    assert len(calls) == 3
+
+
+@pytest.mark.parametrize("via_collector", [False, True], ids=["constant_list", "collector"])
+def test_camera_poses_port_is_what_visibility_uses(poc_learner, via_collector):
+    """The camera pose through the port gives the plan the same pose in the config gives,
+    and overrides the config."""
+    d = poc_learner.dictionary_
+    cloud, _ = single_view(CYLINDER)
+    told = PartGraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),)))
+    wrong = PartGraspPlanner(d, PlannerConfig(view_points=((-0.45, 0.0, 0.45),)))
+    blind = PartGraspPlanner(d, PlannerConfig())
+    _, s_told, c_told, _, _ = _diagram(told, cloud)
+    _, s_port, c_port, _, _ = _diagram(wrong, cloud, [camera_pose()], via_collector)
+    _, s_blind, c_blind, _, _ = _diagram(blind, cloud)
+    a = s_told.GetOutputPort("grasp_candidates").Eval(c_told)
+    b = s_port.GetOutputPort("grasp_candidates").Eval(c_port)
+    assert s_port.GetOutputPort("status").Eval(c_port).view_source == "camera_poses"
+    assert s_blind.GetOutputPort("status").Eval(c_blind).view_source == "none"
+    assert [c.prototype for c in a] == [c.prototype for c in b]
+    np.testing.assert_allclose(a[0].X_WG, b[0].X_WG, atol=1e-12)
+    # Blind, the unseen back counts against every part: the fit costs more.
+    c = s_blind.GetOutputPort("grasp_candidates").Eval(c_blind)
+    assert c and c[0].score > a[0].score
+
+
+def test_a_smaller_gripper_never_opens_wider_than_its_stroke(poc_learner):
+    small = GripperModel(stroke=0.08)
+    for method in ("part", "whole-object", "antipodal", "centroid"):
+        p = PartGraspPlanner(poc_learner.dictionary_,
+                             PlannerConfig(method=method, gripper=small,
+                                           view_points=(tuple(CAMERA),)))
+        for uri in (CYLINDER, BOX, "package://partgrasp_drake/objects/poc/cylinder_large.sdf"):
+            cands, status = p.plan(single_view(uri)[0])
+            assert all(0 < c.width <= 0.08 + 1e-12 for c in cands), (method, uri)
 
 
 @pytest.mark.parametrize("cloud, code, words", [
@@ -96,7 +158,8 @@ def test_plans_once_per_cloud(planner, monkeypatch):
     (np.random.default_rng(0).normal(size=(12, 3)) * 0.01 + [0, 0, 0.1], NO_GRASP, "only 12"),
     (np.column_stack([np.random.default_rng(0).uniform(-0.1, 0.1, (3000, 2)), np.zeros(3000)]),
      NO_GRASP, "above the table"),
-])
+    (single_view(CYLINDER)[0] + [1000.0, 0.0, 0.0], NO_GRASP, "outside the workspace"),
+], ids=["empty", "nan", "few", "table", "1km"])
 def test_bad_clouds_give_a_status_not_an_exception(planner, cloud, code, words):
     _, system, ctx, _, _ = _diagram(planner, cloud)
     status = system.GetOutputPort("status").Eval(ctx)
@@ -106,26 +169,33 @@ def test_bad_clouds_give_a_status_not_an_exception(planner, cloud, code, words):
     np.testing.assert_array_equal(system.GetOutputPort("X_WG").Eval(ctx).GetAsMatrix4(), np.eye(4))
 
 
-def test_an_exception_while_planning_becomes_a_status(planner):
-    system = planner.clone()
-    system._generator = lambda p: 1 / 0
-    cands, status = system.plan(single_view(
-        "package://partgrasp_drake/objects/poc/box.sdf")[0])
+def test_points_outside_the_workspace_are_ignored(planner):
+    cloud, _ = single_view(CYLINDER)
+    stray = np.vstack([cloud, [[1000.0, 0.0, 0.1]], np.full((5, 3), np.inf)])
+    a, sa = planner.plan(cloud)
+    b, sb = planner.plan(stray)
+    assert sb.code == PLANNED and sb.n_object_points == sa.n_object_points
+    np.testing.assert_allclose(a[0].X_WG, b[0].X_WG)
+
+
+def test_an_exception_while_planning_becomes_a_status(poc_learner):
+    inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig())
+    inner.generator = lambda obs: 1 / 0
+    cands, status = PartGraspPlanner(_planner=inner).plan(single_view(BOX)[0])
     assert cands == [] and status.code == INVALID_INPUT and "planning failed" in status.message
 
 
 def test_config_from_mapping_names_bad_fields():
     c = planner_config_from_mapping({"method": "antipodal", "max_candidates": 3,
-                                     "matching": {"view_points": [[1, 2, 3]], "n_seeds": 8}})
-    assert c.method == "antipodal" and c.matching.view_points == ((1.0, 2.0, 3.0),)
+                                     "view_points": [[1, 2, 3]], "matching": {"n_seeds": 8},
+                                     "gripper": {"stroke": 0.08}})
+    assert c.method == "antipodal" and c.view_points == ((1.0, 2.0, 3.0),)
+    assert c.gripper.stroke == 0.08 and c.gripper.tip_z == GripperModel().tip_z
     with pytest.raises(ConfigError, match=r"planner.method: expected one of"):
         planner_config_from_mapping({"method": "magic"})
     with pytest.raises(ConfigError, match=r"planner.matching: unknown field\(s\) n_seed"):
         planner_config_from_mapping({"matching": {"n_seed": 3}})
     with pytest.raises(ConfigError, match=r"planner.max_candidates"):
         planner_config_from_mapping({"max_candidates": 0})
-
-
-def test_status_round_trip():
-    s = PlannerStatus(PLANNED, "3 grasps", 100, 12, {"collision_at_grasp": 2}, 31.5)
-    assert s.to_dict()["rejections"] == {"collision_at_grasp": 2}
+    with pytest.raises(ConfigError, match=r"planner.gripper.stroke"):
+        planner_config_from_mapping({"gripper": {"stroke": -1.0}})

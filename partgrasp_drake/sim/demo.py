@@ -33,8 +33,8 @@ def poc_demos_path() -> Path:
 def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str:
     from ..cli import learn_dictionary
     from ..figures import plot_grasp_on_cloud
-    from ..systems.planner import PartGraspPlanner, PlannerConfig
-    from ..systems.scene import SceneConfig
+    from ..systems.planner import PartGraspPlanner, planner_config_for
+    from ..systems.scene_config import SceneConfig
     from ..transforms import transform_points
     from .trial import run_trial
 
@@ -50,41 +50,40 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str
     config = SceneConfig()
     config.object.model = object_model
     config.object.x, config.object.y, config.object.yaw_deg = (float(v) for v in object_pose)
-    pc = PlannerConfig(method="part")
+    pc = planner_config_for(config, "part")
     pc.matching.seed = seed
-    pc.matching.view_points = tuple(tuple(c.eye) for c in config.cameras)
     planner = PartGraspPlanner(dictionary, pc)
     log.info("grasping %s from one snapshot ...", object_model)
     result = run_trial(config, grasp_source=planner, record=output / "trial.html")
-    cands, status = planner.last_plan or ([], None)
     record = result.to_dict()
-    record["plan"] = {**(status.to_dict() if status else {}),
-                      **({"best": cands[0].to_dict()} if cands else {})}
     write_json_atomic(output / "trial.json", record)
+    # What the planner decided, as its output ports said at the end of the trial.
+    plan = result.plan or {}
+    status, best = plan.get("status") or {}, plan.get("best")
 
     picture = output / "fig10_grasp_on_cloud.png"
-    if cands:
-        best = cands[0]
-        proto = dictionary[best.prototype]
-        title = (f"prototype {best.prototype} ({proto.grasp_type}, {proto.roi.name}) on the "
-                 f"observed cloud: fit cost {best.score:.3f}")
-        plot_grasp_on_cloud(planner.last_cloud, best.X_WG, best.width, picture, title,
-                            transform_points(best.X_WG, proto.points))
+    cloud = result.snapshot_points if result.snapshot_points is not None else np.zeros((1, 3))
+    if best:
+        proto = dictionary[best["prototype"]]
+        X_WG = np.asarray(best["X_WG"])
+        title = (f"prototype {best['prototype']} ({proto.grasp_type}, {proto.roi.name}) on the "
+                 f"observed cloud: fit cost {best['score']:.3f}")
+        plot_grasp_on_cloud(cloud, X_WG, best["width"], picture, title,
+                            transform_points(X_WG, proto.points))
     else:
-        plot_grasp_on_cloud(planner.last_cloud if planner.last_cloud is not None
-                            else np.zeros((1, 3)), np.eye(4), 0.11, picture,
-                            f"no grasp: {status.message if status else 'not planned'}")
+        plot_grasp_on_cloud(cloud, np.eye(4), pc.gripper.stroke, picture,
+                            f"no grasp: {status.get('message', 'not planned')}")
     lines = [
         f"dictionary: {len(dictionary)} prototypes from {len(learner.candidates_)} candidates "
         f"({t_learn:.1f} s) -> {output / 'dictionary.npz'}",
         f"figures: {', '.join(str(f) for f in figures)}",
         f"novel object: {object_model}",
-        f"plan: {status.code if status else '-'} ({status.message if status else ''}), "
-        f"{status.planning_ms:.0f} ms" if status else "plan: -",
+        f"plan: {status['code']} ({status['message']}), {status['planning_ms']:.0f} ms"
+        if status else "plan: -",
     ]
-    if cands:
-        lines.append(f"chosen grasp: prototype {cands[0].prototype}, fit cost "
-                     f"{cands[0].score:.3f}, opening {cands[0].width * 1000:.0f} mm")
+    if best:
+        lines.append(f"chosen grasp: prototype {best['prototype']}, fit cost "
+                     f"{best['score']:.3f}, opening {best['width'] * 1000:.0f} mm")
     lines += [
         f"trial: {'SUCCESS' if result.success else 'FAILED (' + str(result.failure_reason) + ')'}"
         f", lifted {result.lift_height * 100:.1f} cm -> {output / 'trial.json'}",

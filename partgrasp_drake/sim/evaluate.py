@@ -110,14 +110,13 @@ def _init_worker(dictionary_path, method, log_level):
 
 
 def make_planner(dictionary_path, method: str):
-    """The planner system for evaluation trials (view point = the default camera)."""
-    from ..systems.planner import PartGraspPlanner, PlannerConfig
-    from ..systems.scene import SceneConfig
+    """The planner system for evaluation trials, configured for the evaluation's scene."""
+    from ..generators import LEARNED
+    from ..systems.planner import PartGraspPlanner, planner_config_for
+    from ..systems.scene_config import SceneConfig
 
-    config = PlannerConfig(method=method)
-    config.matching.view_points = tuple(tuple(c.eye) for c in SceneConfig().cameras)
-    dictionary = dictionary_path if method in ("part", "per-example", "whole-object") else None
-    return PartGraspPlanner(dictionary, config)
+    config = planner_config_for(SceneConfig(), method)
+    return PartGraspPlanner(dictionary_path if method in LEARNED else None, config)
 
 
 def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
@@ -133,21 +132,21 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
     config.object.model = obj.model
     config.object.x, config.object.y, config.object.yaw_deg = x, y, yaw
     config.object.rest_rpy_deg = obj.rest_rpy_deg
-    system = planner.clone()
-    result = run_trial(config, grasp_source=system, record=record)
-    cands, status = system.last_plan or ([], None)
-    best = cands[0] if cands else None
+    result = run_trial(config, grasp_source=planner.clone(), record=record)
+    # What the planner decided, as its status and grasp_candidates ports said.
+    plan = result.plan or {}
+    status, best = plan.get("status") or {}, plan.get("best")
     return {
         "object": obj.name, "group": obj.group, "trial": trial, "seed": s, "planner": method,
         "X_WO": result.X_WO,
-        "X_WG": best.X_WG.tolist() if best is not None else None,
-        "grasp_width": best.width if best is not None else None,
-        "prototype": best.prototype if best is not None else None,
-        "score": best.score if best is not None else None,
-        "planning_ms": status.planning_ms if status is not None else None,
-        "plan_status": status.code if status is not None else None,
-        "plan_message": status.message if status is not None else None,
-        "rejections": status.rejections if status is not None else {},
+        "X_WG": best["X_WG"] if best else None,
+        "grasp_width": best["width"] if best else None,
+        "prototype": best["prototype"] if best else None,
+        "score": best["score"] if best else None,
+        "planning_ms": status.get("planning_ms"),
+        "plan_status": status.get("code"),
+        "plan_message": status.get("message"),
+        "rejections": status.get("rejections", {}),
         "success": bool(result.success), "failure_reason": result.failure_reason,
         "lift_height": result.lift_height, "slip_distance": result.slip_distance,
         "sim_wall_s": result.wall_time,
@@ -258,7 +257,7 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
              planner: str = "part", output=None, summary_json=None, resume: bool = False,
              workers: int = 1, progress=None) -> dict:
     """Runs the evaluation; returns the summary (see ``summarize``)."""
-    from ..baselines import METHODS
+    from ..generators import LEARNED, METHODS
 
     if planner not in METHODS:
         raise ConfigError(f"--planner: expected one of {list(METHODS)}, got {planner!r}")
@@ -267,7 +266,7 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     if workers < 1:
         raise ConfigError(f"--workers: expected >= 1, got {workers}")
     objects = load_objects_file(objects_path)
-    if planner in ("part", "per-example", "whole-object"):
+    if planner in LEARNED:
         from ..dictionary import PartDictionary
         PartDictionary.load(dictionary_path)  # fail now, with a clear message, if unreadable
     output = Path(output) if output else None

@@ -1,0 +1,41 @@
+"""What every grasp generator returns: ``GraspCandidate``.
+
+A candidate is a gripper pose ``X_WG`` (G in the world, see ``gripper``), the
+opening to command, and how it was found and ranked. The part planner
+(``matching``) and the baselines (``baselines``) produce them; the collision
+filter (``filtering``) keeps or rejects them; ``generators`` says which
+generator a planner ``method`` uses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class GraspCandidate:
+    """A grasp hypothesis: where to put the gripper, how wide to open it, how good it is."""
+
+    X_WG: np.ndarray
+    #: The opening to command: an executor opens the gripper to exactly this (metres).
+    width: float
+    #: Template index: a prototype (part), candidate (per-example) or grasp (whole-object);
+    #: -1 for geometric generators.
+    prototype: int
+    score: float          # fit cost: mean truncated cost per point, 0 (perfect) .. ~1
+    rank_key: float       # score plus preferences; candidates are sorted by it
+    n_observed: int = 0   # observed points inside the ROI
+    n_visible: int = 0    # template points the camera could see
+    clearance: float = 0.0  # free space beside the grasped surface, per side (m)
+    distance_to_centroid: float = 0.0
+    #: The generator that proposed it (a planner method name).
+    method: str = ""
+
+    def to_dict(self) -> dict:
+        return {"X_WG": np.asarray(self.X_WG).tolist(), "width": self.width,
+                "prototype": self.prototype, "score": self.score, "rank_key": self.rank_key,
+                "n_observed": self.n_observed, "n_visible": self.n_visible,
+                "clearance": self.clearance, "distance_to_centroid": self.distance_to_centroid,
+                "method": self.method}

@@ -1,0 +1,265 @@
+"""The whole planning pipeline as plain Python: raw cloud in, ranked collision-free grasps out.
+
+``GraspPlanner(dictionary, config).plan(points, camera_positions)`` observes
+the cloud once (``observation.observe``: workspace crop, table removal,
+voxel averaging, what each camera saw), runs the configured generator
+(``generators``) on that one ``ObservedCloud``, and filters the candidates
+(``filtering``) against the same observation and the static scene.
+``systems.planner.PartGraspPlanner`` is this in a Drake ``LeafSystem``.
+
+Facts about the world come in the ``PlannerConfig`` (the table, the
+gripper, the executor's motion, the workspace) or, for the cameras, with
+each plan; ``systems.planner.planner_config_for`` derives them from a
+``SceneConfig``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ._config import from_mapping
+from .baselines import BaselineConfig
+from .errors import ConfigError
+from .filtering import FilterConfig, GraspFilter, StaticScene
+from .generators import LEARNED, METHODS, make_generator
+from .gripper import DEFAULT_GRIPPER, GripperModel
+from .matching import MatchingConfig
+from .observation import ObservationConfig, observe
+from .schedule import SequencerConfig
+from .transforms import make_pose
+
+log = logging.getLogger(__name__)
+
+PLANNED, NO_GRASP, INVALID_INPUT = "planned", "no_grasp", "invalid_input"
+
+
+@dataclass
+class Workspace:
+    """The box of W in which the object may be; points outside it are ignored (metres)."""
+
+    #: Centre of the box; None: above the table's centre, (0, 0, table_z) (0 without a table).
+    center: tuple[float, float, float] | None = None
+    half_extents: tuple[float, float, float] = (0.6, 0.6, 0.6)
+
+    def box(self, table_z: float | None) -> tuple[np.ndarray, np.ndarray]:
+        c = np.asarray(self.center if self.center is not None
+                       else (0.0, 0.0, table_z or 0.0), float)
+        h = np.asarray(self.half_extents, float)
+        return c - h, c + h
+
+
+@dataclass
+class StaticModel:
+    """A model of the static scene, welded to W at ``translation`` and ``rpy_deg``."""
+
+    model: str
+    translation: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def X_WM(self) -> np.ndarray:
+        return make_pose(self.translation, rpy=np.radians(self.rpy_deg))
+
+
+@dataclass
+class PlannerConfig:
+    """How the planner plans (lengths in metres), and what it knows of the world."""
+
+    #: part (the dictionary's prototypes) | per-example | whole-object | antipodal | centroid
+    method: str = "part"
+    # -- the world -------------------------------------------------------------------------
+    #: The gripper that executes the grasps.
+    gripper: GripperModel = DEFAULT_GRIPPER
+    #: The executor's motion: safe height and pre-grasp distance are checked for collisions.
+    motion: SequencerConfig = field(default_factory=SequencerConfig)
+    #: World height of the table top: points at or below it are not the object (None: no
+    #: table).
+    table_z: float | None = 0.0
+    #: The static scene for the gripper's collision check (e.g. the table model); empty:
+    #: a slab with its top at ``table_z``.
+    static_models: list[StaticModel] = field(default_factory=list)
+    workspace: Workspace = field(default_factory=Workspace)
+    #: Camera positions in W, used when the camera poses do not come with the cloud.
+    view_points: tuple[tuple[float, float, float], ...] = ()
+    # -- the method ------------------------------------------------------------------------
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    matching: MatchingConfig = field(default_factory=MatchingConfig)
+    baselines: BaselineConfig = field(default_factory=BaselineConfig)
+    filtering: FilterConfig = field(default_factory=FilterConfig)
+    #: Length of the ranked, filtered candidate list.
+    max_candidates: int = 5
+    #: Check the gripper's Drake model against the static scene with SceneGraph queries.
+    check_static_scene: bool = True
+
+    def validate(self, where: str = "planner") -> None:
+        """Raises ``ConfigError`` naming the field when a value is out of range."""
+        if self.method not in METHODS:
+            raise ConfigError(f"{where}.method: expected one of {list(METHODS)}, "
+                              f"got {self.method!r}")
+        if self.max_candidates < 1:
+            raise ConfigError(f"{where}.max_candidates: expected >= 1, got {self.max_candidates}")
+        views = np.asarray(self.view_points, float)
+        if views.size and (views.ndim != 2 or views.shape[1] != 3):
+            raise ConfigError(f"{where}.view_points: expected a list of [x, y, z]")
+        if not np.all(np.asarray(self.workspace.half_extents, float) > 0):
+            raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
+        for name, sub in (("gripper", self.gripper), ("motion", self.motion),
+                          ("observation", self.observation)):
+            try:
+                sub.validate(f"{where}.{name}")
+            except ValueError as e:
+                raise ConfigError(str(e)) from None
+
+
+def planner_config_from_mapping(data, where: str = "planner") -> PlannerConfig:
+    """A ``PlannerConfig`` from a mapping (e.g. YAML), with errors naming the field."""
+    return from_mapping(PlannerConfig, data, where)
+
+
+@dataclass(frozen=True)
+class PlannerStatus:
+    """What the planner did: ``code`` is planned, no_grasp or invalid_input."""
+
+    code: str
+    message: str
+    n_points: int = 0                   # observed object points, voxel-averaged
+    n_candidates: int = 0               # before filtering
+    rejections: dict = field(default_factory=dict)   # reason -> count
+    planning_ms: float = 0.0
+    n_input: int = 0                    # points in the cloud as given
+    n_object_points: int = 0            # finite, in the workspace, above the table
+    #: Lowest and highest corner of the observed object points' box (None: none seen).
+    bounds_min: tuple | None = None
+    bounds_max: tuple | None = None
+    #: Where the camera positions came from: camera_poses (port), config, or none.
+    view_source: str = "none"
+    #: The generator of the chosen grasp (a method name; "" when none).
+    chosen_method: str = ""
+
+    def to_dict(self) -> dict:
+        return {"code": self.code, "message": self.message, "n_points": self.n_points,
+                "n_candidates": self.n_candidates, "rejections": dict(self.rejections),
+                "planning_ms": self.planning_ms, "n_input": self.n_input,
+                "n_object_points": self.n_object_points,
+                "bounds_min": None if self.bounds_min is None else list(self.bounds_min),
+                "bounds_max": None if self.bounds_max is None else list(self.bounds_max),
+                "view_source": self.view_source, "chosen_method": self.chosen_method}
+
+
+def points_array(cloud) -> np.ndarray:
+    """(N, 3) points of a Drake ``PointCloud`` (anything with ``xyzs()``) or an array-like."""
+    if hasattr(cloud, "xyzs"):
+        return np.asarray(cloud.xyzs(), dtype=float).T
+    a = np.asarray(cloud, dtype=float)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"expected an (N, 3) array of points, got shape {a.shape}")
+    return a
+
+
+def camera_positions(camera_poses) -> np.ndarray:
+    """(K, 3) positions of cameras given as ``RigidTransform``s or 4x4 poses ``X_WC``."""
+    out = []
+    for X in camera_poses:
+        if hasattr(X, "translation"):
+            out.append(np.asarray(X.translation(), float))
+        else:
+            X = np.asarray(X, float)
+            if X.shape != (4, 4):
+                raise ValueError(f"a camera pose must be a RigidTransform or 4x4, got {X.shape}")
+            out.append(X[:3, 3])
+    p = np.asarray(out, float).reshape(-1, 3)
+    if not np.all(np.isfinite(p)):
+        raise ValueError("a camera pose is not finite")
+    return p
+
+
+class GraspPlanner:
+    """Plans grasps on clouds with one prepared generator and filter (see the module doc).
+
+    ``dictionary`` is a ``PartDictionary`` (``None`` is allowed for the
+    antipodal and centroid methods). Build once; ``plan`` per cloud.
+    """
+
+    def __init__(self, dictionary=None, config: PlannerConfig | None = None):
+        self.config = config or PlannerConfig()
+        self.config.validate()
+        c = self.config
+        if c.method in LEARNED and dictionary is None:
+            raise ConfigError(f"planner.method: {c.method!r} needs a dictionary")
+        self.dictionary = dictionary
+        self.generator = make_generator(c.method, dictionary, c.matching, c.baselines,
+                                        c.gripper, c.motion.pregrasp_distance)
+        scene = None
+        if c.check_static_scene:
+            scene = StaticScene(c.gripper, c.table_z,
+                                [(m.model, m.X_WM()) for m in c.static_models],
+                                margin=c.filtering.margin)
+        self.filter = GraspFilter(c.filtering, scene, c.gripper, c.motion)
+
+    def observe(self, cloud, camera_poses=None):
+        """``(obs, status)``: the observation of ``cloud``, or None and the status saying why."""
+        c = self.config
+        try:
+            p = points_array(cloud)
+            views, source = (camera_positions(camera_poses), "camera_poses") \
+                if camera_poses is not None else (np.asarray(c.view_points, float), "config")
+        except ValueError as e:
+            return None, PlannerStatus(INVALID_INPUT, str(e))
+        views = views.reshape(-1, 3)
+        source = source if len(views) else "none"
+        base = dict(n_input=len(p), view_source=source)
+        if len(p) == 0:
+            return None, PlannerStatus(INVALID_INPUT, "the point cloud is empty", **base)
+        obs, counts = observe(p, c.observation, table_z=c.table_z,
+                              workspace=c.workspace.box(c.table_z), view_points=views,
+                              occlusion=c.matching.occlusion_weight > 0)
+        base["n_object_points"] = counts["object"]
+        if obs is not None:
+            lo, hi = obs.bounds
+            return obs, PlannerStatus(PLANNED, "", n_points=len(obs.points),
+                                      bounds_min=tuple(lo), bounds_max=tuple(hi), **base)
+        if counts["finite"] == 0:
+            return None, PlannerStatus(INVALID_INPUT,
+                                       f"all {len(p)} points are NaN or infinite", **base)
+        if counts["in_workspace"] == 0:
+            lo, hi = c.workspace.box(c.table_z)
+            return None, PlannerStatus(
+                NO_GRASP, f"the cloud lies outside the workspace (none of its "
+                f"{counts['finite']} finite points within {np.round(lo, 3).tolist()} .. "
+                f"{np.round(hi, 3).tolist()} m)", **base)
+        return None, PlannerStatus(
+            NO_GRASP, f"only {counts['object']} object points above the table in the "
+            f"workspace (need {c.observation.min_points})", **base)
+
+    def plan(self, cloud, camera_poses=None):
+        """``(candidates, status)`` for a cloud in W; never raises on a bad cloud."""
+        t0 = time.perf_counter()
+        try:
+            cands, status = self._plan(cloud, camera_poses)
+        except Exception as e:  # never let a bad cloud take a simulation down
+            log.warning("planning failed", exc_info=True)
+            cands, status = [], PlannerStatus(INVALID_INPUT, f"planning failed: {e}")
+        ms = (time.perf_counter() - t0) * 1e3
+        return cands, replace(status, planning_ms=ms)
+
+    def _plan(self, cloud, camera_poses):
+        obs, status = self.observe(cloud, camera_poses)
+        if obs is None:
+            return [], status
+        candidates = self.generator(obs)
+        if not candidates:
+            return [], replace(status, code=NO_GRASP,
+                                message="no grasp hypothesis fits the cloud")
+        result = self.filter.filter(candidates, obs.points, self.config.max_candidates)
+        n = len(candidates)
+        if not result.accepted:
+            counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))
+            return [], replace(status, code=NO_GRASP, n_candidates=n, rejections=result.counts,
+                                message=f"all {n} candidates rejected ({counts})")
+        return result.accepted, replace(status, code=PLANNED, n_candidates=n,
+                                         rejections=result.counts,
+                                         message=f"{len(result.accepted)} grasps",
+                                         chosen_method=result.accepted[0].method)
