@@ -10,11 +10,10 @@ Drake.
     dictionary.save("dict.npz")
 """
 
-__version__ = "0.1.0"
-
-from .dictionary import PartDictionary, PartDictionaryLearner, Prototype  # noqa: E402
-from .demos import Demonstrations, GraspExample, load_demos  # noqa: E402
-from .errors import PartGraspError  # noqa: E402
+from ._version import __version__
+from .demos import Demonstrations, GraspExample, load_demos
+from .dictionary import PartDictionary, PartDictionaryLearner, Prototype
+from .errors import PartGraspError
 
 
 def __getattr__(name):

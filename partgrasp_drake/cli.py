@@ -98,27 +98,9 @@ def _parse_clusters(text: str):
     return k
 
 
-def learn_dictionary(demos_path, output, clusters="auto", figures=None, seed=0, rois=None,
-                     spacing=0.004, distance="auto"):
-    """The ``learn`` command as a function: fit, save, and optionally draw the figures."""
-    from .dictionary import PartDictionaryLearner
-    from .figures import write_learning_figures
-
-    learner = PartDictionaryLearner(rois=rois, spacing=spacing, n_clusters=clusters,
-                                    distance=distance, random_state=seed)
-    try:
-        learner.fit(demos_path)
-    except ValueError as e:
-        if isinstance(e, PartGraspError):
-            raise
-        raise ConfigError(f"{demos_path}: {e}") from None
-    dictionary = learner.dictionary_
-    dictionary.save(output)
-    written = write_learning_figures(dictionary, figures) if figures else []
-    return learner, written
-
-
 def _cmd_learn(args) -> int:
+    from .learning import learn_dictionary
+
     learner, figures = learn_dictionary(args.demos, args.output, _parse_clusters(args.clusters),
                                         args.figures, args.seed, args.rois, args.spacing,
                                         args.distance)

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
+from ._version import __version__
 from ._io import atomic_path
 from .clustering import (default_n_components, default_sigma, eigengap_n_clusters,
                          gram_matrix, kernel_pca, low_rank_affinity, medoids, normalized_cuts)

@@ -31,7 +31,7 @@ def poc_demos_path() -> Path:
 
 
 def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str:
-    from ..cli import learn_dictionary
+    from ..learning import learn_dictionary
     from ..figures import plot_grasp_on_cloud
     from ..systems.planner import PartGraspPlanner, PlannerConfig
     from ..systems.scene import SceneConfig
