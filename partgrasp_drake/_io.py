@@ -56,4 +56,17 @@ def load_yaml(path: str | os.PathLike, error: type[PartGraspError]) -> Any:
     try:
         return yaml.safe_load(path.read_text())
     except yaml.YAMLError as e:
-        raise error(f"{path}: not valid YAML: {e}") from None
+        raise error(f"{path}: not valid YAML: {_yaml_problem(e)}") from None
+    except UnicodeDecodeError as e:
+        raise error(f"{path}: not a text file ({e.reason} at byte {e.start})") from None
+
+
+def _yaml_problem(e: yaml.YAMLError) -> str:
+    """pyyaml's multi-line message as one line: where, then what."""
+    mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+    problem = getattr(e, "problem", None) or getattr(e, "context", None)
+    if mark is not None and problem:
+        context = getattr(e, "context", None)
+        what = f"{problem} ({context})" if context and context != problem else problem
+        return f"line {mark.line + 1}, column {mark.column + 1}: {what}"
+    return " ".join(str(e).split())

@@ -16,19 +16,22 @@ naming the file, the entry and the field at fault.
 
 from __future__ import annotations
 
-import math
+import typing
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
+from ._config import NonEmptyStr, Vector3, from_mapping
 from ._io import load_yaml
 from .errors import DemoFileError
 from .gripper import MAX_OPENING
 from .models import resolve_uri
 from .transforms import make_pose
 
-GRASP_TYPES = ("cylindrical", "parallel", "pinch")
+GraspType = Literal["cylindrical", "parallel", "pinch"]
+GRASP_TYPES = typing.get_args(GraspType)
 
 
 @dataclass(frozen=True)
@@ -53,80 +56,66 @@ class Demonstrations:
         return len(self.grasps)
 
 
+# The file's layout; ``from_mapping`` checks it field by field, the rest is checked below.
+@dataclass(frozen=True)
+class _Pose:
+    translation: Vector3
+    rpy_deg: Vector3 = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class _ObjectEntry:
+    model: NonEmptyStr
+
+
+@dataclass(frozen=True)
+class _GraspEntry:
+    object: NonEmptyStr
+    type: GraspType
+    X_OG: _Pose
+    width: float | None = None
+
+
+@dataclass(frozen=True)
+class _DemosFile:
+    objects: dict[str, _ObjectEntry]
+    grasps: list[_GraspEntry]
+
+
 def _fail(where: str, msg: str):
     raise DemoFileError(f"{where}: {msg}")
-
-
-def _check_keys(where, entry, required, optional=()):
-    if not isinstance(entry, dict):
-        _fail(where, f"expected a mapping, got {type(entry).__name__}")
-    unknown = set(entry) - set(required) - set(optional)
-    if unknown:
-        _fail(where, f"unknown key(s) {sorted(unknown)}; expected "
-              f"{sorted(set(required) | set(optional))}")
-    missing = [k for k in required if k not in entry]
-    if missing:
-        _fail(where, f"missing key(s) {missing}")
-
-
-def _vector3(where, value) -> np.ndarray:
-    if (not isinstance(value, (list, tuple)) or len(value) != 3
-            or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-            or not all(math.isfinite(v) for v in value)):
-        _fail(where, f"expected a list of 3 finite numbers, got {value!r}")
-    return np.asarray(value, dtype=float)
-
-
-def parse_pose(where: str, entry) -> np.ndarray:
-    """``{translation: [x, y, z], rpy_deg: [r, p, y]}`` -> 4x4 pose (rpy_deg optional)."""
-    _check_keys(where, entry, ["translation"], ["rpy_deg"])
-    p = _vector3(f"{where}.translation", entry["translation"])
-    rpy = _vector3(f"{where}.rpy_deg", entry.get("rpy_deg", [0, 0, 0]))
-    return make_pose(p, np.radians(rpy))
 
 
 def parse_demos(data, source: str | Path = "<demos>", base_dir: Path | None = None
                 ) -> Demonstrations:
     """Validates the parsed YAML of a demonstrations file (see module docstring)."""
     src = str(source)
-    _check_keys(src, data, ["objects", "grasps"])
-    objects_in = data["objects"]
-    if not isinstance(objects_in, dict) or not objects_in:
+    spec = from_mapping(_DemosFile, data, file=src, error=DemoFileError)
+    if not spec.objects:
         _fail(f"{src}: objects", "expected a non-empty mapping of name -> {model: PATH}")
     objects: dict[str, Path] = {}
-    for name, entry in objects_in.items():
-        where = f"{src}: objects.{name}"
-        _check_keys(where, entry, ["model"])
-        if not isinstance(entry["model"], str):
-            _fail(f"{where}.model", f"expected a file path or package:// URI, got {entry['model']!r}")
+    for name, entry in spec.objects.items():
+        where = f"{src}: objects.{name}.model"
         try:
-            path = resolve_uri(entry["model"], base_dir)
+            path = resolve_uri(entry.model, base_dir)
         except FileNotFoundError as e:
-            _fail(f"{where}.model", str(e))
+            _fail(where, str(e))
         if not path.is_file():
-            _fail(f"{where}.model", f"model file {path} not found")
-        objects[str(name)] = path
-    grasps_in = data["grasps"]
-    if not isinstance(grasps_in, list) or not grasps_in:
+            _fail(where, f"model file {path} not found")
+        objects[name] = path
+    if not spec.grasps:
         _fail(f"{src}: grasps", "expected a non-empty list of grasps")
     grasps = []
-    for i, entry in enumerate(grasps_in):
+    for i, g in enumerate(spec.grasps):
         where = f"{src}: grasps[{i}]"
-        _check_keys(where, entry, ["object", "type", "X_OG"], ["width"])
-        if entry["object"] not in objects:
-            _fail(f"{where}.object", f"unknown object {entry['object']!r}; "
+        if g.object not in objects:
+            _fail(f"{where}.object", f"unknown object {g.object!r}; "
                   f"the objects section defines {sorted(objects)}")
-        if entry["type"] not in GRASP_TYPES:
-            _fail(f"{where}.type", f"expected one of {list(GRASP_TYPES)}, got {entry['type']!r}")
-        width = entry.get("width")
-        if width is not None:
-            if (not isinstance(width, (int, float)) or isinstance(width, bool)
-                    or not 0 < width <= MAX_OPENING):
-                _fail(f"{where}.width", f"expected a number in (0, {MAX_OPENING}] metres "
-                      f"(the gripper's opening), got {width!r}")
-            width = float(width)
-        grasps.append(GraspExample(entry["object"], entry["type"],
-                                   parse_pose(f"{where}.X_OG", entry["X_OG"]), width))
+        if g.width is not None and not 0 < g.width <= MAX_OPENING:
+            _fail(f"{where}.width", f"expected a number in (0, {MAX_OPENING}] metres "
+                  f"(the gripper's opening), got {g.width!r}")
+        X_OG = make_pose(np.asarray(g.X_OG.translation), np.radians(g.X_OG.rpy_deg))
+        grasps.append(GraspExample(g.object, g.type, X_OG, g.width))
     return Demonstrations(objects, grasps, Path(source) if base_dir else None)
 
 

@@ -18,12 +18,16 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 import time
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from sklearn.base import BaseEstimator
+from sklearn.utils import check_random_state
+from sklearn.utils._param_validation import Integral, Interval, Real, StrOptions
 
 from ._version import __version__
 from ._io import atomic_path
@@ -33,22 +37,13 @@ from .demos import Demonstrations, load_demos
 from .dissimilarity import T_DEFAULT, distance_matrix
 from .errors import DictionaryFileError
 from .objects import DEFAULT_SPACING
-from .parts import DEFAULT_MIN_POINTS, ROI, ROIConfig, extract_candidates, load_roi_config
+from .parts import (DEFAULT_MIN_POINTS, ROI, PartCandidate, ROIConfig, extract_candidates,
+                    load_roi_config)
 
 log = logging.getLogger(__name__)
 
 FORMAT = "partgrasp_drake.PartDictionary"
 FORMAT_VERSION = 1
-
-
-@dataclass(frozen=True)
-class Candidate:
-    """A part candidate as kept in the dictionary's training experience."""
-
-    points: np.ndarray   # (n, 3) in G
-    normals: np.ndarray  # (n, 3) outward unit normals in G
-    grasp_index: int
-    roi: ROI
 
 
 @dataclass(frozen=True)
@@ -95,7 +90,7 @@ class PartDictionary:
 
     prototypes: list[Prototype]
     grasps: list[DemoGrasp]
-    candidates: list[Candidate]
+    candidates: list[PartCandidate]
     labels: np.ndarray            # cluster (= prototype index) of each candidate
     embedding: np.ndarray         # (n_candidates, d) kernel-PCA coordinates
     distance_matrix: np.ndarray   # (n_candidates, n_candidates)
@@ -191,6 +186,14 @@ def _unpack(path, pts, off, what):
     return [pts[a:b] for a, b in zip(off[:-1], off[1:])]
 
 
+def _candidate(c, points, normals, grasps) -> PartCandidate:
+    # The file keeps only the grasp index; the rest comes from that grasp.
+    g = grasps[int(c["grasp_index"])]
+    roi = ROI(c["roi"]["name"], tuple(c["roi"]["center"]), tuple(c["roi"]["half_extents"]))
+    return PartCandidate(points, normals, int(c["grasp_index"]), g.object, g.grasp_type, roi,
+                         g.width, g.X_OG)
+
+
 def _from_arrays(path, a) -> PartDictionary:
     need = ["metadata", "candidate_points", "candidate_normals", "candidate_offsets",
             "whole_object_points", "whole_object_normals",
@@ -225,9 +228,7 @@ def _from_arrays(path, a) -> PartDictionary:
         grasps = [DemoGrasp(g["object"], g["grasp_type"], float(g["width"]),
                             np.asarray(g["X_OG"], dtype=float), w, wn)
                   for g, w, wn in zip(meta["grasps"], whole, whole_n, strict=True)]
-        candidates = [Candidate(p, n, int(c["grasp_index"]),
-                                ROI(c["roi"]["name"], tuple(c["roi"]["center"]),
-                                    tuple(c["roi"]["half_extents"])))
+        candidates = [_candidate(c, p, n, grasps)
                       for c, p, n in zip(meta["candidates"], cand_clouds, cand_normals,
                                          strict=True)]
         labels = np.asarray(a["labels"], dtype=int)
@@ -249,7 +250,7 @@ def _from_arrays(path, a) -> PartDictionary:
                           D, meta.get("params", {}))
 
 
-class PartDictionaryLearner:
+class PartDictionaryLearner(BaseEstimator):
     """Learns a ``PartDictionary`` from demonstrated grasps (scikit-learn style).
 
     Parameters
@@ -277,20 +278,37 @@ class PartDictionaryLearner:
         Distance-matrix implementation (see ``dissimilarity``).
     n_jobs : int or None
         joblib workers for the distance matrix (None: the active joblib config).
-    random_state : int
-        Seed for surface sampling and clustering: same inputs, same seed,
-        same dictionary.
+    random_state : int, RandomState or None
+        Seed for surface sampling and clustering: same inputs, same int seed,
+        same dictionary. A ``RandomState`` or ``None`` draws the seed (it is
+        recorded in ``seed_`` and the dictionary's ``params``).
 
     Fitted attributes (after ``fit``): ``candidates_``, ``distance_matrix_``,
     ``sigma_``, ``gram_``, ``n_components_``, ``embedding_``, ``affinity_``,
     ``n_clusters_``, ``labels_``, ``medoid_indices_``, ``dictionary_``,
-    ``timings_`` (seconds per stage).
+    ``seed_``, ``timings_`` (seconds per stage).
     """
+
+    _parameter_constraints: dict = {
+        "rois": [None, str, os.PathLike, ROIConfig],
+        "spacing": [Interval(Real, 0, None, closed="neither")],
+        "T": [Interval(Real, 0, None, closed="neither")],
+        "sigma": [StrOptions({"auto"}), Interval(Real, 0, None, closed="neither")],
+        "n_components": [StrOptions({"auto"}), Interval(Integral, 1, None, closed="left")],
+        "n_clusters": [StrOptions({"auto"}), Interval(Integral, 1, None, closed="left")],
+        "max_clusters": [None, Interval(Integral, 2, None, closed="left")],
+        "min_points": [Interval(Integral, 1, None, closed="left")],
+        "distance": [StrOptions({"auto", "exact", "fast"})],
+        "n_jobs": [None, Integral],
+        # Seeds feed numpy's default_rng too, which takes no negative ints.
+        "random_state": [None, Interval(Integral, 0, 2 ** 32 - 1, closed="both"),
+                         np.random.RandomState],
+    }
 
     def __init__(self, rois=None, spacing: float = DEFAULT_SPACING, T: float = T_DEFAULT,
                  sigma="auto", n_components="auto", n_clusters="auto",
                  max_clusters: int | None = None, min_points: int = DEFAULT_MIN_POINTS,
-                 distance: str = "auto", n_jobs: int | None = None, random_state: int = 0):
+                 distance: str = "auto", n_jobs: int | None = None, random_state=0):
         self.rois = rois
         self.spacing = spacing
         self.T = T
@@ -303,30 +321,23 @@ class PartDictionaryLearner:
         self.n_jobs = n_jobs
         self.random_state = random_state
 
-    def _check_params(self):
-        def positive(name, v):
-            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0):
-                raise ValueError(f"{name} must be a positive number, got {v!r}")
-        positive("spacing", self.spacing)
-        positive("T", self.T)
-        for name in ("sigma", "n_components", "n_clusters"):
-            v = getattr(self, name)
-            if v != "auto":
-                positive(name, v)
-        for name in ("n_components", "n_clusters"):
-            v = getattr(self, name)
-            if v != "auto" and int(v) != v:
-                raise ValueError(f"{name} must be 'auto' or an integer, got {v!r}")
-        if self.distance not in ("auto", "exact", "fast"):
-            raise ValueError(f"distance must be 'auto', 'exact' or 'fast', got {self.distance!r}")
+    def _seed(self) -> int:
+        """The integer seed of this fit: an int ``random_state`` as is (so that a seed keeps
+        giving the same dictionary), else one draw from ``check_random_state``."""
+        if isinstance(self.random_state, Integral):
+            return int(self.random_state)
+        return int(check_random_state(self.random_state).randint(np.iinfo(np.int32).max))
 
-    def fit(self, demos: Demonstrations | str | Path) -> "PartDictionaryLearner":
-        """Learns the dictionary; returns ``self`` (the result is ``self.dictionary_``)."""
-        self._check_params()
+    def fit(self, demos: Demonstrations | str | Path, y=None) -> "PartDictionaryLearner":
+        """Learns the dictionary; returns ``self`` (the result is ``self.dictionary_``).
+
+        ``y`` is ignored (scikit-learn's signature for unsupervised estimators).
+        """
+        self._validate_params()
         if not isinstance(demos, Demonstrations):
             demos = load_demos(demos)
         rois = self.rois if isinstance(self.rois, ROIConfig) else load_roi_config(self.rois)
-        seed = int(self.random_state)
+        seed = self._seed()
         timings = {}
 
         t0 = time.perf_counter()
@@ -366,7 +377,6 @@ class PartDictionaryLearner:
             width = g.width if g.width is not None else rois[g.grasp_type].default_width
             grasps.append(DemoGrasp(g.object, g.grasp_type, width, g.X_OG, whole[gi].points,
                                     whole[gi].normals))
-        kept = [Candidate(c.points, c.normals, c.grasp_index, c.roi) for c in cands]
         protos = []
         for i, m in enumerate(med):
             members = np.flatnonzero(labels == i)
@@ -389,8 +399,9 @@ class PartDictionaryLearner:
         self.n_clusters_ = k
         self.labels_ = labels
         self.medoid_indices_ = med
+        self.seed_ = seed
         self.timings_ = timings
-        self.dictionary_ = PartDictionary(protos, grasps, kept, labels, X, D, params)
+        self.dictionary_ = PartDictionary(protos, grasps, cands, labels, X, D, params)
         return self
 
 

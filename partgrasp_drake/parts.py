@@ -15,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ._config import NonEmptyStr, Vector3, from_mapping
 from ._io import load_yaml
-from .demos import GRASP_TYPES, Demonstrations
+from .demos import Demonstrations, GraspType
 from .errors import ConfigError
 from .gripper import MAX_OPENING
 from .objects import DEFAULT_SPACING, ObjectModel, load_object
@@ -32,9 +33,14 @@ DEFAULT_MIN_POINTS = 20
 class ROI:
     """A box region of interest in G: ``center`` and ``half_extents`` (metres)."""
 
-    name: str
-    center: tuple[float, float, float]
-    half_extents: tuple[float, float, float]
+    name: NonEmptyStr
+    center: Vector3
+    half_extents: Vector3
+
+    def validate(self, where: str) -> None:
+        if not all(h > 0 for h in self.half_extents):
+            raise ValueError(f"{where}.half_extents: expected a list of 3 positive numbers, "
+                             f"got {list(self.half_extents)}")
 
     def bounded(self, width: float) -> "ROI":
         """The ROI with its x half-extent clipped to the finger opening (``width / 2``)."""
@@ -45,22 +51,34 @@ class ROI:
         return np.all(np.abs(np.asarray(p_GQ) - np.asarray(self.center))
                       <= np.asarray(self.half_extents), axis=1)
 
-    @property
-    def volume(self) -> float:
-        return float(np.prod(2 * np.asarray(self.half_extents)))
-
 
 @dataclass(frozen=True)
 class GraspTypeConfig:
     default_width: float
     rois: tuple[ROI, ...]
 
+    def validate(self, where: str) -> None:
+        if not 0 < self.default_width <= MAX_OPENING:
+            raise ValueError(f"{where}.default_width: expected a number in (0, {MAX_OPENING}], "
+                             f"got {self.default_width!r}")
+        if not self.rois:
+            raise ValueError(f"{where}.rois: expected a non-empty list")
+        names = [r.name for r in self.rois]
+        for i, name in enumerate(names):
+            if name in names[:i]:
+                raise ValueError(f"{where}.rois[{i}].name: expected a unique string, "
+                                 f"got {name!r}")
+
 
 @dataclass(frozen=True)
 class ROIConfig:
     """ROI sets per grasp type (see ``partgrasp_drake/rois.yaml``)."""
 
-    grasp_types: dict[str, GraspTypeConfig]
+    grasp_types: dict[GraspType, GraspTypeConfig]
+
+    def validate(self, where: str) -> None:
+        if not self.grasp_types:
+            raise ValueError(f"{where}: grasp_types: expected a mapping of grasp type -> ROI set")
 
     def rois_for(self, grasp_type: str) -> tuple[ROI, ...]:
         return self[grasp_type].rois
@@ -72,50 +90,15 @@ class ROIConfig:
         return self.grasp_types[grasp_type]
 
 
-def _number_list(where, v, n, positive=False):
-    ok = (isinstance(v, (list, tuple)) and len(v) == n
-          and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
-          and all(np.isfinite(v)) and (not positive or all(x > 0 for x in v)))
-    if not ok:
-        raise ConfigError(f"{where}: expected a list of {n} {'positive ' if positive else ''}"
-                          f"numbers, got {v!r}")
-    return tuple(float(x) for x in v)
-
-
 def parse_roi_config(data, source: str = "<rois>") -> ROIConfig:
-    if not isinstance(data, dict) or set(data) - {"format_version", "grasp_types"}:
-        raise ConfigError(f"{source}: expected keys 'format_version' and 'grasp_types'")
-    if data.get("format_version") != ROI_FORMAT_VERSION:
+    """Validates the parsed YAML of an ROI file (``format_version`` and ``grasp_types``)."""
+    # The version first: a file of another version may have other fields.
+    version = data.get("format_version") if isinstance(data, dict) else None
+    if version != ROI_FORMAT_VERSION:
         raise ConfigError(f"{source}: format_version must be {ROI_FORMAT_VERSION}, "
-                          f"got {data.get('format_version')!r}")
-    types_in = data.get("grasp_types")
-    if not isinstance(types_in, dict) or not types_in:
-        raise ConfigError(f"{source}: grasp_types: expected a mapping of grasp type -> ROI set")
-    out = {}
-    for gtype, entry in types_in.items():
-        where = f"{source}: grasp_types.{gtype}"
-        if gtype not in GRASP_TYPES:
-            raise ConfigError(f"{where}: unknown grasp type; expected one of {list(GRASP_TYPES)}")
-        if not isinstance(entry, dict) or set(entry) != {"default_width", "rois"}:
-            raise ConfigError(f"{where}: expected exactly the keys 'default_width' and 'rois'")
-        w = entry["default_width"]
-        if not isinstance(w, (int, float)) or not 0 < w <= MAX_OPENING:
-            raise ConfigError(f"{where}.default_width: expected a number in (0, {MAX_OPENING}], "
-                              f"got {w!r}")
-        if not isinstance(entry["rois"], list) or not entry["rois"]:
-            raise ConfigError(f"{where}.rois: expected a non-empty list")
-        rois, names = [], set()
-        for i, r in enumerate(entry["rois"]):
-            rw = f"{where}.rois[{i}]"
-            if not isinstance(r, dict) or set(r) != {"name", "center", "half_extents"}:
-                raise ConfigError(f"{rw}: expected exactly the keys name, center, half_extents")
-            if not isinstance(r["name"], str) or r["name"] in names:
-                raise ConfigError(f"{rw}.name: expected a unique string, got {r['name']!r}")
-            names.add(r["name"])
-            rois.append(ROI(r["name"], _number_list(f"{rw}.center", r["center"], 3),
-                            _number_list(f"{rw}.half_extents", r["half_extents"], 3, True)))
-        out[gtype] = GraspTypeConfig(float(w), tuple(rois))
-    return ROIConfig(out)
+                          f"got {version!r}")
+    body = {k: v for k, v in data.items() if k != "format_version"}
+    return from_mapping(ROIConfig, body, file=source)
 
 
 def load_roi_config(path: str | Path | None = None) -> ROIConfig:

@@ -37,53 +37,7 @@ log = logging.getLogger(__name__)
 PLACEMENT_RANGE = 0.04  # metres either side of the workspace centre
 
 
-@dataclass(frozen=True)
-class EvalObject:
-    name: str
-    model: str          # resolved file path
-    rest_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    group: str = ""
-
-
-def load_objects_file(path) -> list[EvalObject]:
-    """Reads OBJECTS.yaml (``objects:`` list of name, model, rest_rpy_deg?, group?)."""
-    path = Path(path)
-    data = load_yaml(path, ConfigError)
-    if not isinstance(data, dict) or set(data) != {"objects"}:
-        raise ConfigError(f"{path}: expected one top-level key 'objects' (a list)")
-    entries = data["objects"]
-    if not isinstance(entries, list) or not entries:
-        raise ConfigError(f"{path}: objects: expected a non-empty list")
-    out, names = [], set()
-    for i, e in enumerate(entries):
-        where = f"{path}: objects[{i}]"
-        if not isinstance(e, dict):
-            raise ConfigError(f"{where}: expected a mapping with name and model")
-        unknown = set(e) - {"name", "model", "rest_rpy_deg", "group"}
-        if unknown:
-            raise ConfigError(f"{where}: unknown key(s) {sorted(unknown)}; expected name, "
-                              "model, rest_rpy_deg, group")
-        for key in ("name", "model"):
-            if not isinstance(e.get(key), str) or not e[key]:
-                raise ConfigError(f"{where}.{key}: expected a string")
-        if e["name"] in names:
-            raise ConfigError(f"{where}.name: duplicate object name {e['name']!r}")
-        names.add(e["name"])
-        try:
-            model = resolve_uri(e["model"], path.parent)
-        except FileNotFoundError as err:
-            raise ConfigError(f"{where}.model: {err}") from None
-        if not model.is_file():
-            raise ConfigError(f"{where}.model: model file {model} not found")
-        rpy = e.get("rest_rpy_deg", [0, 0, 0])
-        if (not isinstance(rpy, list) or len(rpy) != 3
-                or not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in rpy)):
-            raise ConfigError(f"{where}.rest_rpy_deg: expected a list of 3 numbers (degrees)")
-        group = e.get("group", "")
-        if not isinstance(group, str):
-            raise ConfigError(f"{where}.group: expected a string")
-        out.append(EvalObject(e["name"], str(model), tuple(float(v) for v in rpy), group))
-    return out
+from ..object_sets import EvalObject, load_objects_file  # noqa: E402 (moved there)
 
 
 def trial_seed(seed: int, object_name: str, trial: int) -> int:
