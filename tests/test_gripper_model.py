@@ -1,4 +1,9 @@
-"""The gripper SDF (models/gripper/wsg50_style.sdf) is the gripper of gripper.py."""
+"""The gripper SDF (models/gripper/wsg50_style.sdf) is the gripper of gripper.py, and
+``GripperModel.from_sdf`` reads a gripper's numbers from its SDF."""
+
+import dataclasses
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -8,7 +13,11 @@ from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
 from partgrasp_drake import gripper
-from partgrasp_drake.models import GRIPPER_URI, add_package
+from partgrasp_drake.errors import ModelError
+from partgrasp_drake.gripper import DEFAULT_GRIPPER, GripperModel
+from partgrasp_drake.models import GRIPPER_URI, add_package, models_dir, resolve_uri
+
+OUR_SDF = models_dir() / "gripper" / "wsg50_style.sdf"
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +53,13 @@ def test_collision_geometry_matches_gripper_py(gripper_plant, width):
     geometry = _collision_geometry(plant, scene_graph, instance, width)
 
     (palm_shape, X_palm), = geometry["body"]
-    palm = gripper.palm_box()
+    palm = DEFAULT_GRIPPER.palm_box()
     assert isinstance(palm_shape, Box)
     np.testing.assert_allclose(palm_shape.size(), 2 * palm.half_extents, atol=1e-9)
     np.testing.assert_allclose(X_palm[:3, 3], palm.center, atol=1e-9)
     np.testing.assert_allclose(X_palm[:3, :3], np.eye(3), atol=1e-9)
 
-    expected_boxes = {b.name: b for b in gripper.finger_boxes(width)}
+    expected_boxes = {b.name: b for b in DEFAULT_GRIPPER.finger_boxes(width)}
     stud_centres = []
     for name in ("left_finger", "right_finger"):
         boxes = [(s, X) for s, X in geometry[name] if isinstance(s, Box)]
@@ -98,3 +107,112 @@ def test_joints_actuators_frame_and_friction(gripper_plant):
     left_ids = plant.GetCollisionGeometriesForBody(plant.GetBodyByName("left_finger", instance))
     right_ids = plant.GetCollisionGeometriesForBody(plant.GetBodyByName("right_finger", instance))
     assert all(inspector.CollisionFiltered(a, b) for a in left_ids for b in right_ids)
+
+
+# --- GripperModel.from_sdf -------------------------------------------------------------------
+
+LENGTHS = [f.name for f in dataclasses.fields(GripperModel)
+           if f.name not in ("model", "palm_body", "left_joint", "right_joint", "grasp_frame")]
+
+
+def _assert_model(got: GripperModel, expected: GripperModel):
+    for name in LENGTHS:
+        np.testing.assert_allclose(getattr(got, name), getattr(expected, name), atol=1e-9,
+                                   err_msg=name)
+    for name in ("palm_body", "left_joint", "right_joint", "grasp_frame"):
+        assert getattr(got, name) == getattr(expected, name), name
+
+
+def test_from_sdf_of_our_gripper_is_the_default_gripper():
+    by_path = GripperModel.from_sdf(OUR_SDF)
+    _assert_model(by_path, DEFAULT_GRIPPER)
+    # The same file, spelt as a path rather than as our package URL.
+    assert Path(by_path.model).resolve() == resolve_uri(DEFAULT_GRIPPER.model).resolve()
+    assert GripperModel.from_sdf(GRIPPER_URI) == DEFAULT_GRIPPER
+
+
+def _edit(text, *subs):
+    for old, new in subs:
+        assert old in text or re.search(old, text, re.S), old
+        text = re.sub(old, new, text, flags=re.S)
+    return text
+
+
+def _write_sdf(tmp_path, text, name="g.sdf"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+# An 80 mm stroke and 10 x 30 x 100 mm fingers (inner faces still 1.5 mm behind the studs).
+NARROW = [(r"<lower>-0\.055</lower>", "<lower>-0.04</lower>"),
+          (r"<upper>0\.055</upper>", "<upper>0.04</upper>"),
+          (r"0\.014 0\.022 0\.08", "0.010 0.030 0.10"),
+          (r"-0\.0085 0 -0\.022", "-0.0065 0 -0.03"),
+          (r"0\.0085 0 -0\.022", "0.0065 0 -0.03")]
+STUDS = r'<collision name="stud_\d+">.*?</collision>'
+
+
+def test_from_sdf_reads_another_stroke_and_finger_size(tmp_path):
+    path = _write_sdf(tmp_path, _edit(OUR_SDF.read_text(), *NARROW))
+    got = GripperModel.from_sdf(path)
+    expected = dataclasses.replace(DEFAULT_GRIPPER, stroke=0.08, finger_thickness_x=0.010,
+                                   finger_depth_y=0.030, finger_base_z=-0.08, tip_z=0.02)
+    _assert_model(got, expected)
+    assert got.model == str(path)
+    # The fingers at the new stroke sit where the SDF puts them.
+    right = got.finger_boxes(0.08)[1]
+    np.testing.assert_allclose(right.center, [0.04 + 0.0015 + 0.005, 0, -0.03], atol=1e-9)
+
+
+def test_from_sdf_of_fingers_without_studs_has_no_inset(tmp_path):
+    # Without studs the box's inner face is the pad: move it onto the pad plane.
+    text = _edit(OUR_SDF.read_text(), *NARROW[:3], (STUDS, ""),
+                 (r"-0\.0085 0 -0\.022", "-0.005 0 -0.03"), (r"0\.0085 0 -0\.022", "0.005 0 -0.03"))
+    got = GripperModel.from_sdf(_write_sdf(tmp_path, text))
+    assert got.pad_inset == pytest.approx(0.0, abs=1e-12)
+    assert (got.pad_width_y, got.pad_length_z) == pytest.approx((0.030, 0.10), abs=1e-9)
+
+
+def test_named_joints_and_palm_are_honoured_and_checked():
+    g = GripperModel.from_sdf(OUR_SDF, palm_body="body", left_joint="left_finger_sliding_joint",
+                              right_joint="right_finger_sliding_joint")
+    _assert_model(g, DEFAULT_GRIPPER)
+    with pytest.raises(ModelError, match="no joint named 'thumb'"):
+        GripperModel.from_sdf(OUR_SDF, left_joint="thumb")
+    with pytest.raises(ModelError, match="palm body 'hand'"):
+        GripperModel.from_sdf(OUR_SDF, palm_body="hand")
+
+
+@pytest.mark.parametrize("subs, frame, message", [
+    ([], "nope", r"no frame named 'nope'"),
+    ([(r'name="right_finger_sliding_joint" type="prismatic"',
+       'name="right_finger_sliding_joint" type="revolute"')], "grasp_frame",
+     r"expected two prismatic finger joints, found 1 \(left_finger_sliding_joint\)"),
+    ([(r'<collision name="palm_collision">.*?</collision>', "")], "grasp_frame",
+     r"no box collision geometry on palm body 'body'"),
+    ([(r'<collision name="finger_collision">.*?</collision>', "")], "grasp_frame",
+     r"no box collision geometry on finger body"),
+    ([(r"<upper>0\.055</upper>", "<upper>0.05</upper>")], "grasp_frame",
+     r"asymmetric fingers: .* opens to -0.055 m but .* to 0.05 m"),
+    ([(r"(?<!-)0\.0085 0 -0\.022 0 0 0</pose>\s*<geometry><box><size>0\.014 0\.022 0\.08",
+       "0.0085 0 -0.022 0 0 0</pose><geometry><box><size>0.014 0.022 0.09")], "grasp_frame",
+     r"asymmetric fingers: left_finger and right_finger differ in base_z, tip_z"),
+])
+def test_bad_gripper_models_give_one_line_model_errors(tmp_path, subs, frame, message):
+    path = _write_sdf(tmp_path, _edit(OUR_SDF.read_text(), *subs))
+    with pytest.raises(ModelError, match=message) as info:
+        GripperModel.from_sdf(path, frame)
+    assert str(path) in str(info.value) and "\n" not in str(info.value)
+
+
+def test_missing_and_unparsable_files(tmp_path):
+    with pytest.raises(ModelError, match="missing.sdf: file not found"):
+        GripperModel.from_sdf(tmp_path / "missing.sdf")
+    with pytest.raises(ModelError, match="file not found"):
+        GripperModel.from_sdf("package://partgrasp_drake/gripper/none.sdf")
+    broken = _write_sdf(tmp_path, "<sdf version='1.9'><model name='x'><link name='a'>",
+                        "broken.sdf")
+    with pytest.raises(ModelError, match="broken.sdf: not a model Drake can load") as info:
+        GripperModel.from_sdf(broken)
+    assert "\n" not in str(info.value)
