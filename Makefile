@@ -17,11 +17,11 @@ $(STAMP): pyproject.toml
 
 # Whole suite, simulation tests included (they are marked `sim`).
 test: install
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q --durations=15
 
 # Everything but the Drake simulation tests, for quick iteration.
 test-fast: install
-	$(BIN)/python -m pytest -q -m "not sim"
+	$(BIN)/python -m pytest -q --durations=15 -m "not sim"
 
 demo: install
 	$(BIN)/partgrasp demo --output out/demo

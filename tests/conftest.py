@@ -19,3 +19,16 @@ def poc_learner():
     from partgrasp_drake import PartDictionaryLearner
 
     return PartDictionaryLearner(random_state=0).fit(POC_DEMOS)
+
+
+@pytest.fixture
+def write_yaml(tmp_path):
+    """``write_yaml(data, name)``: ``data`` (a mapping, or raw text) as a YAML file in tmp_path."""
+    import yaml
+
+    def write(data, name="file.yaml"):
+        path = tmp_path / name
+        path.write_text(data if isinstance(data, str) else yaml.safe_dump(data))
+        return path
+
+    return write

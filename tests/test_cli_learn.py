@@ -4,6 +4,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from partgrasp_drake import PartDictionary
 from partgrasp_drake.cli import main
@@ -44,3 +45,15 @@ def test_bad_input_exits_2_with_a_message(tmp_path):
                         str(tmp_path / "x.npz"), "--clusters", "lots"], capture_output=True,
                        text=True)
     assert r.returncode == 2 and "--clusters" in r.stderr
+
+
+@pytest.mark.parametrize("flags, name", [(["--spacing", "-0.004"], "spacing"),
+                                         (["--seed", "-3"], "random_state")])
+def test_bad_learner_parameters_exit_2_with_one_line(poc_demos_path, tmp_path, capsys, flags,
+                                                     name):
+    out = tmp_path / "d.npz"
+    assert main(["learn", str(poc_demos_path), "-o", str(out), *flags]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"partgrasp learn: error: The '{name}' parameter of "
+                          "PartDictionaryLearner must be")
+    assert err.count("\n") == 1 and not out.exists()

@@ -2,16 +2,9 @@
 
 import numpy as np
 import pytest
-import yaml
 
 from partgrasp_drake.demos import load_demos
 from partgrasp_drake.errors import DemoFileError
-
-
-def _write(tmp_path, data, name="demos.yaml"):
-    path = tmp_path / name
-    path.write_text(yaml.safe_dump(data) if not isinstance(data, str) else data)
-    return path
 
 
 def _valid():
@@ -29,7 +22,7 @@ def test_poc_demos_load(poc_demos_path):
     np.testing.assert_allclose(np.abs(g.X_OG[:3, 0]), [0, 1, 0], atol=1e-12)
 
 
-def test_relative_model_paths_resolve_against_the_file(tmp_path):
+def test_relative_model_paths_resolve_against_the_file(tmp_path, write_yaml):
     (tmp_path / "objs").mkdir()
     from partgrasp_drake.models import models_dir
 
@@ -37,35 +30,46 @@ def test_relative_model_paths_resolve_against_the_file(tmp_path):
         (models_dir() / "objects/poc/cylinder_small.sdf").read_text())
     data = _valid()
     data["objects"]["cyl"]["model"] = "objs/c.sdf"
-    d = load_demos(_write(tmp_path, data))
+    d = load_demos(write_yaml(data, "demos.yaml"))
     assert d.objects["cyl"] == tmp_path / "objs" / "c.sdf"
 
 
 @pytest.mark.parametrize("mutate, message", [
-    (lambda d: d.update(extra=1), r"unknown key\(s\) \['extra'\]"),
+    (lambda d: d.update(extra=1), r"demos.yaml: unknown field\(s\) extra"),
     (lambda d: d["grasps"][0].update(object="nope"), r"grasps\[0\]\.object: unknown object 'nope'"),
     (lambda d: d["grasps"][0].update(type="power"), r"grasps\[0\]\.type: expected one of"),
     (lambda d: d["grasps"][0].update(width=0.5), r"grasps\[0\]\.width: expected a number in"),
     (lambda d: d["grasps"][0]["X_OG"].update(translation=[0, "a", 0]),
      r"grasps\[0\]\.X_OG\.translation: expected a list of 3 finite numbers"),
-    (lambda d: d["grasps"][0]["X_OG"].update(rpy_deg=[0, 0]), r"X_OG\.rpy_deg: expected a list of 3"),
-    (lambda d: d["grasps"][0]["X_OG"].update(quat=[1, 0, 0, 0]), r"X_OG: unknown key"),
-    (lambda d: d["grasps"][0].pop("X_OG"), r"grasps\[0\]: missing key\(s\) \['X_OG'\]"),
+    (lambda d: d["grasps"][0]["X_OG"].update(rpy_deg=[0, 90]),
+     r"demos.yaml: grasps\[0\]\.X_OG\.rpy_deg: expected a list of 3 finite numbers, got \[0, 90\]$"),
+    (lambda d: d["grasps"][0]["X_OG"].update(rpy_deg=[float("nan"), 0, 0]),
+     r"X_OG\.rpy_deg: expected a list of 3 finite numbers, got \[nan, 0, 0\]"),
+    (lambda d: d["grasps"][0].update(width=float("inf")), r"grasps\[0\]\.width: expected a finite number"),
+    (lambda d: d["grasps"][0].update(object=["cyl"]), r"grasps\[0\]\.object: expected a string, got \['cyl'\]"),
+    (lambda d: d["grasps"][0].update(type=["parallel"]), r"grasps\[0\]\.type: expected one of"),
+    (lambda d: d["grasps"][0]["X_OG"].update(quat=[1, 0, 0, 0]), r"X_OG: unknown field\(s\) quat"),
+    (lambda d: d["grasps"][0].pop("X_OG"), r"grasps\[0\]: missing field\(s\) X_OG"),
+    (lambda d: d["objects"]["cyl"].update(model=""), r"objects\.cyl\.model: expected a non-empty string"),
+    (lambda d: d.update(grasps={"object": "cyl"}), r"demos.yaml: grasps: expected a list"),
     (lambda d: d["objects"]["cyl"].update(model="nowhere.sdf"), r"objects\.cyl\.model: model file .* not found"),
     (lambda d: d["objects"]["cyl"].update(model="package://drake_models/x.sdf"), r"objects\.cyl\.model: .*offline"),
     (lambda d: d.update(grasps=[]), r"grasps: expected a non-empty list"),
 ])
-def test_bad_demos_name_file_entry_and_field(tmp_path, mutate, message):
+def test_bad_demos_name_file_entry_and_field(write_yaml, mutate, message):
     data = _valid()
     mutate(data)
-    path = _write(tmp_path, data)
+    path = write_yaml(data, "demos.yaml")
     with pytest.raises(DemoFileError, match=message) as e:
         load_demos(path)
-    assert str(path) in str(e.value)
+    assert str(e.value).startswith(f"{path}: ") and "\n" not in str(e.value)
 
 
-def test_not_yaml_and_missing_file(tmp_path):
-    with pytest.raises(DemoFileError, match="not valid YAML"):
-        load_demos(_write(tmp_path, "objects: [unclosed"))
+def test_not_yaml_is_one_line_with_the_position_and_missing_file(tmp_path, write_yaml):
+    path = write_yaml("objects: {a: 1}\ngrasps: [unclosed\n", "demos.yaml")
+    with pytest.raises(DemoFileError, match=r"demos.yaml: not valid YAML: line 3, column 1: "
+                                            r"expected ',' or '\]'") as e:
+        load_demos(path)
+    assert "\n" not in str(e.value)
     with pytest.raises(DemoFileError, match="file not found"):
         load_demos(tmp_path / "nothing.yaml")

@@ -5,6 +5,8 @@ import zipfile
 
 import numpy as np
 import pytest
+from sklearn.base import clone
+from sklearn.utils._param_validation import InvalidParameterError
 
 from partgrasp_drake import PartDictionary, PartDictionaryLearner
 from partgrasp_drake.clustering import normalized_affinity_spectrum
@@ -85,15 +87,37 @@ def test_auto_cluster_count_matches_inspection(poc_learner):
     assert np.argmax(gaps) + 2 == 8 and np.sort(gaps)[-1] > 1.5 * np.sort(gaps)[-2]
 
 
-def test_same_seed_same_dictionary_and_a_fixed_k_is_honoured(poc_demos_path, poc_learner):
-    again = PartDictionaryLearner(random_state=0).fit(poc_demos_path)
+def test_a_clone_fits_to_the_same_dictionary_and_a_fixed_k_is_honoured(poc_demos_path,
+                                                                       poc_learner):
+    again = clone(poc_learner)
+    assert not hasattr(again, "dictionary_")  # a clone is unfitted: same parameters only
+    again.fit(poc_demos_path)
     np.testing.assert_array_equal(again.labels_, poc_learner.labels_)
     np.testing.assert_array_equal(again.distance_matrix_, poc_learner.distance_matrix_)
-    assert [p.candidate_index for p in again.dictionary_] == \
-        [p.candidate_index for p in poc_learner.dictionary_]
-    other = PartDictionaryLearner(random_state=5, n_clusters=5).fit(poc_demos_path)
+    for a, b in zip(again.dictionary_, poc_learner.dictionary_, strict=True):
+        assert a.candidate_index == b.candidate_index
+        np.testing.assert_array_equal(a.points, b.points)
+    # An int seed is used as is; a RandomState draws one, recorded with the dictionary.
+    assert poc_learner.seed_ == 0 and poc_learner.dictionary_.params["random_state"] == 0
+    other = PartDictionaryLearner(random_state=np.random.RandomState(5), n_clusters=5)
+    other.fit(poc_demos_path)
     assert other.n_clusters_ == 5 and len(other.dictionary_) == 5
+    assert other.dictionary_.params["random_state"] == other.seed_ != 0
     assert not np.array_equal(other.candidates_[0].points, poc_learner.candidates_[0].points)
+
+
+def test_get_params_and_set_params_round_trip():
+    learner = PartDictionaryLearner(n_clusters=5, spacing=0.005, distance="fast", random_state=3)
+    params = learner.get_params()
+    assert set(params) == {"rois", "spacing", "T", "sigma", "n_components", "n_clusters",
+                           "max_clusters", "min_points", "distance", "n_jobs", "random_state"}
+    assert (params["n_clusters"], params["spacing"], params["distance"],
+            params["random_state"]) == (5, 0.005, "fast", 3)
+    other = PartDictionaryLearner().set_params(**params)
+    assert other.get_params() == params
+    assert other.set_params(n_clusters="auto").n_clusters == "auto"
+    with pytest.raises(ValueError, match="Invalid parameter 'clusters'"):
+        learner.set_params(clusters=3)
 
 
 def test_save_and_load_round_trip(poc_learner, tmp_path):
@@ -160,12 +184,20 @@ def test_bad_dictionary_files_give_clear_errors(poc_learner, tmp_path):
     assert zipfile.is_zipfile(good)
 
 
-def test_learner_parameter_errors(poc_demos_path):
-    with pytest.raises(ValueError, match="spacing"):
-        PartDictionaryLearner(spacing=-1).fit(poc_demos_path)
-    with pytest.raises(ValueError, match="n_clusters"):
-        PartDictionaryLearner(n_clusters=2.5).fit(poc_demos_path)
-    with pytest.raises(ValueError, match="distance"):
-        PartDictionaryLearner(distance="cosine").fit(poc_demos_path)
-    with pytest.raises(ValueError, match="n_clusters=40"):
+@pytest.mark.parametrize("params, name", [
+    ({"spacing": -1}, "spacing"), ({"T": float("nan")}, "T"), ({"n_clusters": 2.5}, "n_clusters"),
+    ({"n_components": 0}, "n_components"), ({"sigma": "median"}, "sigma"),
+    ({"distance": "cosine"}, "distance"), ({"random_state": -1}, "random_state"),
+    ({"random_state": "zero"}, "random_state"), ({"rois": 3}, "rois"),
+    ({"max_clusters": 1}, "max_clusters"), ({"min_points": 0}, "min_points"),
+])
+def test_bad_parameters_are_named_before_any_work(params, name):
+    # The demonstrations file does not exist: validation must fail first.
+    with pytest.raises(InvalidParameterError,
+                       match=rf"The '{name}' parameter of PartDictionaryLearner must be"):
+        PartDictionaryLearner(**params).fit("no-such-demos.yaml")
+
+
+def test_more_clusters_than_candidates(poc_demos_path):
+    with pytest.raises(ValueError, match="n_clusters=40 but there are 27 candidates"):
         PartDictionaryLearner(n_clusters=40).fit(poc_demos_path)

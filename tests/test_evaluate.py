@@ -1,45 +1,15 @@
-"""Evaluation bookkeeping: objects file, seeds, results file, summary (no simulation)."""
+"""Evaluation bookkeeping: seeds, results file, summary (no simulation).
+
+The objects file is tested in test_object_sets.py."""
 
 import json
 
 import pytest
-import yaml
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.sim.evaluate import (format_summary, load_objects_file, read_results,
+from partgrasp_drake.sim.evaluate import (format_summary, read_results,
                                           summarize, trial_placement, trial_seed,
                                           wilson_interval)
-
-
-def _objects(tmp_path, entries):
-    p = tmp_path / "objects.yaml"
-    p.write_text(yaml.safe_dump({"objects": entries}))
-    return p
-
-
-def test_objects_file(tmp_path):
-    objs = load_objects_file(_objects(tmp_path, [
-        {"name": "a", "model": "package://partgrasp_drake/objects/poc/box.sdf", "group": "easy"},
-        {"name": "b", "model": "package://partgrasp_drake/objects/poc/cylinder_small.sdf",
-         "rest_rpy_deg": [90, 0, 0]}]))
-    assert [o.name for o in objs] == ["a", "b"] and objs[1].rest_rpy_deg == (90.0, 0.0, 0.0)
-    assert objs[0].group == "easy" and objs[1].group == ""
-
-
-@pytest.mark.parametrize("entries, message", [
-    ([{"name": "a"}], r"objects\[0\]\.model: expected a string"),
-    ([{"name": "a", "model": "nope.sdf"}], r"objects\[0\]\.model: model file .* not found"),
-    ([{"name": "a", "model": "package://partgrasp_drake/objects/poc/box.sdf", "pose": 1}],
-     r"unknown key\(s\) \['pose'\]"),
-    ([{"name": "a", "model": "package://partgrasp_drake/objects/poc/box.sdf",
-       "rest_rpy_deg": [1, 2]}], r"rest_rpy_deg: expected a list of 3 numbers"),
-    ([{"name": "a", "model": "package://partgrasp_drake/objects/poc/box.sdf"}] * 2,
-     r"objects\[1\]\.name: duplicate"),
-    ([], "non-empty list"),
-])
-def test_bad_objects_file(tmp_path, entries, message):
-    with pytest.raises(ConfigError, match=message):
-        load_objects_file(_objects(tmp_path, entries))
 
 
 def test_trial_seeds_and_placements_are_reproducible_and_in_range():

@@ -49,6 +49,7 @@ def installed(tmp_path_factory):
     return tmp, site
 
 
+@pytest.mark.packaging
 def test_models_resolve_inside_the_installed_package(installed):
     tmp, site = installed
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}

@@ -2,6 +2,8 @@
 
 import logging
 
+from importlib import resources
+
 import numpy as np
 import pytest
 import yaml
@@ -35,8 +37,12 @@ def test_candidates_are_object_surface_inside_the_roi_in_G(poc_demos_path):
     cands, whole = extract_candidates(demos, seed=0)
     assert len(cands) == 27
     models = {n: load_object(p, n) for n, p in demos.objects.items()}
+    configured = {r.name: r for t in ("cylindrical", "parallel", "pinch")
+                  for r in load_roi_config().rois_for(t)}
     for c in cands:
-        assert np.all(c.roi.contains(c.points))
+        # The candidate keeps its ROI clipped to its grasp's opening.
+        assert c.roi == configured[c.roi.name].bounded(c.width)
+        assert c.roi.half_extents[0] <= c.width / 2
         # Back in O, the points are samples of the object's surface ...
         p_OQ = transform_points(c.X_OG, c.points)
         cloud, _ = models[c.object].sample_surface(0.004, object_seed(0, c.object))
@@ -62,18 +68,26 @@ def test_small_candidates_are_dropped_with_a_warning(poc_demos_path, caplog, tmp
 
 @pytest.mark.parametrize("mutate, message", [
     (lambda c: c.update(format_version=2), "format_version must be 1"),
-    (lambda c: c["grasp_types"].update(power={}), "unknown grasp type"),
+    (lambda c: c["grasp_types"].update(power={}),
+     r"grasp_types: unknown key 'power'; expected one of \['cylindrical', 'parallel', 'pinch'\]"),
     (lambda c: c["grasp_types"]["pinch"]["rois"][0].update(half_extents=[0.1, -1, 0.1]),
      r"pinch.rois\[0\].half_extents: expected a list of 3 positive numbers"),
     (lambda c: c["grasp_types"]["pinch"]["rois"][1].update(name="pin_y04_z05"),
      r"rois\[1\].name: expected a unique string"),
-    (lambda c: c["grasp_types"]["parallel"].update(default_width=0.3), "default_width"),
+    (lambda c: c["grasp_types"]["parallel"].update(default_width=0.3),
+     r"grasp_types.parallel.default_width: expected a number in \(0, 0.11\]"),
+    (lambda c: c["grasp_types"]["pinch"]["rois"][0].update(center=[0, float("nan"), 0]),
+     r"pinch.rois\[0\].center: expected a list of 3 finite numbers, got \[0, nan, 0\]"),
+    (lambda c: c["grasp_types"]["pinch"]["rois"][0].update(name=["a"]),
+     r"pinch.rois\[0\].name: expected a string, got \['a'\]"),
+    (lambda c: c["grasp_types"]["pinch"]["rois"][0].pop("center"),
+     r"pinch.rois\[0\]: missing field\(s\) center"),
+    (lambda c: c["grasp_types"]["pinch"].update(rois=[]), r"pinch.rois: expected a non-empty list"),
 ])
-def test_bad_roi_config(tmp_path, mutate, message):
-    from importlib import resources
+def test_bad_roi_config(write_yaml, mutate, message):
     cfg = yaml.safe_load((resources.files("partgrasp_drake") / "rois.yaml").read_text())
     mutate(cfg)
-    path = tmp_path / "rois.yaml"
-    path.write_text(yaml.safe_dump(cfg))
-    with pytest.raises(ConfigError, match=message):
+    path = write_yaml(cfg, "rois.yaml")
+    with pytest.raises(ConfigError, match=message) as e:
         load_roi_config(path)
+    assert str(e.value).startswith(f"{path}: ") and "\n" not in str(e.value)

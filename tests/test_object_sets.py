@@ -1,0 +1,54 @@
+"""The objects file of an evaluation (object_sets.py): parsing and one-line errors."""
+
+import pytest
+
+from partgrasp_drake.errors import ConfigError
+from partgrasp_drake.models import resolve_uri
+from partgrasp_drake.object_sets import load_objects_file
+
+BOX = "package://partgrasp_drake/objects/poc/box.sdf"
+
+
+def test_objects_file(write_yaml):
+    objs = load_objects_file(write_yaml({"objects": [
+        {"name": "a", "model": BOX, "group": "easy"},
+        {"name": "b", "model": "package://partgrasp_drake/objects/poc/cylinder_small.sdf",
+         "rest_rpy_deg": [90, 0, 0]}]}, "objects.yaml"))
+    assert [o.name for o in objs] == ["a", "b"] and objs[1].rest_rpy_deg == (90.0, 0.0, 0.0)
+    assert objs[0].group == "easy" and objs[1].group == ""
+    assert objs[0].model == str(resolve_uri(BOX))  # resolved, for the simulation workers
+
+
+def test_relative_models_resolve_against_the_file(write_yaml, tmp_path):
+    (tmp_path / "box.sdf").write_text(resolve_uri(BOX).read_text())
+    (obj,) = load_objects_file(write_yaml({"objects": [{"name": "a", "model": "box.sdf"}]}))
+    assert obj.model == str(tmp_path / "box.sdf")
+
+
+@pytest.mark.parametrize("entries, message", [
+    ([{"name": "a"}], r"objects\[0\]: missing field\(s\) model"),
+    ([{"name": "a", "model": "nope.sdf"}], r"objects\[0\]\.model: model file .* not found"),
+    ([{"name": "a", "model": BOX, "pose": 1}], r"objects\[0\]: unknown field\(s\) pose"),
+    ([{"name": "a", "model": BOX, "rest_rpy_deg": [1, 2]}],
+     r"objects\[0\]\.rest_rpy_deg: expected a list of 3 finite numbers, got \[1, 2\]"),
+    ([{"name": "a", "model": BOX, "rest_rpy_deg": [float("inf"), 0, 0]}],
+     r"objects\[0\]\.rest_rpy_deg: expected a list of 3 finite numbers"),
+    ([{"name": ["a", "b"], "model": BOX}], r"objects\[0\]\.name: expected a string, got \["),
+    ([{"name": "", "model": BOX}], r"objects\[0\]\.name: expected a non-empty string"),
+    ([{"name": "a", "model": BOX, "group": ["x"]}], r"objects\[0\]\.group: expected a string"),
+    ([{"name": "a", "model": BOX}] * 2, r"objects\[1\]\.name: duplicate"),
+    ([], "objects: expected a non-empty list"),
+    ({"name": "a"}, r"objects: expected a list, got"),
+])
+def test_bad_objects_file(write_yaml, entries, message):
+    path = write_yaml({"objects": entries}, "objects.yaml")
+    with pytest.raises(ConfigError, match=message) as e:
+        load_objects_file(path)
+    assert str(e.value).startswith(f"{path}: ") and "\n" not in str(e.value)
+
+
+def test_rest_rpy_nan_written_as_yaml(write_yaml):
+    path = write_yaml(f"objects:\n  - {{name: a, model: '{BOX}', rest_rpy_deg: [.nan, 0, 0]}}\n")
+    with pytest.raises(ConfigError, match=r"objects\[0\]\.rest_rpy_deg: expected a list of 3 "
+                                          r"finite numbers, got \[nan, 0, 0\]"):
+        load_objects_file(path)
