@@ -111,7 +111,11 @@ def load_roi_config(path: str | Path | None = None) -> ROIConfig:
 
 @dataclass(frozen=True)
 class PartCandidate:
-    """Surface points ``p_GQ`` of one object inside one ROI of one demonstrated grasp."""
+    """Surface points ``p_GQ`` of one object inside one ROI of one demonstrated grasp.
+
+    The one candidate type: extraction makes them, and ``PartDictionary.candidates``
+    (the training experience, saved and loaded with the dictionary) holds them.
+    """
 
     points: np.ndarray      # (n, 3) in G
     normals: np.ndarray     # (n, 3) in G

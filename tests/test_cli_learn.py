@@ -10,6 +10,7 @@ from partgrasp_drake import PartDictionary
 from partgrasp_drake.cli import main
 
 
+@pytest.mark.slow  # about 6-9 s on 2 cores
 def test_learn_writes_dictionary_and_figures(poc_demos_path, tmp_path, capsys):
     out = tmp_path / "dict.npz"
     figs = tmp_path / "figs"

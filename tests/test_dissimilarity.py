@@ -85,6 +85,7 @@ def test_fast_path_on_the_poc_candidates(poc_learner):
     assert same.any() and np.all(Df[same] < 0.05 * np.median(De[pos]))
 
 
+@pytest.mark.slow  # about 6-9 s on 2 cores
 def test_blocks_and_workers_do_not_change_the_result(synthetic_pair):
     parts = synthetic_pair[0][:60]
     ref = dm.directed_matrix_fast(parts, block_size=60)
@@ -95,6 +96,7 @@ def test_blocks_and_workers_do_not_change_the_result(synthetic_pair):
     assert [c[:2] for c in calls] == [(1, 3), (2, 3), (3, 3)]
 
 
+@pytest.mark.slow  # about 6-9 s on 2 cores
 def test_runs_on_a_dask_cluster_unchanged(synthetic_pair):
     distributed = pytest.importorskip("distributed")
     import joblib
