@@ -239,6 +239,42 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+# --- validate-demos -------------------------------------------------------------------------
+
+@subcommand
+def _add_validate(sub):
+    p = sub.add_parser(
+        "validate-demos", help="execute demonstrated grasps in simulation and keep those that work",
+        description="Execute every grasp of DEMOS in the Drake world (object at rest, the grasp "
+                    "as given, N trials with small pose noise) and write the grasps whose trials "
+                    "all succeed to KEPT.yaml, in the same format. Prints the rejections by "
+                    "failure reason. Trial records go to KEPT.yaml.trials.jsonl as they finish; "
+                    "--resume continues an interrupted run.")
+    p.add_argument("demos", metavar="DEMOS", help="demonstrations file (YAML)")
+    p.add_argument("-o", "--output", required=True, metavar="KEPT.yaml",
+                   help="where to write the kept demonstrations")
+    p.add_argument("--trials", type=int, default=1, metavar="N",
+                   help="trials per grasp, each with small pose noise (default 1)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the pose noise (default 0)")
+    p.add_argument("--workers", type=int, default=1, metavar="W",
+                   help="simulation processes (default 1; this machine has %d cores)"
+                        % (os.cpu_count() or 1))
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the trials on this Dask cluster (distributed.Client(ADDRESS))")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run: skip trials already in the records")
+    p.set_defaults(func=_cmd_validate)
+
+
+def _cmd_validate(args) -> int:
+    from .sim.validate import format_report, validate_demos
+
+    report = validate_demos(args.demos, args.output, trials=args.trials, workers=args.workers,
+                            scheduler=args.scheduler, seed=args.seed, resume=args.resume)
+    print(format_report(report))
+    return 0
+
+
 # --- evaluate ---------------------------------------------------------------------------------
 
 @subcommand

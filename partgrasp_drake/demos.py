@@ -16,19 +16,21 @@ naming the file, the entry and the field at fault.
 
 from __future__ import annotations
 
+import os
 import typing
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
 import numpy as np
+import yaml
 
 from ._config import NonEmptyStr, Vector3, from_mapping
 from ._io import load_yaml
 from .errors import DemoFileError
 from .gripper import MAX_OPENING
-from .models import resolve_uri
-from .transforms import make_pose
+from .models import PACKAGE_PREFIX, models_dir, resolve_uri
+from .transforms import make_pose, rpy_from_rotation
 
 GraspType = Literal["cylindrical", "parallel", "pinch"]
 GRASP_TYPES = typing.get_args(GraspType)
@@ -124,3 +126,34 @@ def load_demos(path: str | Path) -> Demonstrations:
     path = Path(path)
     data = load_yaml(path, DemoFileError)
     return parse_demos(data, path, base_dir=path.parent)
+
+
+def dump_demos(demos: Demonstrations, base_dir: str | Path, header: str = "") -> str:
+    """The YAML text of ``demos`` in the format ``load_demos`` reads.
+
+    Model files inside our package are written as ``package://partgrasp_drake/...``;
+    others relative to ``base_dir`` (the folder the file will be written to). ``X_OG``
+    is written as a translation and Drake roll-pitch-yaw in degrees (17 digits: it
+    reads back to within 1e-15).
+    """
+    root = models_dir().resolve()
+
+    def model_ref(path: Path) -> str:
+        p = Path(path).resolve()
+        if p.is_relative_to(root):
+            return PACKAGE_PREFIX + p.relative_to(root).as_posix()
+        return os.path.relpath(p, Path(base_dir).resolve())
+
+    data = {"objects": {name: {"model": model_ref(path)} for name, path in demos.objects.items()},
+            "grasps": []}
+    for g in demos.grasps:
+        entry = {"object": g.object, "type": g.grasp_type,
+                 "X_OG": {"translation": [float(v) for v in g.X_OG[:3, 3]],
+                          "rpy_deg": [float(v) for v in np.degrees(
+                              rpy_from_rotation(g.X_OG[:3, :3]))]}}
+        if g.width is not None:
+            entry["width"] = float(g.width)
+        data["grasps"].append(entry)
+    text = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
+    comment = "".join(f"# {line}\n" for line in header.splitlines()) if header else ""
+    return comment + text
