@@ -38,7 +38,7 @@ PROTOTYPES = [4, 8, 10, 16]
 
 def snapshot(model, width, height):
     """The processed camera cloud (a Drake PointCloud in W) of ``model`` on the table."""
-    from partgrasp_drake.systems.scene import SceneConfig, build_scene
+    from partgrasp_drake.systems.scene import SceneConfig, build_scene, camera_poses
 
     cfg = SceneConfig()
     cfg.object.model = model
@@ -47,7 +47,7 @@ def snapshot(model, width, height):
         cam.width, cam.height = width, height
     scene = build_scene(cfg, X_OG=np.eye(4), grasp_width=0.1)
     root = scene.diagram.CreateDefaultContext()
-    return scene.point_cloud(root), [tuple(c.eye) for c in cfg.cameras]
+    return scene.point_cloud(root), [tuple(X.translation()) for X in camera_poses(cfg)]
 
 
 def main(argv=None):

@@ -209,10 +209,11 @@ def _simulate_grasp(args, config) -> dict:
                           "one), not both")
     if args.grasp is None and planned:
         from .systems.planner import PartGraspPlanner, PlannerConfig
+        from .systems.scene_config import camera_poses
 
         pc = PlannerConfig(method=args.planner)
         pc.matching.seed = args.seed
-        pc.matching.view_points = tuple(tuple(c.eye) for c in config.cameras)
+        pc.matching.view_points = tuple(tuple(X.translation()) for X in camera_poses(config))
         if args.planner in ("part", "per-example", "whole-object") and args.dictionary is None:
             raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
         return {"grasp_source": PartGraspPlanner(args.dictionary, pc)}

@@ -27,7 +27,8 @@ motion never crosses the roll-pitch-yaw singularity at pitch = ±90° unless the
 grasp itself lies there.
 """
 
-from __future__ import annotations
+# No ``from __future__ import annotations``: ``SequencerConfig`` is loaded by
+# ``pydrake.common.yaml.yaml_load_typed``, which needs its field types as real types.
 
 import math
 from dataclasses import dataclass, field
@@ -35,7 +36,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from .gripper import MAX_OPENING, PREGRASP_DISTANCE
+from .gripper import DEFAULT_GRIPPER
 from .transforms import rotation_from_rpy, rpy_from_rotation
 
 
@@ -80,16 +81,18 @@ class SequencerConfig:
     #: The grasp inputs are read once, at this time (after the object has settled
     #: and the camera snapshot was taken).
     latch_time: float = 0.1
-    home_xyz: tuple[float, float, float] = (0.0, 0.0, 0.45)
+    home_xyz: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.45])
     #: Home orientation of G: pointing down (approach -z of W), closing along x of W.
-    home_rpy_deg: tuple[float, float, float] = (180.0, 0.0, 0.0)
+    home_rpy_deg: list[float] = field(default_factory=lambda: [180.0, 0.0, 0.0])
     #: Height of G (world z) at which the gripper turns into the grasp orientation;
     #: the pre-grasp is used instead when it is higher.
     safe_height: float = 0.40
-    pregrasp_distance: float = PREGRASP_DISTANCE
+    #: Distance (m) back along -z of G from the grasp to the pre-grasp. The one source of
+    #: the pre-grasp distance: planners read it from ``SceneConfig.sequencer``.
+    pregrasp_distance: float = 0.10
     lift_height: float = 0.15
     #: Finger command (opening width, m) before the grasp is latched and after an abort.
-    open_width: float = MAX_OPENING
+    open_width: float = DEFAULT_GRIPPER.stroke
     #: Finger command while closing. Negative: the position error then saturates the
     #: controller's force limit (a command of 0 squeezes with only ~7 N per finger).
     close_command: float = -0.2
@@ -111,8 +114,13 @@ class SequencerConfig:
         for name in ("pregrasp_distance", "lift_height"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"{where}.{name}: expected >= 0 m, got {getattr(self, name)}")
-        if not 0 <= self.open_width <= MAX_OPENING + 1e-9:
-            raise ValueError(f"{where}.open_width: expected in [0, {MAX_OPENING}] m, "
+        for name in ("home_xyz", "home_rpy_deg"):
+            if len(getattr(self, name)) != 3:
+                raise ValueError(f"{where}.{name}: expected 3 values, got "
+                                 f"{len(getattr(self, name))}")
+        stroke = DEFAULT_GRIPPER.stroke
+        if not 0 <= self.open_width <= stroke + 1e-9:
+            raise ValueError(f"{where}.open_width: expected in [0, {stroke}] m, "
                              f"got {self.open_width}")
 
     def phase_times(self) -> dict[Phase, tuple[float, float]]:
@@ -267,7 +275,7 @@ def plan_grasp_motion(X_WG, width: float, config: SequencerConfig,
     q_lift = q_grasp.copy()
     q_lift[2] += cfg.lift_height
 
-    w_open = float(np.clip(width + cfg.width_margin, 0.0, MAX_OPENING))
+    w_open = float(np.clip(width + cfg.width_margin, 0.0, DEFAULT_GRIPPER.stroke))
     times = cfg.phase_times()
     legs = [(Phase.TO_SAFE_HEIGHT, home, q_safe, w_open),
             (Phase.TO_PREGRASP, q_safe, q_pre, w_open),

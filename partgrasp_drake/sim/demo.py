@@ -34,7 +34,7 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str
     from ..cli import learn_dictionary
     from ..figures import plot_grasp_on_cloud
     from ..systems.planner import PartGraspPlanner, PlannerConfig
-    from ..systems.scene import SceneConfig
+    from ..systems.scene import SceneConfig, camera_poses
     from ..transforms import transform_points
     from .trial import run_trial
 
@@ -52,7 +52,7 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str
     config.object.x, config.object.y, config.object.yaw_deg = (float(v) for v in object_pose)
     pc = PlannerConfig(method="part")
     pc.matching.seed = seed
-    pc.matching.view_points = tuple(tuple(c.eye) for c in config.cameras)
+    pc.matching.view_points = tuple(tuple(X.translation()) for X in camera_poses(config))
     planner = PartGraspPlanner(dictionary, pc)
     log.info("grasping %s from one snapshot ...", object_model)
     result = run_trial(config, grasp_source=planner, record=output / "trial.html")

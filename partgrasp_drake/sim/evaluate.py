@@ -112,10 +112,10 @@ def _init_worker(dictionary_path, method, log_level):
 def make_planner(dictionary_path, method: str):
     """The planner system for evaluation trials (view point = the default camera)."""
     from ..systems.planner import PartGraspPlanner, PlannerConfig
-    from ..systems.scene import SceneConfig
+    from ..systems.scene import SceneConfig, camera_poses
 
     config = PlannerConfig(method=method)
-    config.matching.view_points = tuple(tuple(c.eye) for c in SceneConfig().cameras)
+    config.matching.view_points = tuple(tuple(X.translation()) for X in camera_poses(SceneConfig()))
     dictionary = dictionary_path if method in ("part", "per-example", "whole-object") else None
     return PartGraspPlanner(dictionary, config)
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -58,38 +58,48 @@ class TrialCriteria:
 
 @dataclass
 class TrialResult:
-    """What happened in one trial. ``to_dict()`` is JSON-ready (poses as 4x4 nested lists)."""
+    """What happened in one trial. ``to_dict()`` is JSON-ready (poses as 4x4 nested lists).
+
+    ``judge`` fills the verdict (the fields up to ``message``); ``run_trial`` the rest.
+    ``plan`` is what the grasp source decided, read from its output ports at the end
+    of the trial (None for a scripted grasp): ``status.to_dict()`` (or ``{"code":
+    status}``), ``n_accepted`` (the number of ``grasp_candidates``) and ``best`` (the
+    first candidate's ``to_dict()``, or None). ``snapshot_cloud`` is the camera
+    snapshot the grasp source saw, (N, 3) in W; it is not part of ``to_dict()``.
+    """
 
     success: bool
     failure_reason: str | None
-    lift_height: float
-    held_through_hold: bool
-    slip_distance: float
-    slip_angle_deg: float
-    sim_time: float
-    wall_time: float
-    X_WO: list
-    X_WG: list | None
-    grasp_width: float | None
-    object: str
-    phase_reached: str
-    finger_width_after_close: float | None
-    touched_object_before_close: bool
-    object_displacement_before_close: float
-    build_time: float = 0.0
+    lift_height: float = 0.0
+    held_through_hold: bool = False
+    slip_distance: float = 0.0
+    slip_angle_deg: float = 0.0
+    phase_reached: str = "wait"
+    finger_width_after_close: float | None = None
+    touched_object_before_close: bool = False
+    object_displacement_before_close: float = 0.0
     message: str = ""
+    sim_time: float = 0.0
+    wall_time: float = 0.0
+    build_time: float = 0.0
+    X_WO: list | None = None
+    X_WG: list | None = None
+    grasp_width: float | None = None
+    object: str = ""
+    plan: dict | None = None
     extra: dict = field(default_factory=dict)
+    snapshot_cloud: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def to_dict(self) -> dict:
-        d = asdict(self)
-        return {k: _jsonable(v) for k, v in d.items()}
+        return {f.name: _jsonable(getattr(self, f.name)) for f in fields(self)
+                if f.name != "snapshot_cloud"}
 
 
 def _jsonable(v):
     if isinstance(v, np.ndarray):
-        return v.tolist()
+        return _jsonable(v.tolist())
     if isinstance(v, (np.floating, np.integer, np.bool_)):
-        return v.item()
+        return _jsonable(v.item())
     if isinstance(v, float) and not math.isfinite(v):
         return None
     if isinstance(v, dict):
@@ -99,26 +109,13 @@ def _jsonable(v):
     return v
 
 
-@dataclass
-class Verdict:
-    success: bool
-    failure_reason: str | None
-    lift_height: float
-    held_through_hold: bool
-    slip_distance: float
-    slip_angle_deg: float
-    phase_reached: str
-    finger_width_after_close: float | None
-    touched_object_before_close: bool
-    object_displacement_before_close: float
-    message: str
+def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialResult:
+    """The verdict on a trial from the monitor's samples (pure numpy; see the module doc).
 
-
-def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> Verdict:
-    """The verdict on a trial from the monitor's samples (pure numpy; see the module doc)."""
+    A ``TrialResult`` with the verdict fields filled; ``run_trial`` adds the rest.
+    """
     if not samples:
-        return Verdict(False, "simulation_error", 0.0, False, 0.0, 0.0, "wait", None, False, 0.0,
-                       "no samples were recorded")
+        return TrialResult(False, "simulation_error", message="no samples were recorded")
     phases = np.array([s.phase for s in samples])
     reached = phase_name(phases.max() if not (phases == Phase.ABORTED).any() else Phase.ABORTED)
 
@@ -140,7 +137,8 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> Verdict
                 touched_object_before_close=touched, object_displacement_before_close=disp)
 
     def fail(reason, message, **kw):
-        return Verdict(success=False, failure_reason=reason, message=message, **{**base, **kw})
+        return TrialResult(success=False, failure_reason=reason, message=message,
+                           **{**base, **kw})
 
     # Before the latch only gravity acts: an object that moves then does not rest stably.
     d_rest = moved(waiting[-1], X_WO_initial)[0] if waiting else 0.0
@@ -192,13 +190,14 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> Verdict
         return fail("slipped", f"the object slipped in the hand: raised "
                                f"{base['lift_height'] * 100:.1f} cm, slip "
                                f"{base['slip_distance'] * 100:.1f} cm")
-    return Verdict(success=True, failure_reason=None,
-                   message=f"lifted {base['lift_height'] * 100:.1f} cm and held", **base)
+    return TrialResult(success=True, failure_reason=None,
+                       message=f"lifted {base['lift_height'] * 100:.1f} cm and held", **base)
 
 
 def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp_source=None,
               criteria: TrialCriteria | None = None, meshcat=None, live: bool = False,
-              record: str | Path | None = None, realtime_rate: float = 0.0) -> TrialResult:
+              record: str | Path | None = None, realtime_rate: float = 0.0,
+              caching: bool = True) -> TrialResult:
     """Simulates one grasp and returns its ``TrialResult``.
 
     ``config`` is a ``SceneConfig`` (default scene if None). The grasp is
@@ -206,8 +205,10 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
     ``grasp_width``) or planned by ``grasp_source`` (see ``build_scene``).
     ``meshcat`` (a ``pydrake.geometry.Meshcat``) shows the trial live;
     ``record`` writes a standalone HTML replay to that path (a Meshcat is
-    created for it if none is given). Bad input raises a ``PartGraspError``;
-    a failing simulation is a result (``simulation_error``), not an exception.
+    created for it if none is given). ``caching=False`` runs with Drake's
+    caching disabled (slow: for checking that no result hangs on a stale
+    cache). Bad input raises a ``PartGraspError``; a failing simulation is a
+    result (``simulation_error``), not an exception.
     """
     from pydrake.geometry import Meshcat, Rgba
     from pydrake.systems.analysis import Simulator
@@ -224,6 +225,8 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
     simulator = Simulator(scene.diagram)
     simulator.set_target_realtime_rate(realtime_rate)
     context = simulator.get_mutable_context()
+    if not caching:
+        context.DisableCaching()
     build_time = time.perf_counter() - t_build
 
     end = config.sequencer.end_time() + 0.02
@@ -243,25 +246,26 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
         log.warning("trial: simulation failed at t = %.3f s: %s", context.get_time(), error)
     wall = time.perf_counter() - t_wall
 
-    seq_context = scene.sequencer.GetMyContextFromRoot(context)
-    motion = scene.sequencer.latched_motion(seq_context)
+    motion = scene.sequencer.latched_motion(scene.sequencer.GetMyContextFromRoot(context))
     X_WG = scene.X_WG if scene.X_WG is not None else (motion.X_WG if motion else None)
     width = scene.grasp_width if scene.X_WG is not None else (motion.width if motion else None)
 
+    samples = scene.samples(context)
     if error is not None:
-        verdict = Verdict(False, "simulation_error", 0.0, False, 0.0, 0.0,
-                          phase_name(scene.monitor.samples[-1].phase) if scene.monitor.samples
-                          else "wait", None, False, 0.0, error)
+        result = TrialResult(False, "simulation_error", message=error,
+                             phase_reached=phase_name(samples[-1].phase) if samples else "wait")
     else:
-        verdict = judge(scene.monitor.samples, scene.X_WO, criteria)
+        result = judge(samples, scene.X_WO, criteria)
 
+    snapshot = None
+    if scene.cameras is not None:
+        cloud = scene.cameras.snapshot_port().Eval(
+            scene.cameras.snapshot.GetMyContextFromRoot(context))
+        snapshot = np.array(cloud.xyzs().T)  # a copy: the port's memory is reused
+        if meshcat is not None and cloud.size() > 0:
+            meshcat.SetObject("snapshot_cloud", cloud, point_size=0.003,
+                              rgba=Rgba(0.1, 0.4, 0.9, 1.0))
     if meshcat is not None:
-        if scene.cameras is not None:
-            cloud = scene.cameras.snapshot_port().Eval(
-                scene.cameras.snapshot.GetMyContextFromRoot(context))
-            if cloud.size() > 0:
-                meshcat.SetObject("snapshot_cloud", cloud, point_size=0.003,
-                                  rgba=Rgba(0.1, 0.4, 0.9, 1.0))
         if scene.visualizer is not None:
             scene.visualizer.StopRecording()
             scene.visualizer.PublishRecording()  # a replay in the live viewer too
@@ -269,16 +273,28 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
             write_text_atomic(record, meshcat.StaticHtml())
             log.info("trial: wrote the Meshcat recording to %s", record)
 
-    v = verdict
-    return TrialResult(
-        success=v.success, failure_reason=v.failure_reason, lift_height=v.lift_height,
-        held_through_hold=v.held_through_hold, slip_distance=v.slip_distance,
-        slip_angle_deg=v.slip_angle_deg, sim_time=float(context.get_time()), wall_time=wall,
+    return replace(
+        result, sim_time=float(context.get_time()), wall_time=wall, build_time=build_time,
         X_WO=np.asarray(scene.X_WO).tolist(),
         X_WG=None if X_WG is None else np.asarray(X_WG).tolist(),
-        grasp_width=None if width is None else float(width),
-        object=str(config.object.model), phase_reached=v.phase_reached,
-        finger_width_after_close=v.finger_width_after_close,
-        touched_object_before_close=v.touched_object_before_close,
-        object_displacement_before_close=v.object_displacement_before_close,
-        build_time=build_time, message=v.message)
+        grasp_width=None if width is None else float(width), object=str(config.object.model),
+        plan=None if grasp_source is None else plan_record(grasp_source, context),
+        snapshot_cloud=snapshot)
+
+
+def plan_record(source, root_context) -> dict:
+    """What a grasp source decided, from its ``status`` and ``grasp_candidates`` output ports
+    in ``root_context`` (each optional): see ``TrialResult.plan``."""
+    context = source.GetMyContextFromRoot(root_context)
+    out = {}
+    if source.HasOutputPort("status"):
+        status = source.GetOutputPort("status").Eval(context)
+        out = dict(status.to_dict()) if hasattr(status, "to_dict") else {"code": _jsonable(
+            status if isinstance(status, (str, int, float, bool)) else str(status))}
+    if source.HasOutputPort("grasp_candidates"):
+        candidates = list(source.GetOutputPort("grasp_candidates").Eval(context))
+        out["n_accepted"] = len(candidates)
+        best = candidates[0] if candidates else None
+        out["best"] = None if best is None else (
+            best.to_dict() if hasattr(best, "to_dict") else str(best))
+    return out

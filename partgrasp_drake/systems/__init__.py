@@ -11,16 +11,17 @@
 
 from .gantry import GantryConfig, GantryPoseController, add_gantry
 from .monitor import Sample, TrialMonitor
-from .perception import (CameraConfig, DepthNoise, DepthNoiseConfig, PerceptionConfig,
-                         PointCloudProcessor, add_cameras, camera_pose_look_at)
-from .scene import (TABLE_TOP_Z, GraspOkFromStatus, ObjectConfig, PlantConfig, Scene,
-                    SceneConfig, WsgConfig, build_scene, load_scene_config, object_rest_pose)
+from .perception import (DepthNoise, DepthNoiseConfig, PerceptionConfig, PointCloudProcessor,
+                         add_cameras, camera_pose_look_at, look_at_camera_config)
+from .scene import GraspOkFromStatus, Scene, build_scene, object_rest_pose
+from .scene_config import (ObjectConfig, SceneConfig, TableConfig, WsgConfig, camera_poses,
+                           load_scene_config, static_models)
 from .planner import PartGraspPlanner, PlannerConfig, PlannerStatus
 from .sequencer import GraspSequencer
 
 __all__ = ["GantryConfig", "GantryPoseController", "add_gantry", "Sample", "TrialMonitor",
-           "CameraConfig", "DepthNoise", "DepthNoiseConfig", "PerceptionConfig",
-           "PointCloudProcessor", "add_cameras", "camera_pose_look_at", "TABLE_TOP_Z",
-           "GraspOkFromStatus", "ObjectConfig", "PlantConfig", "Scene", "SceneConfig",
-           "WsgConfig", "build_scene", "load_scene_config", "object_rest_pose",
+           "DepthNoise", "DepthNoiseConfig", "PerceptionConfig", "PointCloudProcessor",
+           "add_cameras", "camera_pose_look_at", "look_at_camera_config", "GraspOkFromStatus",
+           "ObjectConfig", "Scene", "SceneConfig", "TableConfig", "WsgConfig", "build_scene",
+           "camera_poses", "load_scene_config", "object_rest_pose", "static_models",
            "GraspSequencer", "PartGraspPlanner", "PlannerConfig", "PlannerStatus"]

@@ -12,7 +12,8 @@ and fast rotations there are poorly tracked; the sequencer only rotates high
 above the workspace.
 """
 
-from __future__ import annotations
+# No ``from __future__ import annotations``: ``GantryConfig`` is loaded by
+# ``pydrake.common.yaml.yaml_load_typed``, which needs its field types as real types.
 
 from dataclasses import dataclass
 

@@ -1,4 +1,10 @@
-"""TrialMonitor: samples poses, finger opening and contacts during a grasp trial."""
+"""TrialMonitor: poses, finger opening and contacts during a grasp trial, logged in the Context.
+
+The monitor is stateless: its ``sample`` output is a vector (``SAMPLE_SIZE``)
+computed from the plant's outputs; ``add_trial_monitor`` logs it periodically
+with a ``VectorLogSink``, whose log lives in the root context, and
+``samples_from_log`` turns that log into ``Sample``s.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +15,14 @@ from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import ContactResults, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem, TriggerType
+from pydrake.systems.primitives import LogVectorOutput, VectorLog
+
+#: Layout of the ``sample`` vector: phase, X_WO (16, row-major), X_WG (16), finger
+#: width, then the five contact flags of ``Sample`` (0 or 1) in their field order.
+_FLAGS = ("left_touches_object", "right_touches_object", "palm_touches_object",
+          "gripper_touches_table", "object_touches_table")
+SAMPLE_SIZE = 1 + 16 + 16 + 1 + len(_FLAGS)
 
 
 @dataclass(frozen=True)
@@ -37,8 +50,20 @@ class Sample:
         return self.left_touches_object and self.right_touches_object
 
 
+def samples_from_log(log: VectorLog) -> list[Sample]:
+    """The ``Sample``s of a monitor's log (``VectorLogSink.FindLog(root_context)``)."""
+    times, data = log.sample_times(), log.data()
+    out = []
+    for k, t in enumerate(times):
+        v = data[:, k]
+        out.append(Sample(float(t), int(round(v[0])), v[1:17].reshape(4, 4).copy(),
+                          v[17:33].reshape(4, 4).copy(), float(v[33]),
+                          *(bool(f > 0.5) for f in v[34:34 + len(_FLAGS)])))
+    return out
+
+
 class TrialMonitor(LeafSystem):
-    """Records a ``Sample`` every ``period`` seconds into ``samples`` (a Python list).
+    """Outputs one ``Sample`` of the trial as a vector; log it with ``add_trial_monitor``.
 
     .. pydrake_system::
 
@@ -49,28 +74,28 @@ class TrialMonitor(LeafSystem):
         - gripper_state
         - phase
         output_ports:
+        - sample
 
     Connect ``body_poses`` and ``contact_results`` to the plant's outputs of
     those names, ``gripper_state`` to the gripper instance's state [q0, q1,
     v0, v1] and ``phase`` to the sequencer's. Contacts are classified by
-    body: the gripper's palm and fingers, the object's bodies, the table's.
-    The samples live on the system, not in a context: use one monitor per
-    simulation (``clear()`` resets it).
+    body: the gripper's palm and fingers, the object's bodies, the table's
+    (``table_instance`` may be one model instance or several). ``sample`` is
+    laid out as described at ``SAMPLE_SIZE``; the time is the log's.
     """
 
     def __init__(self, plant: MultibodyPlant, *, gripper_instance, object_instance,
                  table_instance, palm_body_name: str = "body",
-                 left_finger_name: str = "left_finger", right_finger_name: str = "right_finger",
-                 period: float = 0.005):
+                 left_finger_name: str = "left_finger", right_finger_name: str = "right_finger"):
         super().__init__()
-        self.samples: list[Sample] = []
         self._object_body = plant.GetBodyIndices(object_instance)[0]
         self._palm = plant.GetBodyByName(palm_body_name, gripper_instance).index()
         self._left = plant.GetBodyByName(left_finger_name, gripper_instance).index()
         self._right = plant.GetBodyByName(right_finger_name, gripper_instance).index()
         self._gripper = {self._palm, self._left, self._right}
         self._object = set(plant.GetBodyIndices(object_instance))
-        self._table = set(plant.GetBodyIndices(table_instance))
+        tables = table_instance if isinstance(table_instance, (list, tuple)) else [table_instance]
+        self._table = {b for t in tables for b in plant.GetBodyIndices(t)}
         # Hydroelastic contacts name geometries, not bodies.
         self._geometry_body = {}
         for b in range(plant.num_bodies()):
@@ -83,10 +108,7 @@ class TrialMonitor(LeafSystem):
             "contact_results", AbstractValue.Make(ContactResults()))
         self._gripper_state = self.DeclareVectorInputPort("gripper_state", 4)
         self._phase = self.DeclareVectorInputPort("phase", 1)
-        self.DeclarePeriodicPublishEvent(period, 0.0, self._record)
-
-    def clear(self) -> None:
-        self.samples.clear()
+        self.DeclareVectorOutputPort("sample", SAMPLE_SIZE, self._calc)
 
     def _pairs(self, contacts: ContactResults):
         for i in range(contacts.num_point_pair_contacts()):
@@ -96,24 +118,39 @@ class TrialMonitor(LeafSystem):
             surface = contacts.hydroelastic_contact_info(i).contact_surface()
             yield self._geometry_body.get(surface.id_M()), self._geometry_body.get(surface.id_N())
 
-    def _record(self, context):
+    def _calc(self, context, output: BasicVector):
         poses = self._poses.Eval(context)
-        flags = dict(left=False, right=False, palm=False, gripper_table=False, object_table=False)
+        flags = dict.fromkeys(_FLAGS, False)
         for a, b in self._pairs(self._contacts.Eval(context)):
             for x, y in ((a, b), (b, a)):
                 if y in self._object:
-                    flags["left"] |= x == self._left
-                    flags["right"] |= x == self._right
-                    flags["palm"] |= x == self._palm
-                    flags["object_table"] |= x in self._table
+                    flags["left_touches_object"] |= x == self._left
+                    flags["right_touches_object"] |= x == self._right
+                    flags["palm_touches_object"] |= x == self._palm
+                    flags["object_touches_table"] |= x in self._table
                 elif y in self._table and x in self._gripper:
-                    flags["gripper_table"] = True
+                    flags["gripper_touches_table"] = True
         q = self._gripper_state.Eval(context)
-        self.samples.append(Sample(
-            t=context.get_time(), phase=int(round(self._phase.Eval(context)[0])),
-            X_WO=poses[int(self._object_body)].GetAsMatrix4(),
-            X_WG=poses[int(self._palm)].GetAsMatrix4(),
-            finger_width=float(q[1] - q[0]),
-            left_touches_object=flags["left"], right_touches_object=flags["right"],
-            palm_touches_object=flags["palm"], gripper_touches_table=flags["gripper_table"],
-            object_touches_table=flags["object_table"]))
+        output.SetFromVector(np.concatenate([
+            [self._phase.Eval(context)[0]],
+            poses[int(self._object_body)].GetAsMatrix4().ravel(),
+            poses[int(self._palm)].GetAsMatrix4().ravel(),
+            [q[1] - q[0]], [float(flags[f]) for f in _FLAGS]]))
+
+
+def add_trial_monitor(builder, plant, *, gripper_instance, object_instance, table_instance,
+                      period: float = 0.01):
+    """Adds a connected ``TrialMonitor`` and a ``VectorLogSink`` sampling it every ``period``
+    seconds (from t = 0); returns (monitor, logger). Connect the monitor's ``phase`` input."""
+    monitor = builder.AddNamedSystem("trial_monitor", TrialMonitor(
+        plant, gripper_instance=gripper_instance, object_instance=object_instance,
+        table_instance=table_instance))
+    builder.Connect(plant.get_body_poses_output_port(), monitor.GetInputPort("body_poses"))
+    builder.Connect(plant.get_contact_results_output_port(),
+                    monitor.GetInputPort("contact_results"))
+    builder.Connect(plant.get_state_output_port(gripper_instance),
+                    monitor.GetInputPort("gripper_state"))
+    # Periodic only: a forced publish (e.g. at initialization) would log t = 0 twice.
+    logger = LogVectorOutput(monitor.get_output_port(), builder, {TriggerType.kPeriodic}, period)
+    logger.set_name("trial_monitor_log")
+    return monitor, logger

@@ -1,7 +1,8 @@
 """Depth cameras and the point cloud they see, in the world frame W.
 
-Each camera is an ``RgbdSensor`` rendered by ``RenderEngineVtk`` (headless),
-optionally followed by ``DepthNoise``, then ``DepthImageToPointCloud`` (points
+Each camera is a Drake ``CameraConfig`` added with ``ApplyCameraConfig`` (an
+``RgbdSensor`` rendered by ``RenderEngineVtk``, headless, and no LCM publisher),
+optionally followed by ``DepthNoise`` (our ``DepthNoiseConfig``, per camera name), then ``DepthImageToPointCloud`` (points
 in the camera frame C). ``PointCloudProcessor`` removes the invalid points
 (non-finite, or at non-positive depth: ``DepthImageToPointCloud`` passes
 negative depths through as points behind the camera), moves the rest to W,
@@ -13,21 +14,23 @@ cost. Camera frame convention (Drake's): +z forward along the optical axis,
 +x right, +y down in the image.
 """
 
-from __future__ import annotations
+# No ``from __future__ import annotations``: the config dataclasses here are loaded by
+# ``pydrake.common.yaml.yaml_load_typed``, which needs their field types as real types.
 
 from dataclasses import dataclass, field
 
 import numpy as np
+from pydrake.common.schema import Transform
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import (ClippingRange, DepthRange, DepthRenderCamera, MakeRenderEngineVtk,
-                              RenderCameraCore, RenderEngineVtkParams, SceneGraph)
+from pydrake.geometry import MakeRenderEngineVtk, RenderEngineVtkParams, SceneGraph
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.perception import BaseField, DepthImageToPointCloud, Fields, PointCloud
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.lcm import ApplyLcmBusConfig
 from pydrake.systems.primitives import ZeroOrderHold
-from pydrake.systems.sensors import CameraInfo, ImageDepth32F, PixelType, RgbdSensor
+from pydrake.systems.sensors import ApplyCameraConfig, CameraConfig, ImageDepth32F, PixelType
 
-RENDERER_NAME = "partgrasp_vtk"
+FovDegrees = CameraConfig.FovDegrees
 # A periodic event that should fire once: at its offset, then never again.
 _NEVER_AGAIN = 1e9
 
@@ -49,46 +52,14 @@ class DepthNoiseConfig:
 
 
 @dataclass
-class CameraConfig:
-    """A depth camera looking from ``eye`` at ``target`` (world frame, metres)."""
-
-    name: str = "camera0"
-    eye: tuple[float, float, float] = (0.45, 0.0, 0.45)
-    target: tuple[float, float, float] = (0.0, 0.0, 0.05)
-    width: int = 640
-    height: int = 480
-    fov_y_deg: float = 45.0
-    clipping_near: float = 0.05
-    clipping_far: float = 3.0
-    depth_min: float = 0.1
-    depth_max: float = 2.0
-    noise: DepthNoiseConfig | None = None
-
-    def validate(self, where: str) -> None:
-        if not (self.width > 0 and self.height > 0):
-            raise ValueError(f"{where}.width/height: expected positive pixel counts, got "
-                             f"{self.width} x {self.height}")
-        if not 0 < self.fov_y_deg < 180:
-            raise ValueError(f"{where}.fov_y_deg: expected in (0, 180), got {self.fov_y_deg}")
-        if not 0 < self.clipping_near < self.clipping_far:
-            raise ValueError(f"{where}.clipping_near/far: expected 0 < near < far")
-        if not 0 < self.depth_min < self.depth_max:
-            raise ValueError(f"{where}.depth_min/max: expected 0 < min < max")
-        if np.linalg.norm(np.subtract(self.target, self.eye)) < 1e-6:
-            raise ValueError(f"{where}: eye and target coincide")
-        if self.noise is not None:
-            self.noise.validate(f"{where}.noise")
-
-
-@dataclass
 class PerceptionConfig:
     """How the cameras' clouds are cleaned and fused, and when the snapshot is taken."""
 
     #: Workspace box in W (metres); points outside are dropped. The default keeps
     #: everything from 5 mm above the table top (z = 0) to 40 cm, within 30 cm of
     #: the workspace centre; the gripper's home pose lies above it.
-    crop_min: tuple[float, float, float] = (-0.3, -0.3, 0.005)
-    crop_max: tuple[float, float, float] = (0.3, 0.3, 0.40)
+    crop_min: list[float] = field(default_factory=lambda: [-0.3, -0.3, 0.005])
+    crop_max: list[float] = field(default_factory=lambda: [0.3, 0.3, 0.40])
     #: Points closer to the camera than this (along its optical axis) are invalid.
     min_depth: float = 1e-3
     #: Voxel size (m) for down-sampling the fused cloud; 0 keeps every point.
@@ -97,6 +68,10 @@ class PerceptionConfig:
     snapshot_time: float = 0.05
 
     def validate(self, where: str = "perception") -> None:
+        for name in ("crop_min", "crop_max"):
+            if len(getattr(self, name)) != 3:
+                raise ValueError(f"{where}.{name}: expected 3 values, got "
+                                 f"{len(getattr(self, name))}")
         if not np.all(np.less(self.crop_min, self.crop_max)):
             raise ValueError(f"{where}.crop_min/crop_max: expected min < max on every axis")
         if not self.voxel_size >= 0:
@@ -121,21 +96,63 @@ def camera_pose_look_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
     return RigidTransform(RotationMatrix(np.column_stack([x, y, z])), eye)
 
 
-def add_render_engine(scene_graph: SceneGraph, name: str = RENDERER_NAME) -> str:
-    """Adds a headless VTK renderer to ``scene_graph`` (once); returns its name."""
-    if not scene_graph.HasRenderer(name):
-        scene_graph.AddRenderer(name, MakeRenderEngineVtk(RenderEngineVtkParams()))
-    return name
+def look_at_camera_config(eye, target, *, name: str = "camera0", width: int = 640,
+                          height: int = 480, fov_y_deg: float = 45.0,
+                          up=(0.0, 0.0, 1.0)) -> CameraConfig:
+    """A Drake ``CameraConfig`` of a depth camera at ``eye`` looking at ``target`` (in W).
+
+    The default is our scene's camera when given eye (0.45, 0, 0.45) and target
+    (0, 0, 0.05). Only the depth image is used (``rgb=False``); clipping and depth
+    ranges suit a table-top scene (depth 0.1 to 2 m).
+    """
+    X_WC = camera_pose_look_at(eye, target, up)
+    return CameraConfig(name=name, width=int(width), height=int(height),
+                        focal=FovDegrees(y=float(fov_y_deg)), clipping_near=0.05,
+                        clipping_far=3.0, z_near=0.1, z_far=2.0, X_PB=Transform(X_WC),
+                        rgb=False, depth=True)
 
 
-def make_depth_camera(config: CameraConfig, renderer_name: str = RENDERER_NAME
-                      ) -> DepthRenderCamera:
-    info = CameraInfo(width=config.width, height=config.height,
-                      fov_y=np.radians(config.fov_y_deg))
-    core = RenderCameraCore(renderer_name, info,
-                            ClippingRange(config.clipping_near, config.clipping_far),
-                            RigidTransform())
-    return DepthRenderCamera(core, DepthRange(config.depth_min, config.depth_max))
+def camera_pose(config: CameraConfig) -> RigidTransform:
+    """``X_WC`` of the depth image's frame: the camera body in W times ``X_BD``.
+
+    The cloud of ``DepthImageToPointCloud`` is in this frame. The camera must be
+    fixed in the world (``X_PB.base_frame`` unset or ``world``) and deterministic.
+    """
+    return config.X_PB.GetDeterministicValue() @ config.X_BD.GetDeterministicValue()
+
+
+_WORLD_FRAMES = (None, "", "world", "WorldBody")
+
+
+def validate_camera_config(config: CameraConfig, where: str) -> None:
+    """Raises ``ValueError`` naming the field when a camera cannot be used by our scene."""
+    if not config.name:
+        raise ValueError(f"{where}.name: expected a non-empty name")
+    if not (config.width > 0 and config.height > 0):
+        raise ValueError(f"{where}.width/height: expected positive pixel counts, got "
+                         f"{config.width} x {config.height}")
+    if isinstance(config.focal, FovDegrees):
+        for axis in ("x", "y"):
+            v = getattr(config.focal, axis)
+            if v is not None and not 0 < v < 180:
+                raise ValueError(f"{where}.focal.{axis}: expected a field of view in (0, 180) "
+                                 f"degrees, got {v}")
+    elif not all(v is None or v > 0 for v in (config.focal.x, config.focal.y)):
+        raise ValueError(f"{where}.focal: expected positive focal lengths (pixels)")
+    if not 0 < config.clipping_near < config.clipping_far:
+        raise ValueError(f"{where}.clipping_near/far: expected 0 < near < far")
+    if not 0 < config.z_near < config.z_far:
+        raise ValueError(f"{where}.z_near/z_far: expected 0 < near < far (the depth range)")
+    for name in ("X_PB", "X_BD"):
+        X = getattr(config, name)
+        if not X.IsDeterministic():
+            raise ValueError(f"{where}.{name}: expected a fixed pose, not a random one")
+        allowed = _WORLD_FRAMES if name == "X_PB" else (None, "")  # X_BD is relative to B
+        if X.base_frame not in allowed:
+            raise ValueError(f"{where}.{name}.base_frame: cameras are fixed in the world; "
+                             f"got {X.base_frame!r}")
+        if not np.all(np.isfinite(X.GetDeterministicValue().GetAsMatrix4())):
+            raise ValueError(f"{where}.{name}: expected a finite pose")
 
 
 def apply_depth_noise(depth: np.ndarray, config: DepthNoiseConfig) -> np.ndarray:
@@ -221,16 +238,23 @@ class PointCloudProcessor(LeafSystem):
         output_ports:
         - point_cloud
 
-    ``camera{i}_point_cloud`` is a PointCloud in camera i's frame C (the output
-    of ``DepthImageToPointCloud`` without a camera pose), ``camera{i}_X_WC``
-    that camera's pose (``RgbdSensor.body_pose_in_world``). ``point_cloud`` is
+    ``camera{i}_point_cloud`` is a PointCloud in the depth frame D of camera i
+    (the output of ``DepthImageToPointCloud`` without a camera pose),
+    ``camera{i}_X_WC`` the pose of that camera's body B
+    (``RgbdSensor.body_pose_in_world``); ``X_BD`` (one per camera, default
+    identity) places D in B. ``point_cloud`` is
     xyz-only, in W; it never holds a non-finite point.
     """
 
-    def __init__(self, num_cameras: int, config: PerceptionConfig):
+    def __init__(self, num_cameras: int, config: PerceptionConfig, X_BD=None):
         super().__init__()
         config.validate()
         self._config = config
+        # Depth image frame D in the camera body B: the cloud is in D, the pose input is B's.
+        self._X_BD = [np.asarray(X.GetAsMatrix4() if hasattr(X, "GetAsMatrix4") else X, float)
+                      for X in (X_BD or [np.eye(4)] * num_cameras)]
+        if len(self._X_BD) != num_cameras:
+            raise ValueError("PointCloudProcessor: expected one X_BD per camera")
         self._clouds, self._poses = [], []
         for i in range(num_cameras):
             self._clouds.append(self.DeclareAbstractInputPort(
@@ -242,9 +266,9 @@ class PointCloudProcessor(LeafSystem):
 
     def _calc(self, context, output):
         c = self._config
-        parts = [clean_cloud(cloud.Eval(context).xyzs(), pose.Eval(context).GetAsMatrix4(),
+        parts = [clean_cloud(cloud.Eval(context).xyzs(), pose.Eval(context).GetAsMatrix4() @ X_BD,
                              c.crop_min, c.crop_max, c.min_depth)
-                 for cloud, pose in zip(self._clouds, self._poses)]
+                 for cloud, pose, X_BD in zip(self._clouds, self._poses, self._X_BD)]
         p_WQ = np.hstack(parts) if parts else np.zeros((3, 0))
         cloud = PointCloud(p_WQ.shape[1], Fields(BaseField.kXYZs))
         cloud.mutable_xyzs()[:] = p_WQ
@@ -272,25 +296,41 @@ class CameraRig:
         return self.snapshot.get_output_port()
 
 
-def add_cameras(builder: DiagramBuilder, scene_graph: SceneGraph,
-                cameras: list[CameraConfig], perception: PerceptionConfig) -> CameraRig:
-    """Adds the cameras, their cloud conversion, the fusion and the snapshot to ``builder``."""
-    renderer = add_render_engine(scene_graph)
+def add_cameras(builder: DiagramBuilder, plant, scene_graph: SceneGraph,
+                cameras: list[CameraConfig], perception: PerceptionConfig,
+                depth_noise: dict[str, DepthNoiseConfig] | None = None) -> CameraRig:
+    """Adds the cameras, their cloud conversion, the fusion and the snapshot to ``builder``.
+
+    Each camera goes through ``ApplyCameraConfig``. Its LCM bus is a null bus
+    (``ApplyLcmBusConfig`` with no parameters), so no image publisher is added
+    and the sensor renders only when the cloud is asked for. A camera whose
+    renderer does not exist yet gets a headless ``RenderEngineVtk``.
+    """
+    depth_noise = depth_noise or {}
     rig = CameraRig()
-    processor = builder.AddNamedSystem("point_cloud_processor",
-                                       PointCloudProcessor(len(cameras), perception))
+    buses = ApplyLcmBusConfig({c.lcm_bus: None for c in cameras}, builder)
+    processor = builder.AddNamedSystem("point_cloud_processor", PointCloudProcessor(
+        len(cameras), perception, [c.X_BD.GetDeterministicValue() for c in cameras]))
     for i, cam in enumerate(cameras):
-        cam.validate(f"cameras[{i}]")
-        X_WC = camera_pose_look_at(cam.eye, cam.target)
-        depth_camera = make_depth_camera(cam, renderer)
-        sensor = builder.AddNamedSystem(
-            cam.name, RgbdSensor(scene_graph.world_frame_id(), X_WC, depth_camera))
-        builder.Connect(scene_graph.get_query_output_port(), sensor.query_object_input_port())
+        validate_camera_config(cam, f"cameras[{i}]")
+        if not scene_graph.HasRenderer(cam.renderer_name) and cam.renderer_class in (
+                "", "RenderEngineVtk"):
+            scene_graph.AddRenderer(cam.renderer_name,
+                                    MakeRenderEngineVtk(RenderEngineVtkParams()))
+        try:
+            ApplyCameraConfig(config=cam, builder=builder, lcm_buses=buses, plant=plant,
+                              scene_graph=scene_graph)
+        except (RuntimeError, ValueError, SystemExit) as e:  # Drake's checks may SystemExit
+            raise ValueError(f"cameras[{i}]: Drake refused the camera: "
+                             f"{str(e).strip().splitlines()[0]}") from None
+        sensor = builder.GetSubsystemByName(f"rgbd_sensor_{cam.name}")
+        depth_camera = sensor.default_depth_render_camera()
         depth_port = sensor.depth_image_32F_output_port()
         noise = None
-        if cam.noise is not None and (cam.noise.sigma > 0 or cam.noise.dropout > 0):
-            noise = builder.AddNamedSystem(f"{cam.name}_depth_noise",
-                                           DepthNoise(cam.width, cam.height, cam.noise))
+        cfg = depth_noise.get(cam.name)
+        if cfg is not None and (cfg.sigma > 0 or cfg.dropout > 0):
+            noise = builder.AddNamedSystem(
+                f"{cam.name}_depth_noise", DepthNoise(cam.width, cam.height, cfg))
             builder.Connect(depth_port, noise.get_input_port())
             depth_port = noise.get_output_port()
         to_cloud = builder.AddNamedSystem(

@@ -1,4 +1,4 @@
-"""The whole simulated world as one Drake diagram, built from a typed ``SceneConfig``.
+"""The whole simulated world as one Drake diagram, built from a ``SceneConfig``.
 
 ::
 
@@ -6,164 +6,46 @@
         GraspSequencer --X_WG_command, V_WG_command--> GantryPoseController --> plant (gantry PD)
                        --wsg_position--> SchunkWsgPositionController --> plant (fingers)
 
-The plant holds the table (top surface at ``TABLE_TOP_Z``), one object (placed
-so that the lowest point of its collision geometry touches the table top),
-our gripper (``models/gripper/wsg50_style.sdf``) welded to a PD gantry
-(``systems.gantry``). Without a grasp source the grasp comes from constant
-sources (a scripted ``X_OG``). ``build_scene`` returns a ``Scene`` handle.
+The plant holds the table (``SceneConfig.table``: its top at ``table.top_z``,
+placed as ``scene_config.static_models`` says), one object (placed so that the
+lowest point of its collision geometry touches the table top), our gripper
+(``models/gripper/wsg50_style.sdf``) welded to a PD gantry (``systems.gantry``).
+Without a grasp source the grasp comes from constant sources (a scripted
+``X_OG``). A ``TrialMonitor`` samples the trial into a ``VectorLogSink`` (the log
+is in the context: ``Scene.samples``). ``build_scene`` returns a ``Scene`` handle;
+the configuration types live in ``scene_config``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
 from pydrake.manipulation import SchunkWsgPositionController
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.plant import AddMultibodyPlant
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource
+from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource, VectorLogSink
 
-from .._config import from_mapping
-from .._io import load_yaml
 from ..errors import ConfigError, ModelError
-from ..gripper import MAX_OPENING
-from ..models import GRIPPER_URI, TABLE_URI, add_package, resolve_uri
+from ..gripper import DEFAULT_GRIPPER
+from ..models import GRIPPER_URI, add_package, resolve_uri
 from ..objects import ObjectModel, load_object
-from ..schedule import SequencerConfig
 from ..transforms import make_pose
-from .gantry import GantryConfig, GantryPoseController, add_gantry, set_gantry_default_pose
-from .monitor import TrialMonitor
-from .perception import CameraConfig, CameraRig, PerceptionConfig, add_cameras
+from .gantry import GantryPoseController, add_gantry, set_gantry_default_pose
+from .monitor import Sample, TrialMonitor, add_trial_monitor, samples_from_log
+from .perception import CameraRig, add_cameras
+from .scene_config import (ObjectConfig, SceneConfig, TableConfig, WsgConfig,  # noqa: F401
+                           camera_poses, load_scene_config, static_models)
 from .sequencer import GraspSequencer
-
-#: World height of the table's top surface (models/scene/table.sdf).
-TABLE_TOP_Z = 0.0
-#: Centre of the workspace on the table, where objects are placed by default.
-WORKSPACE_CENTER = (0.0, 0.0, TABLE_TOP_Z)
-
-_CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
-_APPROXIMATIONS = ("sap", "similar", "lagged")  # those that honour actuator PD gains
-
-
-@dataclass
-class PlantConfig:
-    """The MultibodyPlant's discretization and contact model."""
-
-    #: 2 ms: point contact with SAP lifts every PoC object; 10 ms lets grasps fail.
-    time_step: float = 0.002
-    contact_model: str = "point"
-    #: SAP (or its "similar"/"lagged" variants): TAMSI ignores the gantry's PD gains.
-    discrete_contact_approximation: str = "sap"
-    penetration_allowance: float = 0.001
-
-    def validate(self, where: str = "plant") -> None:
-        if not 0 < self.time_step <= 0.02:
-            raise ValueError(f"{where}.time_step: expected in (0, 0.02] s, got {self.time_step}")
-        if self.contact_model not in _CONTACT_MODELS:
-            raise ValueError(f"{where}.contact_model: expected one of {_CONTACT_MODELS}, "
-                             f"got {self.contact_model!r}")
-        if self.discrete_contact_approximation not in _APPROXIMATIONS:
-            raise ValueError(f"{where}.discrete_contact_approximation: expected one of "
-                             f"{_APPROXIMATIONS}, got {self.discrete_contact_approximation!r}")
-        if not self.penetration_allowance > 0:
-            raise ValueError(f"{where}.penetration_allowance: expected > 0 m")
-
-
-@dataclass
-class ObjectConfig:
-    """The object and where it rests: (x, y) on the table, yaw about the vertical, in degrees,
-    on top of its resting orientation ``rest_rpy_deg`` (roll, pitch, yaw of O in W)."""
-
-    model: str = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
-    x: float = 0.0
-    y: float = 0.0
-    yaw_deg: float = 0.0
-    rest_rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-
-@dataclass
-class WsgConfig:
-    """``SchunkWsgPositionController`` parameters (force limit in N, per finger pair)."""
-
-    force_limit: float = 40.0
-    time_step: float = 0.002
-    kp_command: float = 200.0
-    kd_command: float = 5.0
-    kp_constraint: float = 2000.0
-    kd_constraint: float = 5.0
-
-    def validate(self, where: str = "wsg") -> None:
-        if not self.force_limit > 0:
-            raise ValueError(f"{where}.force_limit: expected > 0 N, got {self.force_limit}")
-        if not self.time_step > 0:
-            raise ValueError(f"{where}.time_step: expected > 0 s, got {self.time_step}")
-
-
-@dataclass
-class SceneConfig:
-    """Everything ``build_scene`` needs. Load from YAML with ``load_scene_config``."""
-
-    plant: PlantConfig = field(default_factory=PlantConfig)
-    object: ObjectConfig = field(default_factory=ObjectConfig)
-    gantry: GantryConfig = field(default_factory=GantryConfig)
-    wsg: WsgConfig = field(default_factory=WsgConfig)
-    sequencer: SequencerConfig = field(default_factory=SequencerConfig)
-    cameras: list[CameraConfig] = field(default_factory=lambda: [CameraConfig()])
-    perception: PerceptionConfig = field(default_factory=PerceptionConfig)
-    #: The gripper is out of view when the snapshot is taken; rendering it costs
-    #: time at every step (see ``_hide_from_cameras``).
-    gripper_visible_to_cameras: bool = False
-    #: Period (s) at which the trial monitor samples poses and contacts (100 Hz: a
-    #: push on the approach shows as displacement even between samples).
-    monitor_period: float = 0.01
-
-    def validate(self, where: str = "scene") -> None:
-        self.plant.validate(f"{where}.plant")
-        self.gantry.validate(f"{where}.gantry")
-        self.wsg.validate(f"{where}.wsg")
-        self.sequencer.validate(f"{where}.sequencer")
-        self.perception.validate(f"{where}.perception")
-        for i, cam in enumerate(self.cameras):
-            cam.validate(f"{where}.cameras[{i}]")
-        names = [c.name for c in self.cameras]
-        if len(set(names)) != len(names):
-            raise ValueError(f"{where}.cameras: camera names must be unique, got {names}")
-        if self.cameras and not self.perception.snapshot_time < self.sequencer.latch_time:
-            raise ValueError(f"{where}: perception.snapshot_time "
-                             f"({self.perception.snapshot_time} s) must come before "
-                             f"sequencer.latch_time ({self.sequencer.latch_time} s)")
-        if not 0 < self.monitor_period <= 0.05:
-            raise ValueError(f"{where}.monitor_period: expected in (0, 0.05] s")
-
-
-def scene_config_from_mapping(data, where: str = "scene",
-                              base_dir: Path | None = None) -> SceneConfig:
-    """A ``SceneConfig`` from a mapping; a relative ``object.model`` is taken from ``base_dir``."""
-    config = from_mapping(SceneConfig, data, where)
-    if base_dir is not None:
-        model = config.object.model
-        if not model.startswith("package://") and not Path(model).expanduser().is_absolute():
-            config.object.model = str(Path(base_dir) / model)
-    return config
-
-
-def load_scene_config(path: str | Path) -> SceneConfig:
-    """Reads a scene YAML file (the fields of ``SceneConfig``; all optional).
-
-    A relative ``object.model`` is taken relative to the file's folder.
-    """
-    return scene_config_from_mapping(load_yaml(path, ConfigError), f"{path}: scene",
-                                     Path(path).parent)
 
 
 def object_rest_pose(object_model: ObjectModel, x: float, y: float, yaw_deg: float,
-                     rest_rpy_deg=(0.0, 0.0, 0.0), table_top_z: float = TABLE_TOP_Z) -> np.ndarray:
+                     rest_rpy_deg=(0.0, 0.0, 0.0), table_top_z: float = 0.0) -> np.ndarray:
     """``X_WO`` (4x4) with O over (x, y) and the lowest collision point on the table top."""
     R_rest = make_pose(rpy=np.radians(rest_rpy_deg))[:3, :3]
     R_WO = make_pose(rpy=(0.0, 0.0, math.radians(yaw_deg)))[:3, :3] @ R_rest
@@ -230,11 +112,12 @@ class Scene:
     gripper: object                   #: model instance indices
     gantry: object
     object: object
-    table: object
+    table: list                       #: the static models' instances
     sequencer: GraspSequencer
     gantry_controller: GantryPoseController
     wsg_controller: SchunkWsgPositionController
     monitor: TrialMonitor
+    monitor_log: VectorLogSink
     cameras: CameraRig | None = None
     grasp_source: LeafSystem | None = None
     visualizer: MeshcatVisualizer | None = None
@@ -248,11 +131,9 @@ class Scene:
         pc = self.plant.GetMyContextFromRoot(root_context)
         return self.plant.EvalBodyPoseInWorld(pc, self.object_body).GetAsMatrix4()
 
-    def gripper_pose(self, root_context) -> np.ndarray:
-        """X_WG of the gripper frame G (the SDF's grasp_frame)."""
-        pc = self.plant.GetMyContextFromRoot(root_context)
-        frame = self.plant.GetFrameByName("grasp_frame", self.gripper)
-        return frame.CalcPoseInWorld(pc).GetAsMatrix4()
+    def samples(self, root_context) -> list[Sample]:
+        """The trial monitor's samples so far, from the log in ``root_context``."""
+        return samples_from_log(self.monitor_log.FindLog(root_context))
 
     def point_cloud(self, root_context):
         """The live fused camera cloud in W (a Drake PointCloud)."""
@@ -277,6 +158,30 @@ def _add_object(parser: Parser, plant, config: ObjectConfig):
     if len(instances) != 1:
         raise ModelError(f"{config.model}: expected one model, found {len(instances)}")
     return instances[0], object_model
+
+
+def add_static_model(parser: Parser, url: str, X_WM, name: str = "static_model") -> list:
+    """Adds the model at ``url`` (SDF/URDF URL or path) welded to the world with its model
+    frame at ``X_WM`` (4x4); returns its model instances (one: named ``name``).
+
+    A static model is welded to the world where its own file puts it, so it is
+    merged into a static wrapper model that includes it at ``X_WM``. A planner can
+    load the scene's ``static_models`` the same way.
+    """
+    try:
+        file = url if str(url).startswith("package://") else str(resolve_uri(url).resolve())
+    except FileNotFoundError as e:
+        raise ModelError(str(e)) from None
+    X = np.asarray(X_WM, float)
+    rpy = RollPitchYaw(RotationMatrix(X[:3, :3])).vector()
+    pose = " ".join(f"{v:.17g}" for v in (*X[:3, 3], *rpy))
+    sdf = (f'<?xml version="1.0"?><sdf version="1.9"><model name="{name}"><static>true</static>'
+           f'<include merge="true"><uri>{file}</uri><pose>{pose}</pose></include>'
+           f'</model></sdf>')
+    try:
+        return list(parser.AddModelsFromString(sdf, "sdf"))
+    except (RuntimeError, ValueError, SystemExit) as e:  # Drake may raise SystemExit
+        raise ModelError(f"{url}: Drake could not parse the model: {e}") from None
 
 
 def _hide_from_cameras(plant, scene_graph, instance) -> None:
@@ -316,15 +221,12 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
         raise ConfigError("build_scene: a grasp_source needs at least one camera")
 
     builder = DiagramBuilder()
-    pc = config.plant
-    plant, scene_graph = AddMultibodyPlant(
-        MultibodyPlantConfig(time_step=pc.time_step, contact_model=pc.contact_model,
-                             discrete_contact_approximation=pc.discrete_contact_approximation,
-                             penetration_allowance=pc.penetration_allowance), builder)
+    plant, scene_graph = AddMultibodyPlant(config.plant, builder)
     parser = Parser(plant)
     add_package(parser)
     parser.SetAutoRenaming(True)
-    (table,) = parser.AddModels(url=TABLE_URI)
+    table = [i for k, (url, X_WM) in enumerate(static_models(config))
+             for i in add_static_model(parser, url, X_WM, "table" if k == 0 else f"static_{k}")]
     (gripper,) = parser.AddModels(url=GRIPPER_URI)
     obj, object_model = _add_object(parser, plant, config.object)
 
@@ -335,12 +237,13 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     plant.WeldFrames(gantry_end.body_frame(), plant.GetFrameByName("grasp_frame", gripper))
     plant.set_gravity_enabled(gripper, False)
     set_gantry_default_pose(plant, config.sequencer.home_q())
-    half_open = min(config.sequencer.open_width, MAX_OPENING) / 2
+    half_open = DEFAULT_GRIPPER.clip_width(config.sequencer.open_width) / 2
     plant.GetJointByName("left_finger_sliding_joint", gripper).set_default_translation(-half_open)
     plant.GetJointByName("right_finger_sliding_joint", gripper).set_default_translation(half_open)
 
     oc = config.object
-    X_WO = object_rest_pose(object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg)
+    X_WO = object_rest_pose(object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg,
+                            config.table.top_z)
     base = plant.get_body(plant.GetBodyIndices(obj)[0])
     plant.SetDefaultFloatingBaseBodyPose(base, _rigid_transform(X_WO))
     plant.Finalize()
@@ -363,8 +266,11 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     builder.Connect(plant.get_state_output_port(gripper), wsg.GetInputPort("state"))
     builder.Connect(wsg.GetOutputPort("generalized_force"), plant.get_actuation_input_port(gripper))
 
-    rig = add_cameras(builder, scene_graph, config.cameras, config.perception) \
-        if config.cameras else None
+    try:
+        rig = add_cameras(builder, plant, scene_graph, config.cameras, config.perception,
+                          config.depth_noise) if config.cameras else None
+    except ValueError as e:
+        raise ConfigError(f"scene.{e}") from None
 
     X_WG = None
     if grasp_source is not None:
@@ -375,7 +281,7 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
             if X_OG.shape != (4, 4):
                 raise ConfigError(f"build_scene: X_OG must be a 4x4 pose, got shape {X_OG.shape}")
             X_WG = X_WO @ X_OG
-            grasp_width = MAX_OPENING if grasp_width is None else float(grasp_width)
+            grasp_width = DEFAULT_GRIPPER.stroke if grasp_width is None else float(grasp_width)
             ok = 1.0
         else:
             ok = 0.0  # nothing to grasp: the sequencer aborts and stays home
@@ -388,12 +294,9 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
         builder.Connect(w_src.get_output_port(), sequencer.GetInputPort("grasp_width"))
         builder.Connect(ok_src.get_output_port(), sequencer.GetInputPort("grasp_ok"))
 
-    monitor = builder.AddNamedSystem("trial_monitor", TrialMonitor(
-        plant, gripper_instance=gripper, object_instance=obj, table_instance=table,
-        period=config.monitor_period))
-    builder.Connect(plant.get_body_poses_output_port(), monitor.GetInputPort("body_poses"))
-    builder.Connect(plant.get_contact_results_output_port(), monitor.GetInputPort("contact_results"))
-    builder.Connect(plant.get_state_output_port(gripper), monitor.GetInputPort("gripper_state"))
+    monitor, monitor_log = add_trial_monitor(
+        builder, plant, gripper_instance=gripper, object_instance=obj, table_instance=table,
+        period=config.monitor_period)
     builder.Connect(sequencer.GetOutputPort("phase"), monitor.GetInputPort("phase"))
 
     visualizer = None
@@ -407,6 +310,7 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
                  object_model=object_model, X_WO=X_WO, X_WG=X_WG, grasp_width=grasp_width,
                  gripper=gripper, gantry=gantry, object=obj, table=table, sequencer=sequencer,
                  gantry_controller=gantry_controller, wsg_controller=wsg, monitor=monitor,
+                 monitor_log=monitor_log,
                  cameras=rig, grasp_source=grasp_source, visualizer=visualizer, meshcat=meshcat)
 
 

@@ -8,7 +8,7 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from ..schedule import (GraspMotion, Phase, SequencerConfig, angular_velocity_from_rpy_dot,
                         phase_name, plan_grasp_motion, pose_from_q)
@@ -64,16 +64,22 @@ class GraspSequencer(LeafSystem):
         self._ok = self.DeclareVectorInputPort("grasp_ok", 1)
         # The latched GraspMotion; before the latch a placeholder (WAIT at home).
         self._motion = self.DeclareAbstractState(AbstractValue.Make(_Unlatched(self._config)))
-        self._last_motion, self._last_t, self._last_sample = None, None, None
         self.DeclarePeriodicUnrestrictedUpdateEvent(
             _NEVER_AGAIN, self._config.latch_time, self._latch)
+        # The four outputs are evaluated at the same instants: the motion is sampled once
+        # per (time, motion) into a cache entry that they all read.
+        self._commands = self.DeclareCacheEntry(
+            "commands", ValueProducer(allocate=lambda: AbstractValue.Make(()),
+                                      calc=self._calc_commands),
+            {self.time_ticket(), self.abstract_state_ticket(self._motion)})
+        deps = {self._commands.ticket()}
         self.DeclareAbstractOutputPort("X_WG_command", lambda: AbstractValue.Make(RigidTransform()),
-                                       self._calc_pose)
+                                       self._calc_pose, deps)
         self.DeclareAbstractOutputPort("V_WG_command",
                                        lambda: AbstractValue.Make(SpatialVelocity()),
-                                       self._calc_velocity)
-        self.DeclareVectorOutputPort("wsg_position", 1, self._calc_wsg)
-        self.DeclareVectorOutputPort("phase", 1, self._calc_phase)
+                                       self._calc_velocity, deps)
+        self.DeclareVectorOutputPort("wsg_position", 1, self._calc_wsg, deps)
+        self.DeclareVectorOutputPort("phase", 1, self._calc_phase, deps)
 
     @property
     def config(self) -> SequencerConfig:
@@ -99,15 +105,13 @@ class GraspSequencer(LeafSystem):
         motion = plan_grasp_motion(X_WG, width, self._config, aborted=abort)
         state.get_mutable_abstract_state(int(self._motion)).set_value(motion)
 
+    def _calc_commands(self, context, value):
+        motion = context.get_abstract_state(self._motion).get_value()
+        value.set_value(motion.sample(context.get_time()))
+
     def _sample(self, context):
-        m = context.get_abstract_state(self._motion).get_value()
-        t = context.get_time()
-        # The four outputs are evaluated at the same instants: sample once per
-        # (motion, time). Motions are immutable and the cache holds a reference
-        # to the one it sampled, so an identity test is exact.
-        if m is not self._last_motion or t != self._last_t:
-            self._last_motion, self._last_t, self._last_sample = m, t, m.sample(t)
-        return self._last_sample
+        """``(phase, q, q_dot, finger command)`` now (see ``GraspMotion.sample``)."""
+        return self._commands.Eval(context)
 
     def _calc_pose(self, context, output):
         _, q, _, _ = self._sample(context)
