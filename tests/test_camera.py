@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from partgrasp_drake.systems.perception import (CameraConfig, DepthNoiseConfig,
-                                                apply_depth_noise, camera_pose_look_at,
-                                                clean_cloud)
-from partgrasp_drake.systems.scene import SceneConfig, build_scene
+from partgrasp_drake.systems.perception import (DepthNoiseConfig, apply_depth_noise,
+                                                camera_pose_look_at, clean_cloud,
+                                                look_at_camera_config)
+from partgrasp_drake.systems.scene import SceneConfig, build_scene, camera_poses, static_models
 from partgrasp_drake.transforms import invert, transform_points
 
 POC = "package://partgrasp_drake/objects/poc/"
@@ -24,12 +24,17 @@ def _cylinder_distance(p, radius, length):
     return np.abs(np.linalg.norm(np.maximum(d, 0), axis=1) + np.minimum(d.max(axis=1), 0))
 
 
-def _cloud(model, cameras=None, yaw_deg=30.0):
+TARGET = (0.0, 0.0, 0.05)
+
+
+def _cloud(model, cameras=None, yaw_deg=30.0, depth_noise=None):
     cfg = SceneConfig()
     cfg.object.model = POC + model
     cfg.object.yaw_deg = yaw_deg
     if cameras is not None:
         cfg.cameras = cameras
+    if depth_noise is not None:
+        cfg.depth_noise = depth_noise
     scene = build_scene(cfg)
     context = scene.diagram.CreateDefaultContext()
     p_WQ = np.array(scene.point_cloud(context).xyzs().T)  # copy: the port's memory is reused
@@ -79,8 +84,8 @@ def test_cloud_lies_on_the_object_surface(model, distance):
 
 
 def test_two_cameras_fuse_and_see_both_sides():
-    front = CameraConfig(name="front", eye=(0.45, 0.0, 0.45))
-    back = CameraConfig(name="back", eye=(-0.45, 0.0, 0.45))
+    front = look_at_camera_config((0.45, 0.0, 0.45), TARGET, name="front")
+    back = look_at_camera_config((-0.45, 0.0, 0.45), TARGET, name="back")
     scene, fused = _cloud("cylinder_medium.sdf", cameras=[front, back], yaw_deg=0.0)
     _, single = _cloud("cylinder_medium.sdf", cameras=[front], yaw_deg=0.0)
     assert len(fused) > 1.6 * len(single)
@@ -107,10 +112,53 @@ def test_depth_noise_is_seeded():
 
 def test_noisy_camera_cloud_is_reproducible():
     def noisy(seed):
-        cam = CameraConfig(noise=DepthNoiseConfig(sigma=0.002, dropout=0.05, seed=seed))
-        return _cloud("box.sdf", cameras=[cam])[1]
+        noise = DepthNoiseConfig(sigma=0.002, dropout=0.05, seed=seed)
+        return _cloud("box.sdf", depth_noise={"camera0": noise})[1]
     a, b, c = noisy(1), noisy(1), noisy(2)
     np.testing.assert_array_equal(a, b)
     assert a.shape != c.shape or not np.array_equal(a, c)
     _, clean = _cloud("box.sdf")
     assert len(a) < len(clean)  # dropout removed points
+
+
+def test_camera_poses_are_the_sensors_and_the_cloud_is_in_w():
+    # A camera whose depth frame is offset in its body (X_BD): the pose of the cloud, and
+    # camera_poses, must include it.
+    from pydrake.common.schema import Transform
+    from pydrake.math import RigidTransform, RollPitchYaw
+
+    cam = look_at_camera_config((0.40, 0.10, 0.45), TARGET, name="offset")
+    X_BD = RigidTransform(RollPitchYaw(0.0, 0.0, 0.02), [0.02, 0.0, 0.0])
+    cam.X_BD = Transform(X_BD)
+    cam.X_PB = Transform(cam.X_PB.GetDeterministicValue() @ X_BD.inverse())  # same view
+    scene, p_WQ = _cloud("cylinder_medium.sdf", cameras=[cam])
+    (X_WC,) = camera_poses(scene.config)
+    sensor = scene.cameras.sensors[0]
+    X_WD = sensor.default_X_PB() @ sensor.default_depth_render_camera().core(
+        ).sensor_pose_in_camera_body()
+    np.testing.assert_array_equal(X_WC.GetAsMatrix4(), X_WD.GetAsMatrix4())
+    np.testing.assert_allclose(X_WC.translation(), [0.40, 0.10, 0.45], atol=1e-12)
+    d = _cylinder_distance(transform_points(invert(scene.X_WO), p_WQ), 0.035, 0.16)
+    assert len(p_WQ) > 2000 and np.median(d) < 0.002
+
+
+def test_table_and_object_follow_the_table_entry():
+    cfg = SceneConfig()
+    cfg.cameras = []
+    cfg.table.top_z = 0.1
+    scene = build_scene(cfg)
+    context = scene.plant.CreateDefaultContext()
+    ((_, X_WM),) = static_models(cfg)
+    (table,) = scene.table
+    body = scene.plant.get_body(scene.plant.GetBodyIndices(table)[0])
+    np.testing.assert_allclose(body.EvalPoseInWorld(context).GetAsMatrix4(), X_WM, atol=1e-12)
+    lowest = scene.X_WO[2, 3] + scene.object_model.lowest_point_z(scene.X_WO[:3, :3])
+    assert lowest == pytest.approx(0.1, abs=1e-9)
+
+
+def test_no_lcm_publisher_is_added():
+    scene = build_scene(SceneConfig())
+    names = [type(s).__name__ for s in scene.diagram.GetSystems()]
+    assert "RgbdSensor" in names
+    assert not any("Lcm" in n and "Publisher" in n for n in names), names
+    assert not any(n == "LcmInterfaceSystem" for n in names), names

@@ -9,7 +9,7 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from partgrasp_drake.gripper import MAX_OPENING, PREGRASP_DISTANCE
+from partgrasp_drake.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.schedule import (Phase, SequencerConfig, angular_velocity_from_rpy_dot,
                                       phase_name, plan_grasp_motion, pose_from_q, unwrap_near)
 from partgrasp_drake.systems.sequencer import GraspSequencer
@@ -46,7 +46,7 @@ def test_motion_waypoints():
     times = cfg.phase_times()
 
     phase, q, q_dot, wsg = m.sample(0.0)
-    assert phase == Phase.WAIT and wsg == cfg.open_width == MAX_OPENING
+    assert phase == Phase.WAIT and wsg == cfg.open_width == DEFAULT_GRIPPER.stroke
     np.testing.assert_allclose(q, cfg.home_q())
 
     X_grasp = m.X_WG_executed
@@ -59,7 +59,7 @@ def test_motion_waypoints():
     phase, q, _, _ = m.sample(times[Phase.APPROACH][0])
     assert phase == Phase.APPROACH
     X_pre = pose_from_q(q)
-    np.testing.assert_allclose(X_pre[:3, 3], X_grasp[:3, 3] - PREGRASP_DISTANCE * X_grasp[:3, 2],
+    np.testing.assert_allclose(X_pre[:3, 3], X_grasp[:3, 3] - 0.10 * X_grasp[:3, 2],
                                atol=1e-9)
     assert rotation_angle(X_pre[:3, :3], X_grasp[:3, :3]) < 1e-9
     # Closing squeezes with a negative command; the pose stays.
@@ -162,7 +162,7 @@ def test_sequencer_system_latches_once_and_follows_the_phases():
     cfg = SequencerConfig()
     sim, diagram, seq = _sequencer_sim(cfg, X_WG_SIDE, 0.07)
     phase, X, _, wsg = _outputs(seq, sim)
-    assert phase == Phase.WAIT and wsg == pytest.approx(MAX_OPENING)
+    assert phase == Phase.WAIT and wsg == pytest.approx(DEFAULT_GRIPPER.stroke)
     assert seq.latched_motion(seq.GetMyContextFromRoot(sim.get_context())) is None
 
     expected = plan_grasp_motion(X_WG_SIDE, 0.07, cfg)
@@ -223,3 +223,27 @@ def test_gimbal_lock_is_handled():
     w = angular_velocity_from_rpy_dot(rpy, [0.2, -0.1, 0.4])
     np.testing.assert_allclose(rpy_dot_from_angular_velocity(rpy, w), [0.2, -0.1, 0.4],
                                atol=1e-5)
+
+
+def test_sequencer_outputs_are_the_same_without_caching():
+    # The commands come from a cache entry on (time, latched motion): with Drake's caching
+    # off every output is recomputed, and must not change.
+    cfg = SequencerConfig()
+    times = [0.0, 0.05] + [_mid(cfg, p) for p in (Phase.TO_SAFE_HEIGHT, Phase.APPROACH,
+                                                  Phase.LIFT, Phase.HOLD)]
+    runs = []
+    for caching in (True, False):
+        sim, _, seq = _sequencer_sim(cfg, X_WG_SIDE, 0.07)
+        if not caching:
+            sim.get_mutable_context().DisableCaching()
+        out = []
+        for t in times:
+            sim.AdvanceTo(t)
+            phase, X, V, wsg = _outputs(seq, sim)
+            out.append((phase, X, V.get_coeffs().copy(), wsg))
+        runs.append(out)
+    for a, b in zip(*runs):
+        assert a[0] == b[0] and a[3] == b[3]
+        np.testing.assert_array_equal(a[1], b[1])
+        np.testing.assert_array_equal(a[2], b[2])
+    assert {o[0] for o in runs[0]} >= {Phase.WAIT, Phase.APPROACH, Phase.HOLD}

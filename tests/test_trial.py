@@ -69,6 +69,14 @@ def test_fingers_inside_the_table_collide():
     assert r.failure_reason == "collision_with_table", r.message
 
 
+class _Candidate:
+    def __init__(self, n):
+        self.n = n
+
+    def to_dict(self):
+        return {"points": self.n}
+
+
 class CloudTopGrasp(LeafSystem):
     """A stand-in planner: a top grasp at the centre of the cloud's bounding box."""
 
@@ -84,6 +92,10 @@ class CloudTopGrasp(LeafSystem):
                                      lambda c, out: out.SetAtIndex(0, 0.09))
         self.DeclareAbstractOutputPort("status", lambda: AbstractValue.Make("planned"),
                                        lambda c, out: out.set_value(self._status))
+        self.DeclareAbstractOutputPort(
+            "grasp_candidates", lambda: AbstractValue.Make([]),
+            lambda c, out: out.set_value([] if self._status != "planned" else
+                                         [_Candidate(self._cloud.Eval(c).size())]))
 
     def _calc_grasp(self, context, output):
         p = self._cloud.Eval(context).xyzs()
@@ -105,6 +117,12 @@ def test_grasp_source_gets_the_snapshot_and_drives_the_sequencer():
     X_WG = np.array(r.X_WG)
     np.testing.assert_allclose(X_WG[:2, 3], [0.03, 0.02], atol=0.004)
     assert r.grasp_width == pytest.approx(0.09)
+    # What it decided, read from its ports, and the cloud it decided on.
+    assert r.snapshot_cloud.shape == (planner.seen[0], 3)
+    assert r.plan == {"code": "planned", "n_accepted": 1, "best": {"points": planner.seen[0]}}
+    d = r.to_dict()
+    assert d["plan"] == r.plan and "snapshot_cloud" not in d
+    json.dumps(d)
 
 
 @pytest.mark.sim
@@ -114,6 +132,23 @@ def test_grasp_source_without_a_grasp_is_no_grasp():
     r = run_trial(cfg, grasp_source=CloudTopGrasp(status="no_grasp"))
     assert not r.success and r.failure_reason == "no_grasp"
     assert r.phase_reached == "aborted"
+    assert r.plan == {"code": "no_grasp", "n_accepted": 0, "best": None}
+
+
+@pytest.mark.sim
+def test_trial_is_the_same_with_caching_off():
+    # A short trial (caching off is ~15x slower): every value read through a stale cache
+    # entry, or kept outside the Context, would show as a difference.
+    cfg = _config("box.sdf", yaw=-25)
+    d = cfg.sequencer.durations
+    d.to_safe_height, d.to_pregrasp, d.approach, d.close, d.lift, d.hold = (
+        0.3, 0.2, 0.2, 0.3, 0.2, 0.1)
+    cfg.sequencer.lift_height = 0.03
+    runs = [run_trial(cfg, X_OG=TOP, grasp_width=0.075, caching=c).to_dict() for c in (True, False)]
+    for r in runs:
+        r.pop("wall_time"), r.pop("build_time")
+    assert runs[0]["phase_reached"] == "done" and runs[0]["finger_width_after_close"] > 0.03
+    assert runs[0] == runs[1]
 
 
 @pytest.mark.sim
