@@ -2,8 +2,8 @@
 
 Each camera is a Drake ``CameraConfig`` added with ``ApplyCameraConfig`` (an
 ``RgbdSensor`` rendered by ``RenderEngineVtk``, headless, and no LCM publisher),
-optionally followed by ``DepthNoise`` (our ``DepthNoiseConfig``, per camera name), then ``DepthImageToPointCloud`` (points
-in the camera frame C). ``PointCloudProcessor`` removes the invalid points
+optionally followed by ``DepthNoise`` (our ``DepthNoiseConfig``, per camera name),
+then ``DepthImageToPointCloud`` (points in the camera's depth frame D). ``PointCloudProcessor`` removes the invalid points
 (non-finite, or at non-positive depth: ``DepthImageToPointCloud`` passes
 negative depths through as points behind the camera), moves the rest to W,
 crops them to a workspace box and fuses all cameras into one cloud.
