@@ -106,7 +106,7 @@ class StaticScene:
         from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
         from pydrake.systems.framework import DiagramBuilder
 
-        from .models import add_package
+        from .models import add_package, add_static_model
 
         self.margin = float(margin)
         builder = DiagramBuilder()
@@ -122,16 +122,10 @@ class StaticScene:
                 RigidTransform([0.0, 0.0, float(table_z) - _SLAB_THICKNESS / 2]),
                 DrakeBox(2 * _SLAB_HALF_SIZE, 2 * _SLAB_HALF_SIZE, _SLAB_THICKNESS), "table",
                 ProximityProperties()))
-        for uri, X_WM in models:
-            for inst in _add_models(parser, uri):
-                bodies = [plant.get_body(b) for b in plant.GetBodyIndices(inst)]
-                try:
-                    plant.WeldFrames(plant.world_frame(), bodies[0].body_frame(),
-                                     RigidTransform(np.asarray(X_WM, float)))
-                except RuntimeError:
-                    pass  # static in its own file already
-                for b in bodies:
-                    static_ids += plant.GetCollisionGeometriesForBody(b)
+        for k, (uri, X_WM) in enumerate(models):
+            for inst in add_static_model(parser, uri, X_WM, f"static_{k}"):
+                for b in plant.GetBodyIndices(inst):
+                    static_ids += plant.GetCollisionGeometriesForBody(plant.get_body(b))
         plant.Finalize()
         self._diagram = builder.Build()
         self._context = self._diagram.CreateDefaultContext()

@@ -139,11 +139,20 @@ class GripperModel:
     def from_sdf(cls, path, grasp_frame: str = "grasp_frame", *, palm_body: str | None = None,
                  left_joint: str | None = None, right_joint: str | None = None
                  ) -> "GripperModel":
-        """The model of a gripper from its SDF/URDF (see ``gripper_sdf.gripper_from_sdf``)."""
+        """The model of a gripper from its SDF/URDF (a file or a package:// URL): its two
+        prismatic finger joints (or the named ones), their parent body the palm, the collision
+        boxes in ``grasp_frame`` (G). Raises ``ModelError`` naming the file when it is not
+        such a gripper (see ``gripper_sdf``)."""
+        from .errors import ModelError
         from .gripper_sdf import gripper_from_sdf
 
-        return gripper_from_sdf(path, grasp_frame, palm_body=palm_body, left_joint=left_joint,
-                                right_joint=right_joint)
+        model = cls(**gripper_from_sdf(path, grasp_frame, palm_body=palm_body,
+                                       left_joint=left_joint, right_joint=right_joint))
+        try:
+            model.validate(str(path))
+        except ValueError as e:
+            raise ModelError(str(e)) from None
+        return model
 
 
 @lru_cache(maxsize=512)
@@ -181,15 +190,3 @@ def stud_centers(width: float, gripper: GripperModel = DEFAULT_GRIPPER) -> np.nd
     return np.vstack([np.column_stack([np.full(yy.size, s * x), yy.ravel(), zz.ravel()])
                       for s in (-1.0, 1.0)])
 
-
-# --- transitional aliases (removed once every caller takes a GripperModel) -------------------
-PAD_LENGTH_Z = DEFAULT_GRIPPER.pad_length_z
-PAD_WIDTH_Y = DEFAULT_GRIPPER.pad_width_y
-FINGER_TIP_Z = DEFAULT_GRIPPER.tip_z
-PALM_FACE_Z = DEFAULT_GRIPPER.palm_face_z
-PREGRASP_DISTANCE = 0.10
-check_width = DEFAULT_GRIPPER.check_width
-finger_boxes = DEFAULT_GRIPPER.finger_boxes
-palm_box = DEFAULT_GRIPPER.palm_box
-gripper_boxes = DEFAULT_GRIPPER.boxes
-closing_region = DEFAULT_GRIPPER.closing_region

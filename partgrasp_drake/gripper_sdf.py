@@ -1,4 +1,4 @@
-"""A ``GripperModel`` read from a gripper's Drake model (SDFormat or URDF).
+"""The fields of a ``gripper.GripperModel`` read from a gripper's Drake model (SDFormat or URDF).
 
 The model must have a palm body carrying two prismatic finger joints whose
 children are the fingers, and a frame G (``grasp_frame``) as described in
@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ModelError
-from .gripper import GripperModel
 from .models import PACKAGE_PREFIX, add_package, resolve_uri
 
 _TOL = 1e-6  # metres: how far "the same" or "at" may be off (SDF poses are rounded)
@@ -24,8 +23,8 @@ _TOL = 1e-6  # metres: how far "the same" or "at" may be off (SDF poses are roun
 
 def gripper_from_sdf(path, grasp_frame: str = "grasp_frame", palm_body: str | None = None,
                      left_joint: str | None = None, right_joint: str | None = None
-                     ) -> GripperModel:
-    """The ``GripperModel`` of the gripper in ``path`` (a file or a package:// URL).
+                     ) -> dict:
+    """The ``GripperModel`` fields of the gripper in ``path`` (a file or a package:// URL).
 
     Joints, palm and frame are found by name when given, else the two
     prismatic joints of the model (left = the finger at -x of G), their common
@@ -108,7 +107,7 @@ def gripper_from_sdf(path, grasp_frame: str = "grasp_frame", palm_body: str | No
         fail(f"no box collision geometry on palm body {palm.name()!r}")
     plo, phi = _union(palm_boxes)
 
-    model = GripperModel(
+    return dict(
         stroke=_r(stroke), pad_length_z=_r(f["pad_z"]), pad_width_y=_r(f["pad_y"]),
         finger_thickness_x=_r(f["thickness"]), finger_depth_y=_r(f["depth"]),
         finger_base_z=_r(f["base_z"]), tip_z=_r(f["tip_z"]), pad_inset=_r(f["inset"]),
@@ -116,11 +115,6 @@ def gripper_from_sdf(path, grasp_frame: str = "grasp_frame", palm_body: str | No
         palm_size=tuple(_r(v) for v in phi - plo),
         model=spec, palm_body=palm.name(), left_joint=left.name(), right_joint=right.name(),
         grasp_frame=grasp_frame)
-    try:
-        model.validate(spec)
-    except ValueError as e:
-        raise ModelError(str(e)) from None
-    return model
 
 
 def _r(v) -> float:

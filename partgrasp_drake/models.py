@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 PACKAGE_NAME = "partgrasp_drake"
 PACKAGE_PREFIX = f"package://{PACKAGE_NAME}/"
 
@@ -54,6 +56,34 @@ def resolve_uri(uri: str | Path, base_dir: Path | None = None) -> Path:
     if not p.is_absolute() and base_dir is not None:
         p = Path(base_dir) / p
     return p
+
+
+def add_static_model(parser, url: str, X_WM, name: str = "static_model") -> list:
+    """Adds the model at ``url`` (SDF/URDF URL or path) welded to the world with its model
+    frame at ``X_WM`` (4x4); returns its model instances (one: named ``name``).
+
+    A static model is welded to the world where its own file puts it, so it is
+    merged into a static wrapper model that includes it at ``X_WM``. A planner can
+    load the scene's ``static_models`` the same way.
+    """
+    from pydrake.math import RollPitchYaw, RotationMatrix
+
+    from .errors import ModelError
+
+    try:
+        file = url if str(url).startswith("package://") else str(resolve_uri(url).resolve())
+    except FileNotFoundError as e:
+        raise ModelError(str(e)) from None
+    X = np.asarray(X_WM, float)
+    rpy = RollPitchYaw(RotationMatrix(X[:3, :3])).vector()
+    pose = " ".join(f"{v:.17g}" for v in (*X[:3, 3], *rpy))
+    sdf = (f'<?xml version="1.0"?><sdf version="1.9"><model name="{name}"><static>true</static>'
+           f'<include merge="true"><uri>{file}</uri><pose>{pose}</pose></include>'
+           f'</model></sdf>')
+    try:
+        return list(parser.AddModelsFromString(sdf, "sdf"))
+    except (RuntimeError, ValueError, SystemExit) as e:  # Drake may raise SystemExit
+        raise ModelError(f"{url}: Drake could not parse the model: {e}") from None
 
 
 GRIPPER_URI = PACKAGE_PREFIX + "gripper/wsg50_style.sdf"

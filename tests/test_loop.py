@@ -27,6 +27,8 @@ def test_a_novel_object_is_lifted_by_a_part(dict_path, capsys):
     assert record["success"], record
     assert record["lift_height"] > 0.10
     assert record["plan"]["code"] == "planned" and record["plan"]["planner"] == "part"
+    # The camera's pose reached the planner through its camera_poses port.
+    assert record["plan"]["view_source"] == "camera_poses"
     best = record["plan"]["best"]
     assert best["prototype"] >= 0 and best["score"] < 0.3
     # The grasp is on the pole: below the shade, above the base.

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from partgrasp_drake.gripper import MAX_OPENING, closing_region, gripper_boxes
+from partgrasp_drake.gripper import DEFAULT_GRIPPER, MAX_OPENING
 from partgrasp_drake.models import add_package, resolve_uri
 from partgrasp_drake.objects import load_object
 from partgrasp_drake.transforms import invert, make_pose, transform_points
@@ -180,9 +180,9 @@ def test_hand_grasps_fit_around_their_part(specs, surfaces):
         for g in spec.grasps:
             gX = spec.grasp_X_OG(g)
             p_G = transform_points(invert(_X(gX)), surfaces[name])
-            hits = _points_in(gripper_boxes(gX["width"]), p_G, 0.003)
+            hits = _points_in(DEFAULT_GRIPPER.boxes(gX["width"]), p_G, 0.003)
             assert not any(hits.values()), f"{name} {g.name}: gripper hits the object {hits}"
-            between = closing_region(gX["width"]).contains(p_G).sum()
+            between = DEFAULT_GRIPPER.closing_region(gX["width"]).contains(p_G).sum()
             assert between > 20, f"{name} {g.name}: nothing between the pads"
 
 
@@ -194,8 +194,8 @@ def test_naive_centroid_grasp_is_blocked_or_empty_on_hard_objects(specs, surface
         cX = spec.centroid_grasp_X_OG()
         assert cX["width"] == pytest.approx(0.110)
         p_G = transform_points(invert(_X(cX)), surfaces[name])
-        blocked = any(_points_in(gripper_boxes(cX["width"]), p_G, 0.0).values())
-        between = int(closing_region(cX["width"]).contains(p_G).sum())
+        blocked = any(_points_in(DEFAULT_GRIPPER.boxes(cX["width"]), p_G, 0.0).values())
+        between = int(DEFAULT_GRIPPER.closing_region(cX["width"]).contains(p_G).sum())
         if spec.group == "hard":
             assert blocked or between == 0, f"{name}: the centroid grasp looks feasible"
         else:

@@ -199,3 +199,25 @@ def test_config_from_mapping_names_bad_fields():
         planner_config_from_mapping({"max_candidates": 0})
     with pytest.raises(ConfigError, match=r"planner.gripper.stroke"):
         planner_config_from_mapping({"gripper": {"stroke": -1.0}})
+
+
+def test_planner_config_for_a_scene_takes_every_fact_from_it():
+    from partgrasp_drake.systems.scene_config import (SceneConfig, camera_poses,
+                                                      look_at_camera_config, static_models)
+    from partgrasp_drake.systems.planner import planner_config_for
+
+    scene = SceneConfig()
+    scene.table.top_z = 0.2
+    scene.sequencer.safe_height = 0.55
+    scene.cameras = [look_at_camera_config([0.1, -0.6, 0.7], [0, 0, 0.25], name="side")]
+    c = planner_config_for(scene, "antipodal")
+    assert c.method == "antipodal" and c.table_z == 0.2
+    assert c.motion.safe_height == 0.55 and c.motion is scene.sequencer
+    np.testing.assert_allclose(c.view_points, [camera_poses(scene)[0].translation()])
+    ((url, X_WM),) = static_models(scene)
+    (m,) = c.static_models
+    assert m.model == url
+    np.testing.assert_allclose(m.X_WM(), X_WM, atol=1e-12)
+    # The workspace follows the table.
+    lo, hi = c.workspace.box(c.table_z)
+    assert lo[2] < 0.2 < hi[2]

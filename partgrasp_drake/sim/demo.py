@@ -59,10 +59,10 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str
     write_json_atomic(output / "trial.json", record)
     # What the planner decided, as its output ports said at the end of the trial.
     plan = result.plan or {}
-    status, best = plan.get("status") or {}, plan.get("best")
+    status, best = plan, plan.get("best")
 
     picture = output / "fig10_grasp_on_cloud.png"
-    cloud = result.snapshot_points if result.snapshot_points is not None else np.zeros((1, 3))
+    cloud = result.snapshot_cloud if result.snapshot_cloud is not None else np.zeros((1, 3))
     if best:
         proto = dictionary[best["prototype"]]
         X_WG = np.asarray(best["X_WG"])

@@ -89,7 +89,7 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
     result = run_trial(config, grasp_source=planner.clone(), record=record)
     # What the planner decided, as its status and grasp_candidates ports said.
     plan = result.plan or {}
-    status, best = plan.get("status") or {}, plan.get("best")
+    status, best = plan, plan.get("best")
     return {
         "object": obj.name, "group": obj.group, "trial": trial, "seed": s, "planner": method,
         "X_WO": result.X_WO,

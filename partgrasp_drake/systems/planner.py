@@ -17,16 +17,12 @@ from ..dictionary import PartDictionary
 from ..planning import (INVALID_INPUT, NO_GRASP, PLANNED, GraspPlanner, PlannerConfig,
                         PlannerStatus, StaticModel, planner_config_from_mapping)
 from ..transforms import rpy_from_rotation
+from .perception import CameraPoseList, camera_poses_model
+from .scene_config import camera_poses, static_models
 
 __all__ = ["PartGraspPlanner", "PlannerConfig", "PlannerStatus", "CameraPoseList",
            "planner_config_for", "planner_config_from_mapping", "PLANNED", "NO_GRASP",
            "INVALID_INPUT"]
-
-
-def _camera_poses_model() -> AbstractValue:
-    """The value type of ``camera_poses`` ports: ``list[RigidTransform]``, as Drake binds
-    ``std::vector<RigidTransform>`` (an empty Python list would make another type)."""
-    return AbstractValue.Make([RigidTransform()])
 
 
 class PartGraspPlanner(LeafSystem):
@@ -85,7 +81,7 @@ class PartGraspPlanner(LeafSystem):
         self._planner = _planner
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
                                                     AbstractValue.Make(PointCloud(0)))
-        self._cameras = self.DeclareAbstractInputPort("camera_poses", _camera_poses_model())
+        self._cameras = self.DeclareAbstractInputPort("camera_poses", camera_poses_model())
         self._plan = self.DeclareCacheEntry(
             "plan", ValueProducer(allocate=AbstractValue.Make(([], None)).Clone,
                                   calc=self._calc_plan),
@@ -143,40 +139,10 @@ class PartGraspPlanner(LeafSystem):
         output.set_value(status if status is not None else PlannerStatus(NO_GRASP, "not planned"))
 
 
-class CameraPoseList(LeafSystem):
-    """Collects camera poses into the ``list[RigidTransform]`` a planner's ``camera_poses`` takes.
-
-    .. pydrake_system::
-
-        name: CameraPoseList
-        input_ports:
-        - X_WC0
-        - ...
-        - X_WC{N-1}
-        output_ports:
-        - camera_poses
-
-    Connect each ``X_WC{i}`` to a camera's pose, e.g. ``RgbdSensor``'s
-    ``body_pose_in_world`` output.
-    """
-
-    def __init__(self, num_cameras: int):
-        super().__init__()
-        self._poses = [self.DeclareAbstractInputPort(f"X_WC{i}",
-                                                     AbstractValue.Make(RigidTransform()))
-                       for i in range(num_cameras)]
-        self.DeclareAbstractOutputPort("camera_poses", _camera_poses_model, self._calc)
-
-    def _calc(self, context, output):
-        output.set_value([RigidTransform(p.Eval(context)) for p in self._poses])
-
-
 def planner_config_for(scene_config, method: str = "part", **fields) -> PlannerConfig:
     """The ``PlannerConfig`` that fits a ``SceneConfig``: its table (height and model),
     its sequencer's motion, its camera positions (used when ``camera_poses`` is not
     connected) and our gripper. ``fields`` set further ``PlannerConfig`` fields."""
-    from .scene_config import camera_poses, static_models
-
     config = PlannerConfig(method=method, **fields)
     config.table_z = float(scene_config.table.top_z)
     config.static_models = [StaticModel(url, tuple(np.asarray(X)[:3, 3]),
