@@ -282,7 +282,7 @@ def _add_evaluate(sub):
     p = sub.add_parser(
         "evaluate", help="grasp novel objects many times and report success rates",
         description="Run seeded grasp trials on every object of OBJECTS.yaml (random position "
-                    "within ±4 cm and yaw, one snapshot from the default camera), writing one "
+                    "within ±4 cm and yaw, one snapshot from the fixed or a random camera), writing one "
                     "JSON line per trial, and print success rates with 95%% Wilson intervals.")
     p.add_argument("--dictionary", metavar="DICT.npz",
                    help="part dictionary (needed by the part, per-example and whole-object "
@@ -299,27 +299,31 @@ def _add_evaluate(sub):
     p.add_argument("--workers", type=int, default=1, metavar="W",
                    help="simulation processes (default 1; this machine has %d cores)"
                         % (os.cpu_count() or 1))
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the trials on this Dask cluster (distributed.Client(ADDRESS))")
+    p.add_argument("--camera", choices=["fixed", "random"], default="fixed",
+                   help="fixed: the scene's default camera; random: per trial, azimuth over "
+                        "360°, elevation 30-55°, 0.5-0.8 m away, aimed at the object "
+                        "(default fixed)")
+    p.add_argument("--blind", action="store_true",
+                   help="do not tell the planner where the camera is (no camera_poses, no "
+                        "view points)")
+    p.add_argument("--pad-friction", type=float, default=None, metavar="MU",
+                   help="friction of the gripper's pads and fingers in the simulated world "
+                        "(default: the gripper model's, 1.0)")
     p.set_defaults(func=_cmd_evaluate)
 
 
 def _cmd_evaluate(args) -> int:
-    from .sim.evaluate import evaluate, format_summary
-
     from .generators import LEARNED
+    from .sim.evaluate import Protocol, evaluate, format_summary
 
     if args.planner in LEARNED and not args.dictionary:
         raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
-
-    def progress(done, total, row, elapsed):
-        ok = "ok  " if row["success"] else f"FAIL {row['failure_reason']}"
-        eta = elapsed / max(done, 1) * (total - done)
-        print(f"[{done}/{total}] {row['object']} #{row['trial']}: {ok} "
-              f"(plan {row['planning_ms'] or 0:.0f} ms; ~{eta:.0f} s left)", file=sys.stderr,
-              flush=True)
-
+    protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction)
     summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
                        args.planner, args.output, args.summary_json, args.resume, args.workers,
-                       progress)
+                       protocol, args.scheduler)
     print(format_summary(summary))
     return 0
 

@@ -4,12 +4,13 @@ The objects file is tested in test_object_sets.py."""
 
 import json
 
+import numpy as np
 import pytest
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.sim.evaluate import (format_summary, read_results,
-                                          summarize, trial_placement, trial_seed,
-                                          wilson_interval)
+from partgrasp_drake.sim.evaluate import (Protocol, format_summary, random_camera, summarize,
+                                          trial_placement, trial_seed, wilson_interval)
+from partgrasp_drake.sim.results import read_records
 
 
 def test_trial_seeds_and_placements_are_reproducible_and_in_range():
@@ -31,10 +32,37 @@ def test_results_file_with_a_torn_last_line(tmp_path):
     p = tmp_path / "r.jsonl"
     rows = [{"object": "a", "trial": i, "success": i % 2 == 0} for i in range(3)]
     p.write_text("".join(json.dumps(r) + "\n" for r in rows) + '{"object": "a", "tr')
-    assert read_results(p) == rows
+    assert read_records(p) == rows
     p.write_text('{"object": 1}\nnot json\n{"object": 2}\n')
     with pytest.raises(ConfigError, match=r"r.jsonl:2: not a JSON line"):
-        read_results(p)
+        read_records(p)
+
+
+def test_random_cameras_cover_the_protocol_ranges():
+    target = np.array([0.01, -0.02, 0.08])
+    eyes = []
+    for t in range(300):
+        eye, aim = random_camera(trial_seed(0, "mug", t), target)
+        d = eye - aim
+        r = np.linalg.norm(d)
+        el = np.degrees(np.arcsin(d[2] / r))
+        assert 0.5 <= r <= 0.8 and 30 <= el <= 55
+        assert np.all(np.abs(aim - target) <= 0.02)
+        eyes.append(d[:2] / np.linalg.norm(d[:2]))
+    az = np.degrees(np.arctan2(*np.array(eyes).T[::-1])) % 360
+    # Every side: each quarter of the circle holds some cameras.
+    assert all(np.any((az >= q) & (az < q + 90)) for q in (0, 90, 180, 270))
+    e1, _ = random_camera(trial_seed(0, "mug", 3), target)
+    e2, _ = random_camera(trial_seed(0, "mug", 3), target)
+    np.testing.assert_array_equal(e1, e2)
+
+
+@pytest.mark.parametrize("kw, words", [({"camera": "ceiling"}, "--camera"),
+                                       ({"pad_friction": -0.5}, "--pad-friction"),
+                                       ({"pad_friction": float("nan")}, "--pad-friction")])
+def test_bad_protocols_are_refused(kw, words):
+    with pytest.raises(ConfigError, match=words):
+        Protocol(**kw).validate()
 
 
 def test_summary_per_object_and_group():

@@ -23,11 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.geometry import Meshcat, MeshcatVisualizer, MeshcatVisualizerParams, Role
+from pydrake.geometry import (Meshcat, MeshcatVisualizer, MeshcatVisualizerParams,
+                              ProximityProperties, Role, RoleAssign)
 from pydrake.manipulation import SchunkWsgPositionController
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource, VectorLogSink
 
@@ -160,6 +161,22 @@ def _add_object(parser: Parser, plant, config: ObjectConfig):
     return instances[0], object_model
 
 
+def set_finger_friction(plant, scene_graph, instance, mu: float,
+                        palm_body: str = DEFAULT_GRIPPER.palm_body) -> None:
+    """Sets the Coulomb friction (static = dynamic = ``mu``) of every collision geometry of
+    the gripper's bodies but the palm: the fingers and their pads. Before ``Finalize``."""
+    inspector = scene_graph.model_inspector()
+    source_id = plant.get_source_id()
+    for index in plant.GetBodyIndices(instance):
+        body = plant.get_body(index)
+        if body.name() == palm_body:
+            continue
+        for gid in plant.GetCollisionGeometriesForBody(body):
+            props = ProximityProperties(inspector.GetProximityProperties(gid))
+            props.UpdateProperty("material", "coulomb_friction", CoulombFriction(mu, mu))
+            scene_graph.AssignRole(source_id, gid, props, RoleAssign.kReplace)
+
+
 def _hide_from_cameras(plant, scene_graph, instance) -> None:
     """Removes the perception role from a model instance's geometry.
 
@@ -211,6 +228,8 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
 
     if config.cameras and not config.gripper_visible_to_cameras:
         _hide_from_cameras(plant, scene_graph, gripper)
+    if config.pad_friction is not None:
+        set_finger_friction(plant, scene_graph, gripper, config.pad_friction)
 
     gantry, gantry_end = add_gantry(plant, config.gantry)
     plant.WeldFrames(gantry_end.body_frame(), plant.GetFrameByName("grasp_frame", gripper))

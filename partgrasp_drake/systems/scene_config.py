@@ -12,6 +12,7 @@ built scene: where the cameras are and which static models (the table) stand whe
 # No ``from __future__ import annotations``: yaml_load_typed reads the field types.
 
 import dataclasses
+import math
 import types
 import typing
 from dataclasses import dataclass, field
@@ -124,6 +125,9 @@ class SceneConfig:
     #: The gripper is out of view when the snapshot is taken; rendering it costs
     #: time at every step (see ``scene._hide_from_cameras``).
     gripper_visible_to_cameras: bool = False
+    #: Friction coefficient (static = dynamic) of the gripper's finger geometry (pads and
+    #: fingers); None keeps the gripper model's own (1.0 for ours).
+    pad_friction: float | None = None
     #: Period (s) at which the trial monitor samples poses and contacts (100 Hz: a
     #: push on the approach shows as displacement even between samples).
     monitor_period: float = 0.01
@@ -146,6 +150,10 @@ class SceneConfig:
                 raise ValueError(f"{where}.depth_noise.{name}: no camera of that name "
                                  f"(cameras: {names})")
             noise.validate(f"{where}.depth_noise.{name}")
+        if self.pad_friction is not None and not (math.isfinite(self.pad_friction)
+                                                  and self.pad_friction > 0):
+            raise ValueError(f"{where}.pad_friction: expected a positive number, "
+                             f"got {self.pad_friction}")
         if self.cameras and not self.perception.snapshot_time < self.sequencer.latch_time:
             raise ValueError(f"{where}: perception.snapshot_time "
                              f"({self.perception.snapshot_time} s) must come before "
