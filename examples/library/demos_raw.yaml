@@ -400,29 +400,29 @@ grasps:
   - {object: jug_05, type: parallel, width: 0.048, X_OG: {translation: [0.0665, 0, 0.0085], rpy_deg: [-90, 0, 0]}}  # handle_bar_low
   - {object: jug_05, type: parallel, width: 0.048, X_OG: {translation: [0.0665, 0, 0.0402], rpy_deg: [90, 0, 0]}}  # handle_bar_high
   # --- pot
-  - {object: pot_00, type: parallel, width: 0.05, X_OG: {translation: [0.127, 0, 0.036], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_00, type: parallel, width: 0.048, X_OG: {translation: [0.127, 0.0205, 0.036], rpy_deg: [180, 0, 0]}}  # handle_pos_along
-  - {object: pot_00, type: parallel, width: 0.05, X_OG: {translation: [-0.127, 0, 0.036], rpy_deg: [180, 0, 180]}}  # handle_neg_across
-  - {object: pot_00, type: parallel, width: 0.048, X_OG: {translation: [-0.127, -0.0205, 0.036], rpy_deg: [180, 0, 180]}}  # handle_neg_along
-  - {object: pot_01, type: parallel, width: 0.046, X_OG: {translation: [0.111, 0, 0.0365], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_01, type: parallel, width: 0.044, X_OG: {translation: [0.111, 0.0192, 0.0365], rpy_deg: [180, 0, 0]}}  # handle_pos_along
-  - {object: pot_01, type: parallel, width: 0.046, X_OG: {translation: [-0.111, 0, 0.0365], rpy_deg: [180, 0, 180]}}  # handle_neg_across
-  - {object: pot_01, type: parallel, width: 0.044, X_OG: {translation: [-0.111, -0.0192, 0.0365], rpy_deg: [180, 0, 180]}}  # handle_neg_along
-  - {object: pot_02, type: parallel, width: 0.046, X_OG: {translation: [0.143, 0, 0.0155], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_02, type: parallel, width: 0.044, X_OG: {translation: [0.143, 0.02, 0.0155], rpy_deg: [180, 0, 0]}}  # handle_pos_along
-  - {object: pot_02, type: parallel, width: 0.046, X_OG: {translation: [-0.143, 0, 0.0155], rpy_deg: [180, 0, 180]}}  # handle_neg_across
-  - {object: pot_02, type: parallel, width: 0.044, X_OG: {translation: [-0.143, -0.02, 0.0155], rpy_deg: [180, 0, 180]}}  # handle_neg_along
-  - {object: pot_03, type: parallel, width: 0.046, X_OG: {translation: [0.135, 0, 0.034], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_03, type: parallel, width: 0.044, X_OG: {translation: [0.135, 0.0222, 0.034], rpy_deg: [180, 0, 0]}}  # handle_pos_along
-  - {object: pot_03, type: parallel, width: 0.046, X_OG: {translation: [-0.135, 0, 0.034], rpy_deg: [180, 0, 180]}}  # handle_neg_across
-  - {object: pot_03, type: parallel, width: 0.044, X_OG: {translation: [-0.135, -0.0222, 0.034], rpy_deg: [180, 0, 180]}}  # handle_neg_along
-  - {object: pot_04, type: parallel, width: 0.05, X_OG: {translation: [0.093, 0, 0.0195], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_04, type: parallel, width: 0.05, X_OG: {translation: [-0.093, 0, 0.0195], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_00, type: parallel, width: 0.05, X_OG: {translation: [0.121, 0, 0.036], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_00, type: parallel, width: 0.048, X_OG: {translation: [0.121, 0.0205, 0.036], rpy_deg: [180, 0, 0]}}  # handle_pos_along
+  - {object: pot_00, type: parallel, width: 0.05, X_OG: {translation: [-0.121, 0, 0.036], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_00, type: parallel, width: 0.048, X_OG: {translation: [-0.121, -0.0205, 0.036], rpy_deg: [180, 0, 180]}}  # handle_neg_along
+  - {object: pot_01, type: parallel, width: 0.046, X_OG: {translation: [0.105, 0, 0.0365], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_01, type: parallel, width: 0.044, X_OG: {translation: [0.105, 0.0192, 0.0365], rpy_deg: [180, 0, 0]}}  # handle_pos_along
+  - {object: pot_01, type: parallel, width: 0.046, X_OG: {translation: [-0.105, 0, 0.0365], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_01, type: parallel, width: 0.044, X_OG: {translation: [-0.105, -0.0192, 0.0365], rpy_deg: [180, 0, 180]}}  # handle_neg_along
+  - {object: pot_02, type: parallel, width: 0.046, X_OG: {translation: [0.136, 0, 0.0155], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_02, type: parallel, width: 0.044, X_OG: {translation: [0.136, 0.02, 0.0155], rpy_deg: [180, 0, 0]}}  # handle_pos_along
+  - {object: pot_02, type: parallel, width: 0.046, X_OG: {translation: [-0.136, 0, 0.0155], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_02, type: parallel, width: 0.044, X_OG: {translation: [-0.136, -0.02, 0.0155], rpy_deg: [180, 0, 180]}}  # handle_neg_along
+  - {object: pot_03, type: parallel, width: 0.046, X_OG: {translation: [0.129, 0, 0.034], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_03, type: parallel, width: 0.044, X_OG: {translation: [0.129, 0.0222, 0.034], rpy_deg: [180, 0, 0]}}  # handle_pos_along
+  - {object: pot_03, type: parallel, width: 0.046, X_OG: {translation: [-0.129, 0, 0.034], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_03, type: parallel, width: 0.044, X_OG: {translation: [-0.129, -0.0222, 0.034], rpy_deg: [180, 0, 180]}}  # handle_neg_along
+  - {object: pot_04, type: parallel, width: 0.039, X_OG: {translation: [0.087, 0, 0.0195], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_04, type: parallel, width: 0.039, X_OG: {translation: [-0.087, 0, 0.0195], rpy_deg: [180, 0, 180]}}  # handle_neg_across
   - {object: pot_04, type: parallel, width: 0.109, X_OG: {translation: [0, 0, -0.0042], rpy_deg: [90, 0, 0]}}  # side_body
-  - {object: pot_05, type: parallel, width: 0.046, X_OG: {translation: [0.104, 0, 0.04], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_05, type: parallel, width: 0.046, X_OG: {translation: [-0.104, 0, 0.04], rpy_deg: [180, 0, 180]}}  # handle_neg_across
-  - {object: pot_06, type: parallel, width: 0.046, X_OG: {translation: [0.145, 0, 0.037], rpy_deg: [180, 0, 0]}}  # handle_pos_across
-  - {object: pot_06, type: parallel, width: 0.046, X_OG: {translation: [-0.145, 0, 0.037], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_05, type: parallel, width: 0.041, X_OG: {translation: [0.099, 0, 0.04], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_05, type: parallel, width: 0.041, X_OG: {translation: [-0.099, 0, 0.04], rpy_deg: [180, 0, 180]}}  # handle_neg_across
+  - {object: pot_06, type: parallel, width: 0.041, X_OG: {translation: [0.139, 0, 0.037], rpy_deg: [180, 0, 0]}}  # handle_pos_across
+  - {object: pot_06, type: parallel, width: 0.041, X_OG: {translation: [-0.139, 0, 0.037], rpy_deg: [180, 0, 180]}}  # handle_neg_across
   # --- pan
   - {object: pan_00, type: parallel, width: 0.058, X_OG: {translation: [0.025, 0, 0.0135], rpy_deg: [180, 0, 90]}}  # handle_root
   - {object: pan_00, type: parallel, width: 0.058, X_OG: {translation: [0.03, 0, 0.0135], rpy_deg: [-180, 0, -90]}}  # handle_root_flip

@@ -504,12 +504,15 @@ def make_jug(rng, i):
 
 def make_pot(rng, i):
     r, h = _u(rng, 0.045, 0.100), _u(rng, 0.060, 0.140)
-    out, bar_r = _u(rng, 0.045, 0.055), _u(rng, 0.005, 0.007)
+    out, bar_r = _u(rng, 0.040, 0.048), _u(rng, 0.005, 0.007)
     span = _u(rng, 0.070, 0.090)
     c = _colour(rng)
-    rho = _u(rng, 100, 200, 0)   # thin metal pot with a lid, mostly air
+    # a light (thin aluminium) pot with a lid, mostly air: 0.12-0.20 kg for body and lid
+    # together, so that a handle grasp ~r + 5 cm from the centre of mass holds (pads 40 N)
+    m = _u(rng, 0.12, 0.20)
+    rho = round(m / (math.pi * r * r * (h - LIFT + 0.008)), 1)
     zh = h - _u(rng, 0.012, 0.020)
-    parts = [cyl("pot", r, LIFT, h, rho, c), cyl("lid", r + 0.002, h, h + 0.008, 300.0, STEEL)]
+    parts = [cyl("pot", r, LIFT, h, rho, c), cyl("lid", r + 0.002, h, h + 0.008, rho, STEEL)]
     for s, tag in ((1, "pos"), (-1, "neg")):
         xb = s * (r + out)
         parts += [box(f"stub_{tag}_a", min(s * (r - 0.005), xb), max(s * (r - 0.005), xb),
@@ -636,8 +639,9 @@ FAMILIES = {
             "thick, 0.035-0.042 off the wall"),
     "jug": (6, make_jug, "tapered body r 0.040-0.055 (bottom) -> 0.030-0.040 (top), h "
             "0.140-0.220; handle bar on +x 0.012-0.016 thick, 0.035-0.042 off the wall"),
-    "pot": (7, make_pot, "body r 0.045-0.100 h 0.060-0.140 + lid; two loop handles on +-x: bar "
-            "r 0.005-0.007, 0.045-0.055 out from the wall, span 0.070-0.090"),
+    "pot": (7, make_pot, "body r 0.045-0.100 h 0.060-0.140 + lid (0.008 thick), body and lid "
+            "0.12-0.20 kg; two loop handles on +-x: bar r 0.005-0.007, 0.040-0.048 out from the "
+            "wall, span 0.070-0.090"),
     "pan": (6, make_pan, "body r 0.060-0.110 h 0.040-0.070; straight handle on +x 0.120-0.180 "
             "long, round (capsule r 0.009-0.013) or flat (0.024-0.032 wide, 0.010-0.014 thick)"),
     "hammer": (6, make_hammer, "head along y 0.080-0.120 long, section 0.026-0.034 (box or "
