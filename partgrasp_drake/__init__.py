@@ -12,7 +12,8 @@ Drake.
 
 from ._version import __version__
 from .demos import Demonstrations, GraspExample, load_demos
-from .dictionary import PartDictionary, PartDictionaryLearner, Prototype
+from .dictionary import PartDictionary, Prototype
+from .learning import PartDictionaryLearner
 from .errors import PartGraspError
 
 

@@ -70,3 +70,23 @@ def _yaml_problem(e: yaml.YAMLError) -> str:
         what = f"{problem} ({context})" if context and context != problem else problem
         return f"line {mark.line + 1}, column {mark.column + 1}: {what}"
     return " ".join(str(e).split())
+
+
+def check_output_path(path: str | os.PathLike, suffix: str = "") -> Path:
+    """Fails now, with one line, if ``path`` cannot be written as a file (before hours of work):
+    not a directory, under a regular file, in a writable folder, with ``suffix``."""
+    from .errors import ConfigError
+
+    path = Path(path)
+    if suffix and path.suffix != suffix:
+        raise ConfigError(f"{path}: expected a file name ending in {suffix}")
+    if path.is_dir():
+        raise ConfigError(f"{path}: is a directory; expected a file path")
+    parent = path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ConfigError(f"{path}: {parent} is not a directory")
+    if not os.access(parent, os.W_OK):
+        raise ConfigError(f"{path}: {parent} is not writable")
+    return path

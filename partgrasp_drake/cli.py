@@ -83,6 +83,13 @@ def _add_learn(sub):
                    help="surface sample spacing in metres (default 0.004)")
     p.add_argument("--distance", choices=["auto", "exact", "fast"], default="auto",
                    help="distance-matrix implementation (default auto: exact below 64 parts)")
+    p.add_argument("--compact", action="store_true",
+                   help="leave the n x n distance matrix out of the file (the planners do not "
+                        "need it; the learning figures do)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="compute the distance blocks on this Dask cluster "
+                        "(distributed.Client(ADDRESS))")
+    p.add_argument("--no-progress", action="store_true", help="no progress bars")
     p.set_defaults(func=_cmd_learn)
 
 
@@ -103,21 +110,24 @@ def _cmd_learn(args) -> int:
 
     learner, figures = learn_dictionary(args.demos, args.output, _parse_clusters(args.clusters),
                                         args.figures, args.seed, args.rois, args.spacing,
-                                        args.distance)
+                                        args.distance, show_progress=not args.no_progress,
+                                        compact=args.compact, scheduler=args.scheduler)
     d = learner.dictionary_
     t = learner.timings_
-    print(f"{len(d)} prototypes from {len(learner.candidates_)} part candidates of "
+    n = len(learner.candidates_)
+    print(f"{len(d)} prototypes from {n} part candidates of "
           f"{len(d.grasps)} demonstrated grasps (sqrt(sigma) = {learner.sigma_ ** 0.5:.0f}, "
           f"kernel PCA d = {learner.n_components_}, clusters = "
-          f"{'auto -> ' if args.clusters == 'auto' else ''}{learner.n_clusters_})")
+          f"{'auto -> ' if args.clusters == 'auto' else ''}{learner.n_clusters_}); "
+          f"compression {n / len(d):.1f} candidates per prototype")
+    print(f"time: candidates {t['candidates']:.1f} s, distance matrix "
+          f"{t['distance_matrix']:.1f} s, clustering {t['clustering']:.1f} s")
     print()
     print(d.summary_table())
     print()
     print(f"dictionary: {args.output}")
     for f in figures:
         print(f"figure: {f}")
-    log.info("timings: candidates %.2fs, distance matrix %.2fs, clustering %.2fs",
-             t["candidates"], t["distance_matrix"], t["clustering"])
     return 0
 
 
@@ -144,7 +154,7 @@ def _add_simulate(sub):
                    help="scene configuration (the fields of systems.scene.SceneConfig)")
     p.add_argument("--dictionary", metavar="DICT.npz",
                    help="plan the grasp from the camera snapshot with this part dictionary "
-                        "(instead of --grasp)")
+                        "(default without --grasp: the dictionary shipped with the package)")
     p.add_argument("--planner", default="part", choices=_planner_choices(),
                    help="with --dictionary (or alone for antipodal/centroid): how to plan")
     p.add_argument("--seed", type=int, default=0, help="planner seed (default 0)")
@@ -185,22 +195,15 @@ def _simulate_grasp(args, config) -> dict:
     """The grasp arguments of run_trial: a scripted X_OG, or a planner on the snapshot."""
     from .transforms import make_pose
 
-    planned = args.dictionary is not None or args.planner in ("antipodal", "centroid")
     if args.grasp is not None and args.dictionary is not None:
         raise ConfigError("give either --grasp (a scripted grasp) or --dictionary (a planned "
                           "one), not both")
-    if args.grasp is None and planned:
-        from .generators import LEARNED
+    if args.grasp is None:  # planned from the snapshot (the default dictionary if none given)
         from .systems.planner import PartGraspPlanner, planner_config_for
 
         pc = planner_config_for(config, args.planner)
         pc.matching.seed = pc.baselines.seed = args.seed
-        if args.planner in LEARNED and args.dictionary is None:
-            raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
         return {"grasp_source": PartGraspPlanner(args.dictionary, pc)}
-    if args.grasp is None:
-        raise ConfigError("give the grasp as --grasp \"x y z roll pitch yaw\", or plan it "
-                          "with --dictionary DICT.npz")
     x, y, z, roll, pitch, yaw = _numbers(args.grasp, 6, "--grasp", "x y z roll pitch yaw")
     from .gripper import DEFAULT_GRIPPER
 
@@ -285,8 +288,8 @@ def _add_evaluate(sub):
                     "within ±4 cm and yaw, one snapshot from the fixed or a random camera), writing one "
                     "JSON line per trial, and print success rates with 95%% Wilson intervals.")
     p.add_argument("--dictionary", metavar="DICT.npz",
-                   help="part dictionary (needed by the part, per-example and whole-object "
-                        "planners)")
+                   help="part dictionary of the part, per-example and whole-object planners "
+                        "(default: the dictionary shipped with the package)")
     p.add_argument("--objects", required=True, metavar="OBJECTS.yaml",
                    help="objects to grasp: a list of name, model, rest_rpy_deg, group")
     p.add_argument("--trials-per-object", type=int, default=10, metavar="N")
@@ -315,11 +318,8 @@ def _add_evaluate(sub):
 
 
 def _cmd_evaluate(args) -> int:
-    from .generators import LEARNED
     from .sim.evaluate import Protocol, evaluate, format_summary
 
-    if args.planner in LEARNED and not args.dictionary:
-        raise ConfigError(f"--planner {args.planner} needs --dictionary DICT.npz")
     protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction)
     summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
                        args.planner, args.output, args.summary_json, args.resume, args.workers,
@@ -333,13 +333,16 @@ def _cmd_evaluate(args) -> int:
 @subcommand
 def _add_demo(sub):
     p = sub.add_parser(
-        "demo", help="learn the proof-of-concept dictionary and grasp a novel object",
+        "demo", help="learn the proof-of-concept dictionary, grasp a novel object",
         description="Learn the proof-of-concept dictionary (with figures), then grasp a novel "
-                    "object from one depth snapshot, headless; writes everything under OUTPUT.")
+                    "object from one depth snapshot with the default dictionary, headless; "
+                    "writes everything under OUTPUT.")
     p.add_argument("--output", default="out/demo", metavar="DIR")
     p.add_argument("--object", default="package://partgrasp_drake/objects/novel/table_lamp.sdf",
                    metavar="MODEL.sdf", help="the novel object to grasp")
     p.add_argument("--object-pose", default="0.01 -0.02 30", metavar='"x y yaw"')
+    p.add_argument("--dictionary", metavar="DICT.npz",
+                   help="grasp with this dictionary (default: the one shipped with the package)")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=_cmd_demo)
 
@@ -348,7 +351,8 @@ def _cmd_demo(args) -> int:
     from .sim.demo import run_demo
 
     summary = run_demo(Path(args.output), args.object,
-                       _numbers(args.object_pose, 3, "--object-pose", "x y yaw"), args.seed)
+                       _numbers(args.object_pose, 3, "--object-pose", "x y yaw"), args.seed,
+                       args.dictionary)
     print(summary)
     return 0
 

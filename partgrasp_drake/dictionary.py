@@ -1,12 +1,11 @@
-"""The part dictionary: learned from demonstrations, saved and loaded as ``.npz``.
+"""The part dictionary and its file: prototypes with their grasps, plus the experience.
 
-``PartDictionaryLearner(...).fit(demos)`` runs the whole learning side of the
-paper (Sec. III-IV): cut part candidates, compute their distance matrix,
-cluster them, and keep each cluster's medoid as a *prototype* together with
-its grasp. The fitted ``dictionary_`` is a ``PartDictionary``, which also keeps
-the training experience (demonstrated grasps, all candidates, and each
-grasp's whole object cloud in G) so that baselines can be built from the same
-data later.
+A ``PartDictionary`` (learned by ``learning.PartDictionaryLearner``) holds
+the prototypes and the training experience they came from (demonstrated
+grasps, all candidates, each grasp's whole object cloud in G), so that the
+baselines can be built from the same data. ``PartDictionary.default()`` is
+the dictionary learned from the package's training library, shipped inside
+the package.
 
 File format (``PartDictionary.save``): one ``.npz`` read with
 ``allow_pickle=False``, holding numeric arrays plus a ``metadata`` JSON string
@@ -16,34 +15,35 @@ See the README for the list of arrays.
 
 from __future__ import annotations
 
+import io
 import json
 import logging
-import os
-import time
 import zipfile
+import zlib
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-from sklearn.base import BaseEstimator
-from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import Integral, Interval, Real, StrOptions
 
-from ._version import __version__
 from ._io import atomic_path
-from .clustering import (default_n_components, default_sigma, eigengap_n_clusters,
-                         gram_matrix, kernel_pca, low_rank_affinity, medoids, normalized_cuts)
-from .demos import Demonstrations, load_demos
-from .dissimilarity import T_DEFAULT, distance_matrix
+from ._version import __version__
+from .demos import GRASP_TYPES
+from .dictionary_checks import (BadField, check_finite_number, check_index, check_pose,
+                                check_roi, check_unpack)
 from .errors import DictionaryFileError
-from .objects import DEFAULT_SPACING
-from .parts import (DEFAULT_MIN_POINTS, ROI, PartCandidate, ROIConfig, extract_candidates,
-                    load_roi_config)
+from .gripper import MAX_OPENING
+from .parts import ROI, PartCandidate
+from .transforms import invert, rotate_vectors, transform_points
 
 log = logging.getLogger(__name__)
 
 FORMAT = "partgrasp_drake.PartDictionary"
-FORMAT_VERSION = 1
+#: 2: each object's cloud once (float32, in O), candidates as point indices into it, the
+#: distance matrix optional (left out of compact files), member timestamps fixed.
+#: Version 1 files (every cloud in G, float64) read too.
+FORMAT_VERSION = 2
+READABLE_VERSIONS = (1, 2)
 
 
 @dataclass(frozen=True)
@@ -93,7 +93,7 @@ class PartDictionary:
     candidates: list[PartCandidate]
     labels: np.ndarray            # cluster (= prototype index) of each candidate
     embedding: np.ndarray         # (n_candidates, d) kernel-PCA coordinates
-    distance_matrix: np.ndarray   # (n_candidates, n_candidates)
+    distance_matrix: np.ndarray | None  # (n_candidates, n_candidates); None in compact files
     params: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
@@ -118,54 +118,111 @@ class PartDictionary:
         return "\n".join(lines)
 
     # -- persistence -------------------------------------------------------------------------
-    def save(self, path: str | Path) -> Path:
-        """Writes the dictionary atomically to ``path`` (``.npz``)."""
+    def save(self, path: str | Path, compact: bool = False) -> Path:
+        """Writes the dictionary atomically to ``path`` (``.npz``, see ``FORMAT_VERSION``).
+
+        The same dictionary gives the same bytes. ``compact`` leaves out the distance
+        matrix (n x n: what only the learning figures and analyses use), as the shipped
+        default dictionary does.
+        """
         path = Path(path)
         if path.suffix != ".npz":
             raise DictionaryFileError(f"{path}: a dictionary file must end in .npz")
+        # Each object's cloud once, in its frame O; each grasp's whole object and each
+        # candidate are recovered from it (X_OG, and the candidate's point indices).
+        names = list(dict.fromkeys(g.object for g in self.grasps))
+        first = {n: next(g for g in self.grasps if g.object == n) for n in names}
+        obj_pts, obj_off = _pack([_to_O(g.X_OG, g.whole_object) for g in first.values()])
+        obj_nrm, _ = _pack([g.whole_object_normals @ np.asarray(g.X_OG)[:3, :3].T
+                            for g in first.values()])
+        cand_idx, cand_off = _pack_indices(self.candidates)
         meta = {
             "format": FORMAT,
             "format_version": FORMAT_VERSION,
             "written_by": f"partgrasp_drake {__version__}",
             "params": self.params,
+            "objects": names,
             "prototypes": [{"candidate_index": p.candidate_index, "cluster_size": p.cluster_size,
                             "n_objects": p.n_objects} for p in self.prototypes],
             "grasps": [{"object": g.object, "grasp_type": g.grasp_type, "width": g.width,
-                        "X_OG": g.X_OG.tolist()} for g in self.grasps],
+                        "X_OG": np.asarray(g.X_OG).tolist()} for g in self.grasps],
             "candidates": [{"grasp_index": c.grasp_index, "roi": _roi_to_json(c.roi)}
                            for c in self.candidates],
         }
-        cand_pts, cand_off = _pack([c.points for c in self.candidates])
-        cand_nrm, _ = _pack([c.normals for c in self.candidates])
-        whole_pts, whole_off = _pack([g.whole_object for g in self.grasps])
-        whole_nrm, _ = _pack([g.whole_object_normals for g in self.grasps])
         arrays = {
             "metadata": np.array(json.dumps(meta)),
-            "candidate_points": cand_pts, "candidate_normals": cand_nrm,
-            "candidate_offsets": cand_off,
-            "whole_object_points": whole_pts, "whole_object_normals": whole_nrm,
-            "whole_object_offsets": whole_off,
+            "object_points": obj_pts, "object_normals": obj_nrm, "object_offsets": obj_off,
+            "candidate_point_indices": cand_idx, "candidate_offsets": cand_off,
             "labels": np.asarray(self.labels, dtype=np.int64),
-            "embedding": np.asarray(self.embedding, dtype=float),
-            "distance_matrix": np.asarray(self.distance_matrix, dtype=float),
+            "embedding": np.asarray(self.embedding, dtype=np.float32),
         }
+        if not compact and self.distance_matrix is not None:
+            arrays["distance_matrix"] = np.asarray(self.distance_matrix, dtype=np.float32)
         with atomic_path(path, suffix=".npz") as tmp:
-            with open(tmp, "wb") as f:
-                np.savez_compressed(f, **arrays)
+            _write_npz(tmp, arrays)
         return path
 
     @classmethod
     def load(cls, path: str | Path) -> "PartDictionary":
-        """Reads a dictionary written by ``save``; a clear error for anything else."""
+        """Reads a dictionary written by ``save``; ``DictionaryFileError`` naming the array
+        or field for anything else (checked now, not at planning time)."""
         path = Path(path)
         if not path.is_file():
             raise DictionaryFileError(f"{path}: dictionary file not found")
         try:
             with np.load(path, allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
-        except (zipfile.BadZipFile, OSError, ValueError, EOFError) as e:
-            raise DictionaryFileError(f"{path}: not a readable .npz dictionary ({e})") from None
+        except (zipfile.BadZipFile, zlib.error, OSError, ValueError, EOFError, KeyError,
+                NotImplementedError, RuntimeError) as e:
+            raise DictionaryFileError(f"{path}: not a readable .npz dictionary "
+                                      f"({type(e).__name__}: {str(e)[:120]})") from None
         return _from_arrays(path, arrays)
+
+    @classmethod
+    def default(cls) -> "PartDictionary":
+        """The dictionary learned from the package's training library (shipped with it;
+        ``make dictionary`` rebuilds it). Loaded once per process."""
+        return _load_default(str(DEFAULT_DICTIONARY))
+
+
+#: The shipped default dictionary.
+DEFAULT_DICTIONARY = Path(__file__).resolve().parent / "data" / "default_dictionary.npz"
+
+
+@lru_cache(maxsize=2)
+def _load_default(path: str) -> PartDictionary:
+    if not Path(path).is_file():
+        raise DictionaryFileError(f"{path}: the default dictionary is missing from this "
+                                  "installation (rebuild it with `make dictionary`)")
+    return PartDictionary.load(path)
+
+
+def _write_npz(path: Path, arrays: dict) -> None:
+    """``np.savez_compressed`` with fixed member timestamps: the same arrays, the same bytes."""
+    with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+        for name, a in arrays.items():
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, np.asanyarray(a), allow_pickle=False)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.external_attr = 0o644 << 16
+            zf.writestr(info, buf.getvalue())
+
+
+def _to_O(X_OG, p_G) -> np.ndarray:
+    X = np.asarray(X_OG, float)
+    return np.asarray(p_G, float) @ X[:3, :3].T + X[:3, 3]
+
+
+def _pack_indices(candidates):
+    """Candidates as indices into their object's cloud (all must have them)."""
+    if any(c.point_indices is None for c in candidates):
+        raise DictionaryFileError("cannot save candidates without point indices (made by "
+                                  "parts.extract_candidates)")
+    offsets = np.cumsum([0] + [len(c.point_indices) for c in candidates]).astype(np.int64)
+    idx = (np.concatenate([c.point_indices for c in candidates]) if candidates
+           else np.zeros(0))
+    return np.asarray(idx, dtype=np.int32), offsets
 
 
 def _roi_to_json(roi: ROI) -> dict:
@@ -175,244 +232,170 @@ def _roi_to_json(roi: ROI) -> dict:
 def _pack(clouds):
     offsets = np.cumsum([0] + [len(c) for c in clouds]).astype(np.int64)
     pts = np.vstack(clouds) if clouds else np.zeros((0, 3))
-    return np.asarray(pts, dtype=float), offsets
-
-
-def _unpack(path, pts, off, what):
-    if pts.ndim != 2 or pts.shape[1] != 3 or not np.all(np.isfinite(pts)):
-        raise DictionaryFileError(f"{path}: {what}_points must be a finite (n, 3) array")
-    if off.ndim != 1 or len(off) < 1 or off[0] != 0 or off[-1] != len(pts) or np.any(np.diff(off) < 0):
-        raise DictionaryFileError(f"{path}: {what}_offsets do not partition {what}_points")
-    return [pts[a:b] for a, b in zip(off[:-1], off[1:])]
-
-
-def _candidate(c, points, normals, grasps) -> PartCandidate:
-    # The file keeps only the grasp index; the rest comes from that grasp.
-    g = grasps[int(c["grasp_index"])]
-    roi = ROI(c["roi"]["name"], tuple(c["roi"]["center"]), tuple(c["roi"]["half_extents"]))
-    return PartCandidate(points, normals, int(c["grasp_index"]), g.object, g.grasp_type, roi,
-                         g.width, g.X_OG)
+    return np.asarray(pts, dtype=np.float32), offsets
 
 
 def _from_arrays(path, a) -> PartDictionary:
-    need = ["metadata", "candidate_points", "candidate_normals", "candidate_offsets",
-            "whole_object_points", "whole_object_normals",
-            "whole_object_offsets", "labels", "embedding", "distance_matrix"]
-    missing = [k for k in need if k not in a]
-    if "metadata" in missing:
+    if "metadata" not in a:
         raise DictionaryFileError(f"{path}: not a partgrasp_drake dictionary (no metadata)")
     try:
         meta = json.loads(str(a["metadata"]))
-    except (json.JSONDecodeError, TypeError) as e:
-        raise DictionaryFileError(f"{path}: metadata is not valid JSON ({e})") from None
+    except (json.JSONDecodeError, TypeError, ValueError) as e:
+        raise DictionaryFileError(f"{path}: metadata: not valid JSON ({e})") from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise DictionaryFileError(f"{path}: not a partgrasp_drake dictionary "
                                   f"(format {meta.get('format') if isinstance(meta, dict) else None!r})")
-    if meta.get("format_version") != FORMAT_VERSION:
+    if meta.get("format_version") not in READABLE_VERSIONS:
         raise DictionaryFileError(
             f"{path}: dictionary format version {meta.get('format_version')!r}; this "
-            f"partgrasp_drake ({__version__}) reads version {FORMAT_VERSION}: re-learn it with "
-            "`partgrasp learn`")
+            f"partgrasp_drake ({__version__}) reads versions {list(READABLE_VERSIONS)}: "
+            "re-learn it with `partgrasp learn`")
+    if meta["format_version"] == 1:
+        need = ["candidate_points", "candidate_normals", "candidate_offsets",
+                "whole_object_points", "whole_object_normals", "whole_object_offsets", "labels",
+                "embedding", "distance_matrix"]
+    else:
+        need = ["object_points", "object_normals", "object_offsets", "candidate_point_indices",
+                "candidate_offsets", "labels", "embedding"]
+    missing = [k for k in need if k not in a]
     if missing:
         raise DictionaryFileError(f"{path}: missing array(s) {missing}")
     try:
-        cand_clouds = _unpack(path, a["candidate_points"], a["candidate_offsets"], "candidate")
+        return _build(a, meta)
+    except BadField as e:
+        raise DictionaryFileError(f"{path}: {e}") from None
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as e:
+        raise DictionaryFileError(f"{path}: inconsistent dictionary contents "
+                                  f"({type(e).__name__}: {e})") from None
+
+
+def _whole_objects_v1(a, meta):
+    whole = check_unpack(a["whole_object_points"], a["whole_object_offsets"], "whole_object")
+    if a["whole_object_normals"].shape != a["whole_object_points"].shape:
+        raise BadField("whole_object_normals: do not match whole_object_points")
+    whole_n = check_unpack(a["whole_object_normals"], a["whole_object_offsets"], "whole_object")
+    if len(meta["grasps"]) != len(whole):
+        raise BadField(f"metadata.grasps: {len(meta['grasps'])} grasps but {len(whole)} whole "
+                   "objects")
+    return whole, whole_n
+
+
+def _whole_objects_v2(a, meta):
+    """Each grasp's whole object in G, from its object's cloud in O."""
+    names = meta.get("objects")
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise BadField("metadata.objects: expected a list of object names")
+    clouds = check_unpack(a["object_points"], a["object_offsets"], "object")
+    if a["object_normals"].shape != a["object_points"].shape:
+        raise BadField("object_normals: do not match object_points")
+    normals = check_unpack(a["object_normals"], a["object_offsets"], "object")
+    if len(clouds) != len(names):
+        raise BadField(f"metadata.objects: {len(names)} names but {len(clouds)} object clouds")
+    index = {n: i for i, n in enumerate(names)}
+    whole, whole_n = [], []
+    for i, g in enumerate(meta["grasps"]):
+        name = g.get("object") if isinstance(g, dict) else None
+        if name not in index:
+            raise BadField(f"metadata.grasps[{i}].object: expected one of metadata.objects, "
+                       f"got {name!r}")
+        X_GO = invert(check_pose(g.get("X_OG"), f"metadata.grasps[{i}].X_OG"))
+        # The same operations as parts.extract_candidates: the same clouds, bit for bit.
+        whole.append(transform_points(X_GO, clouds[index[name]]))
+        whole_n.append(rotate_vectors(X_GO, normals[index[name]]))
+    return whole, whole_n
+
+
+def _candidate_clouds_v2(a, meta, whole, whole_n):
+    idx, off = a["candidate_point_indices"], a["candidate_offsets"]
+    if (idx.ndim != 1 or idx.dtype.kind not in "iu" or off.ndim != 1 or off.dtype.kind not in "iu"
+            or len(off) != len(meta["candidates"]) + 1 or off[0] != 0 or off[-1] != len(idx)
+            or np.any(np.diff(off) < 0)):
+        raise BadField("candidate_offsets: do not partition candidate_point_indices into "
+                   f"{len(meta['candidates'])} candidates")
+    pts, nrm, sel = [], [], []
+    for i, (c, lo, hi) in enumerate(zip(meta["candidates"], off[:-1], off[1:])):
+        gi = check_index(c.get("grasp_index") if isinstance(c, dict) else None, len(whole),
+                    f"metadata.candidates[{i}].grasp_index")
+        k = idx[lo:hi].astype(np.int64)
+        if len(k) and (k.min() < 0 or k.max() >= len(whole[gi])):
+            raise BadField(f"candidate_point_indices: candidate {i} indexes outside its object")
+        pts.append(whole[gi][k])
+        nrm.append(whole_n[gi][k])
+        sel.append(k)
+    return pts, nrm, sel
+
+
+def _build(a, meta) -> PartDictionary:
+    for key in ("grasps", "candidates", "prototypes"):
+        if not isinstance(meta.get(key), list):
+            raise BadField(f"metadata.{key}: expected a list")
+    if meta["format_version"] == 1:
+        whole, whole_n = _whole_objects_v1(a, meta)
+        cand_clouds = check_unpack(a["candidate_points"], a["candidate_offsets"], "candidate")
         if a["candidate_normals"].shape != a["candidate_points"].shape:
-            raise ValueError("candidate_normals do not match candidate_points")
-        cand_normals = _unpack(path, a["candidate_normals"], a["candidate_offsets"], "candidate")
-        whole = _unpack(path, a["whole_object_points"], a["whole_object_offsets"], "whole_object")
-        if a["whole_object_normals"].shape != a["whole_object_points"].shape:
-            raise ValueError("whole_object_normals do not match whole_object_points")
-        whole_n = _unpack(path, a["whole_object_normals"], a["whole_object_offsets"],
-                          "whole_object")
-        grasps = [DemoGrasp(g["object"], g["grasp_type"], float(g["width"]),
-                            np.asarray(g["X_OG"], dtype=float), w, wn)
-                  for g, w, wn in zip(meta["grasps"], whole, whole_n, strict=True)]
-        candidates = [_candidate(c, p, n, grasps)
-                      for c, p, n in zip(meta["candidates"], cand_clouds, cand_normals,
-                                         strict=True)]
-        labels = np.asarray(a["labels"], dtype=int)
-        if labels.shape != (len(candidates),):
-            raise ValueError("labels do not match the candidates")
-        protos = []
-        for i, p in enumerate(meta["prototypes"]):
-            c = candidates[int(p["candidate_index"])]
-            g = grasps[c.grasp_index]
-            protos.append(Prototype(i, c.points, c.normals, g.grasp_type, g.width, c.roi,
-                                    int(p["cluster_size"]), int(p["n_objects"]), g.object,
-                                    c.grasp_index, int(p["candidate_index"])))
-        D = np.asarray(a["distance_matrix"], float)
-        if D.shape != (len(candidates),) * 2:
-            raise ValueError("distance_matrix does not match the candidates")
-    except (KeyError, TypeError, ValueError, IndexError) as e:
-        raise DictionaryFileError(f"{path}: inconsistent dictionary contents ({e})") from None
-    return PartDictionary(protos, grasps, candidates, labels, np.asarray(a["embedding"], float),
-                          D, meta.get("params", {}))
-
-
-class PartDictionaryLearner(BaseEstimator):
-    """Learns a ``PartDictionary`` from demonstrated grasps (scikit-learn style).
-
-    Parameters
-    ----------
-    rois : ROIConfig, path or None
-        ROI sets per grasp type; ``None`` uses the packaged ``rois.yaml``.
-    spacing : float
-        Mean spacing of the surface samples, metres (default 4 mm).
-    T : float
-        Truncation threshold of the dissimilarity, metres (the paper's 2 cm).
-    sigma : "auto" or float
-        Kernel width of ``K = exp(-D**2 / sigma)``; ``auto`` is the median
-        squared distance of the candidates to their 4th-nearest neighbour.
-    n_components : "auto" or int
-        Kernel-PCA dimension d; ``auto`` keeps 95 % of the centred kernel's
-        positive spectrum, and at least as many dimensions as clusters.
-    n_clusters : "auto" or int
-        Number of prototypes; ``auto`` is the largest eigengap of the
-        normalized Gram matrix, between 2 and ``max_clusters``.
-    max_clusters : int or None
-        Upper bound for ``auto`` (default: half the number of candidates).
-    min_points : int
-        Candidates with fewer surface points are dropped (with a warning).
-    distance : "auto", "exact" or "fast"
-        Distance-matrix implementation (see ``dissimilarity``).
-    n_jobs : int or None
-        joblib workers for the distance matrix (None: the active joblib config).
-    random_state : int, RandomState or None
-        Seed for surface sampling and clustering: same inputs, same int seed,
-        same dictionary. A ``RandomState`` or ``None`` draws the seed (it is
-        recorded in ``seed_`` and the dictionary's ``params``).
-
-    Fitted attributes (after ``fit``): ``candidates_``, ``distance_matrix_``,
-    ``sigma_``, ``gram_``, ``n_components_``, ``embedding_``, ``affinity_``,
-    ``n_clusters_``, ``labels_``, ``medoid_indices_``, ``dictionary_``,
-    ``seed_``, ``timings_`` (seconds per stage).
-    """
-
-    _parameter_constraints: dict = {
-        "rois": [None, str, os.PathLike, ROIConfig],
-        "spacing": [Interval(Real, 0, None, closed="neither")],
-        "T": [Interval(Real, 0, None, closed="neither")],
-        "sigma": [StrOptions({"auto"}), Interval(Real, 0, None, closed="neither")],
-        "n_components": [StrOptions({"auto"}), Interval(Integral, 1, None, closed="left")],
-        "n_clusters": [StrOptions({"auto"}), Interval(Integral, 1, None, closed="left")],
-        "max_clusters": [None, Interval(Integral, 2, None, closed="left")],
-        "min_points": [Interval(Integral, 1, None, closed="left")],
-        "distance": [StrOptions({"auto", "exact", "fast"})],
-        "n_jobs": [None, Integral],
-        # Seeds feed numpy's default_rng too, which takes no negative ints.
-        "random_state": [None, Interval(Integral, 0, 2 ** 32 - 1, closed="both"),
-                         np.random.RandomState],
-    }
-
-    def __init__(self, rois=None, spacing: float = DEFAULT_SPACING, T: float = T_DEFAULT,
-                 sigma="auto", n_components="auto", n_clusters="auto",
-                 max_clusters: int | None = None, min_points: int = DEFAULT_MIN_POINTS,
-                 distance: str = "auto", n_jobs: int | None = None, random_state=0):
-        self.rois = rois
-        self.spacing = spacing
-        self.T = T
-        self.sigma = sigma
-        self.n_components = n_components
-        self.n_clusters = n_clusters
-        self.max_clusters = max_clusters
-        self.min_points = min_points
-        self.distance = distance
-        self.n_jobs = n_jobs
-        self.random_state = random_state
-
-    def _seed(self) -> int:
-        """The integer seed of this fit: an int ``random_state`` as is (so that a seed keeps
-        giving the same dictionary), else one draw from ``check_random_state``."""
-        if isinstance(self.random_state, Integral):
-            return int(self.random_state)
-        return int(check_random_state(self.random_state).randint(np.iinfo(np.int32).max))
-
-    def fit(self, demos: Demonstrations | str | Path, y=None) -> "PartDictionaryLearner":
-        """Learns the dictionary; returns ``self`` (the result is ``self.dictionary_``).
-
-        ``y`` is ignored (scikit-learn's signature for unsupervised estimators).
-        """
-        self._validate_params()
-        if not isinstance(demos, Demonstrations):
-            demos = load_demos(demos)
-        rois = self.rois if isinstance(self.rois, ROIConfig) else load_roi_config(self.rois)
-        seed = self._seed()
-        timings = {}
-
-        t0 = time.perf_counter()
-        cands, whole = extract_candidates(demos, rois, self.spacing, seed, self.min_points)
-        timings["candidates"] = time.perf_counter() - t0
-        log.info("%d part candidates from %d grasps on %d objects", len(cands), len(demos),
-                 len(demos.objects))
-        if len(cands) < 2:
-            raise ValueError(f"only {len(cands)} part candidate(s): clustering needs at least 2")
-
-        t0 = time.perf_counter()
-        D = distance_matrix([c.points for c in cands], self.T, method=self.distance,
-                            n_jobs=self.n_jobs)
-        timings["distance_matrix"] = time.perf_counter() - t0
-
-        t0 = time.perf_counter()
-        sigma = default_sigma(D) if self.sigma == "auto" else float(self.sigma)
-        K = gram_matrix(D, sigma)
-        max_k = self.max_clusters or max(2, len(cands) // 2)
-        k = eigengap_n_clusters(K, max_k) if self.n_clusters == "auto" else int(self.n_clusters)
-        if not 1 <= k <= len(cands):
-            raise ValueError(f"n_clusters={k} but there are {len(cands)} candidates")
-        d = (max(default_n_components(K, variance=0.95), k) if self.n_components == "auto"
-             else int(self.n_components))
-        X, _ = kernel_pca(K, d, random_state=seed)
-        W = low_rank_affinity(K, X)
-        labels = normalized_cuts(W, k, random_state=seed)
-        if labels.max() + 1 < k:
-            log.warning("normalized cuts returned %d non-empty clusters of the %d asked for",
-                        labels.max() + 1, k)
-            k = int(labels.max() + 1)
-        labels, med = _order_by_support(D, labels, cands)
-        timings["clustering"] = time.perf_counter() - t0
-
-        grasps = []
-        for gi, g in enumerate(demos.grasps):
-            width = g.width if g.width is not None else rois[g.grasp_type].default_width
-            grasps.append(DemoGrasp(g.object, g.grasp_type, width, g.X_OG, whole[gi].points,
-                                    whole[gi].normals))
-        protos = []
-        for i, m in enumerate(med):
-            members = np.flatnonzero(labels == i)
-            c = cands[m]
-            protos.append(Prototype(i, c.points, c.normals, c.grasp_type, c.width, c.roi,
-                                    len(members),
-                                    len({cands[j].object for j in members}), c.object,
-                                    c.grasp_index, int(m)))
-        params = {"spacing": self.spacing, "T": self.T, "sigma": sigma, "n_components": X.shape[1],
-                  "n_clusters": k, "min_points": self.min_points, "random_state": seed,
-                  "distance": self.distance,
-                  "demos": str(demos.source) if demos.source else None}
-        self.candidates_ = cands
-        self.distance_matrix_ = D
-        self.sigma_ = sigma
-        self.gram_ = K
-        self.n_components_ = X.shape[1]
-        self.embedding_ = X
-        self.affinity_ = W
-        self.n_clusters_ = k
-        self.labels_ = labels
-        self.medoid_indices_ = med
-        self.seed_ = seed
-        self.timings_ = timings
-        self.dictionary_ = PartDictionary(protos, grasps, cands, labels, X, D, params)
-        return self
-
-
-def _order_by_support(D, labels, cands):
-    """Renumbers clusters by support (distinct objects, then size); returns labels, medoids."""
-    med = medoids(D, labels)
-    keys = []
-    for c in range(labels.max() + 1):
-        members = np.flatnonzero(labels == c)
-        keys.append((-len({cands[j].object for j in members}), -len(members), members[0]))
-    order = sorted(range(len(keys)), key=lambda c: keys[c])
-    new = np.empty(len(order), dtype=int)
-    new[order] = np.arange(len(order))
-    return new[labels], med[order]
+            raise BadField("candidate_normals: do not match candidate_points")
+        cand_normals = check_unpack(a["candidate_normals"], a["candidate_offsets"], "candidate")
+        cand_idx = [None] * len(cand_clouds)
+    else:
+        whole, whole_n = _whole_objects_v2(a, meta)
+        cand_clouds, cand_normals, cand_idx = _candidate_clouds_v2(a, meta, whole, whole_n)
+    grasps = []
+    for i, g in enumerate(meta["grasps"]):
+        where = f"metadata.grasps[{i}]"
+        if not isinstance(g, dict) or not isinstance(g.get("object"), str):
+            raise BadField(f"{where}: expected a mapping with object, grasp_type, width, X_OG")
+        if g.get("grasp_type") not in GRASP_TYPES:
+            raise BadField(f"{where}.grasp_type: expected one of {list(GRASP_TYPES)}, "
+                       f"got {g.get('grasp_type')!r}")
+        width = check_finite_number(g.get("width"), f"{where}.width", 1e-6, MAX_OPENING + 1e-9)
+        grasps.append(DemoGrasp(g["object"], g["grasp_type"], width,
+                                check_pose(g.get("X_OG"), f"{where}.X_OG"), whole[i], whole_n[i]))
+    if len(meta["candidates"]) != len(cand_clouds):
+        raise BadField(f"metadata.candidates: {len(meta['candidates'])} entries but "
+                   f"{len(cand_clouds)} candidate clouds")
+    candidates = []
+    for i, (c, p, n, k) in enumerate(zip(meta["candidates"], cand_clouds, cand_normals,
+                                         cand_idx)):
+        where = f"metadata.candidates[{i}]"
+        if not isinstance(c, dict):
+            raise BadField(f"{where}: expected a mapping with grasp_index and roi")
+        g = grasps[check_index(c.get("grasp_index"), len(grasps), f"{where}.grasp_index")]
+        candidates.append(PartCandidate(p, n, c["grasp_index"], g.object, g.grasp_type,
+                                        check_roi(c.get("roi"), f"{where}.roi"), g.width, g.X_OG,
+                                        k))
+    if not meta["prototypes"]:
+        raise BadField("metadata.prototypes: the dictionary has no prototype")
+    labels = a["labels"]
+    if labels.shape != (len(candidates),) or labels.dtype.kind not in "iu":
+        raise BadField(f"labels: expected {len(candidates)} integers, got shape {labels.shape}")
+    if len(labels) and (labels.min() < 0 or labels.max() >= len(meta["prototypes"])):
+        raise BadField(f"labels: expected values in [0, {len(meta['prototypes'])})")
+    protos = []
+    for i, p in enumerate(meta["prototypes"]):
+        where = f"metadata.prototypes[{i}]"
+        if not isinstance(p, dict):
+            raise BadField(f"{where}: expected a mapping")
+        ci = check_index(p.get("candidate_index"), len(candidates), f"{where}.candidate_index")
+        size = check_index(p.get("cluster_size"), len(candidates) + 1, f"{where}.cluster_size")
+        n_obj = check_index(p.get("n_objects"), len(candidates) + 1, f"{where}.n_objects")
+        c = candidates[ci]
+        protos.append(Prototype(i, c.points, c.normals, c.grasp_type, c.width, c.roi, size,
+                                n_obj, c.object, c.grasp_index, ci))
+    E = a["embedding"]
+    if E.ndim != 2 or E.shape[0] != len(candidates) or E.dtype.kind != "f":
+        raise BadField(f"embedding: expected ({len(candidates)}, d) floats, got shape {E.shape}")
+    if not np.all(np.isfinite(E)):
+        raise BadField("embedding: expected finite values")
+    D = a.get("distance_matrix")
+    if D is not None:
+        if D.shape != (len(candidates),) * 2 or D.dtype.kind != "f":
+            raise BadField(f"distance_matrix: expected {len(candidates)} x {len(candidates)} floats,"
+                       f" got shape {D.shape}")
+        if not np.all(np.isfinite(D)) or np.any(D < 0):
+            raise BadField("distance_matrix: expected finite, non-negative values")
+        D = D.astype(float)
+    params = meta.get("params", {})
+    if not isinstance(params, dict):
+        raise BadField("metadata.params: expected a mapping")
+    return PartDictionary(protos, grasps, candidates, labels.astype(int), E.astype(float), D,
+                          params)

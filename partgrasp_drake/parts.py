@@ -125,6 +125,8 @@ class PartCandidate:
     roi: ROI                # already bounded by the grasp's width
     width: float
     X_OG: np.ndarray
+    #: Indices of the points in the object's sampled cloud (how a dictionary file keeps them).
+    point_indices: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.points)
@@ -150,19 +152,28 @@ def load_demo_objects(demos: Demonstrations) -> dict[str, ObjectModel]:
 def extract_candidates(demos: Demonstrations, roi_config: ROIConfig | None = None,
                        spacing: float = DEFAULT_SPACING, seed: int = 0,
                        min_points: int = DEFAULT_MIN_POINTS,
-                       objects: dict[str, ObjectModel] | None = None
+                       objects: dict[str, ObjectModel] | None = None, progress=None
                        ) -> tuple[list[PartCandidate], dict[int, WholeObject]]:
     """Cuts the part candidates of every demonstrated grasp.
 
     Returns the candidates and, per grasp index, the whole object cloud in G
     (the training experience the whole-object baseline needs). Candidates with
-    fewer than ``min_points`` points are dropped with a warning.
+    fewer than ``min_points`` points are dropped with a warning. ``progress()`` is
+    called once per object sampled and once per grasp cut.
     """
+    tick = progress or (lambda: None)
     roi_config = roi_config or load_roi_config()
     objects = objects or load_demo_objects(demos)
-    clouds = {n: m.sample_surface(spacing, object_seed(seed, n)) for n, m in objects.items()}
+    # Clouds at float32 precision: the dictionary file keeps them so, and a saved and
+    # reloaded dictionary is then the very one that was learned.
+    clouds = {}
+    for n, m in objects.items():
+        clouds[n] = tuple(np.asarray(a, np.float32).astype(float)
+                          for a in m.sample_surface(spacing, object_seed(seed, n)))
+        tick()
     candidates, whole = [], {}
     for gi, g in enumerate(demos.grasps):
+        tick()
         tcfg = roi_config[g.grasp_type]
         width = g.width if g.width is not None else tcfg.default_width
         p_OQ, n_OQ = clouds[g.object]
@@ -178,7 +189,7 @@ def extract_candidates(demos: Demonstrations, roi_config: ROIConfig | None = Non
                             int(m.sum()), min_points)
                 continue
             candidates.append(PartCandidate(p_GQ[m], n_GQ[m], gi, g.object, g.grasp_type,
-                                            roi_b, width, g.X_OG))
+                                            roi_b, width, g.X_OG, np.flatnonzero(m)))
     if not candidates:
         raise ConfigError("no part candidate has enough points: check the grasp poses "
                           "(X_OG puts G where the object is?) and the ROI sizes")

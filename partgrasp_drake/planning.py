@@ -23,6 +23,7 @@ import numpy as np
 
 from ._config import from_mapping
 from .baselines import BaselineConfig
+from .dictionary import PartDictionary
 from .errors import ConfigError
 from .filtering import FilterConfig, GraspFilter, StaticScene
 from .generators import LEARNED, METHODS, make_generator
@@ -179,8 +180,9 @@ def camera_positions(camera_poses) -> np.ndarray:
 class GraspPlanner:
     """Plans grasps on clouds with one prepared generator and filter (see the module doc).
 
-    ``dictionary`` is a ``PartDictionary`` (``None`` is allowed for the
-    antipodal and centroid methods). Build once; ``plan`` per cloud.
+    ``dictionary`` is a ``PartDictionary``; ``None`` means the shipped default
+    (``PartDictionary.default()``) for the methods that need one. Build once;
+    ``plan`` per cloud.
     """
 
     def __init__(self, dictionary=None, config: PlannerConfig | None = None):
@@ -188,7 +190,7 @@ class GraspPlanner:
         self.config.validate()
         c = self.config
         if c.method in LEARNED and dictionary is None:
-            raise ConfigError(f"planner.method: {c.method!r} needs a dictionary")
+            dictionary = PartDictionary.default()
         self.dictionary = dictionary
         self.generator = make_generator(c.method, dictionary, c.matching, c.baselines,
                                         c.gripper, c.motion.pregrasp_distance)

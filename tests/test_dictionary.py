@@ -167,9 +167,9 @@ def test_bad_dictionary_files_give_clear_errors(poc_learner, tmp_path):
     truncated.write_bytes(good.read_bytes()[:5000])
     with pytest.raises(DictionaryFileError, match="truncated.npz"):
         PartDictionary.load(truncated)
-    v2 = _rewrite(good, tmp_path / "v2.npz", metadata={"format_version": FORMAT_VERSION + 1})
-    with pytest.raises(DictionaryFileError, match="format version 2.*reads version 1"):
-        PartDictionary.load(v2)
+    newer = _rewrite(good, tmp_path / "v3.npz", metadata={"format_version": FORMAT_VERSION + 1})
+    with pytest.raises(DictionaryFileError, match=r"format version 3.*reads versions \[1, 2\]"):
+        PartDictionary.load(newer)
     other = _rewrite(good, tmp_path / "other.npz", metadata={"format": "something.else"})
     with pytest.raises(DictionaryFileError, match="not a partgrasp_drake dictionary"):
         PartDictionary.load(other)
@@ -201,3 +201,103 @@ def test_bad_parameters_are_named_before_any_work(params, name):
 def test_more_clusters_than_candidates(poc_demos_path):
     with pytest.raises(ValueError, match="n_clusters=40 but there are 27 candidates"):
         PartDictionaryLearner(n_clusters=40).fit(poc_demos_path)
+
+
+def test_saving_is_byte_identical_and_compact_drops_only_the_distance_matrix(poc_learner,
+                                                                            tmp_path):
+    d = poc_learner.dictionary_
+    a, b = d.save(tmp_path / "a.npz"), d.save(tmp_path / "b.npz")
+    assert a.read_bytes() == b.read_bytes()
+    c = PartDictionary.load(d.save(tmp_path / "c.npz", compact=True))
+    assert c.distance_matrix is None and PartDictionary.load(a).distance_matrix is not None
+    np.testing.assert_array_equal(c.labels, d.labels)
+    for x, y in zip(c.candidates, d.candidates):
+        np.testing.assert_array_equal(x.points, y.points)
+        np.testing.assert_array_equal(x.normals, y.normals)
+        np.testing.assert_array_equal(x.point_indices, y.point_indices)
+    assert (tmp_path / "c.npz").stat().st_size < a.stat().st_size
+
+
+def test_version_1_files_still_load(poc_learner, tmp_path):
+    """The old layout: every cloud in G, float64, the distance matrix always."""
+    d = poc_learner.dictionary_
+    meta = json.loads(str(np.load(d.save(tmp_path / "v2.npz"))["metadata"]))
+    meta["format_version"] = 1
+    def pack(clouds):
+        return np.vstack(clouds), np.cumsum([0] + [len(c) for c in clouds])
+    cp, co = pack([c.points for c in d.candidates])
+    cn, _ = pack([c.normals for c in d.candidates])
+    wp, wo = pack([g.whole_object for g in d.grasps])
+    wn, _ = pack([g.whole_object_normals for g in d.grasps])
+    np.savez_compressed(tmp_path / "v1.npz", metadata=np.array(json.dumps(meta)),
+                        candidate_points=cp, candidate_normals=cn, candidate_offsets=co,
+                        whole_object_points=wp, whole_object_normals=wn, whole_object_offsets=wo,
+                        labels=d.labels, embedding=d.embedding, distance_matrix=d.distance_matrix)
+    e = PartDictionary.load(tmp_path / "v1.npz")
+    assert e.summary_table() == d.summary_table()
+    np.testing.assert_array_equal(e[0].points, d[0].points)
+
+
+def _meta_change(good, tmp_path, edit):
+    with np.load(good, allow_pickle=False) as z:
+        meta = json.loads(str(z["metadata"]))
+    edit(meta)
+    return _rewrite(good, tmp_path / "bad.npz", metadata=meta)
+
+
+def _set(path, value):
+    def edit(meta):
+        node = meta
+        for k in path[:-1]:
+            node = node[k]
+        node[path[-1]] = value
+    return edit
+
+
+@pytest.mark.parametrize("edit, words", [
+    (_set(["prototypes"], []), "metadata.prototypes: the dictionary has no prototype"),
+    (_set(["grasps", 0, "X_OG"], [[1, 0, 0], [0, 1, 0]]), r"metadata.grasps\[0\].X_OG"),
+    (_set(["grasps", 0, "X_OG", 0, 3], float("nan")), r"metadata.grasps\[0\].X_OG"),
+    (_set(["grasps", 1, "width"], 5.0), r"metadata.grasps\[1\].width"),
+    (_set(["grasps", 1, "width"], float("nan")), r"metadata.grasps\[1\].width"),
+    (_set(["grasps", 2, "grasp_type"], "power"), r"metadata.grasps\[2\].grasp_type"),
+    (_set(["prototypes", 0, "candidate_index"], -1), r"prototypes\[0\].candidate_index"),
+    (_set(["candidates", 3, "grasp_index"], 99), r"candidates\[3\].grasp_index"),
+    (_set(["candidates", 3, "roi", "half_extents"], [0.1, -0.2, 0.1]), r"candidates\[3\].roi"),
+    (_set(["objects"], ["a"]), "metadata.objects"),
+])
+def test_bad_metadata_values_are_named_at_load(poc_learner, tmp_path, edit, words):
+    good = poc_learner.dictionary_.save(tmp_path / "good.npz")
+    with pytest.raises(DictionaryFileError, match=words):
+        PartDictionary.load(_meta_change(good, tmp_path, edit))
+
+
+@pytest.mark.parametrize("array, value, words", [
+    ("labels", lambda a: a + 100, "labels: expected values"),
+    ("labels", lambda a: a[:-1], "labels: expected"),
+    ("embedding", lambda a: a[:, :1].T, "embedding: expected"),
+    ("embedding", lambda a: np.where(a == a[0, 0], np.nan, a), "embedding: expected finite"),
+    ("distance_matrix", lambda a: np.where(a == a[0, 1], np.inf, a), "distance_matrix"),
+    ("object_points", lambda a: np.where(a == a[0, 0], np.nan, a), "object_points"),
+    ("candidate_point_indices", lambda a: a + 10 ** 6, "indexes outside its object"),
+])
+def test_bad_arrays_are_named_at_load(poc_learner, tmp_path, array, value, words):
+    good = poc_learner.dictionary_.save(tmp_path / "good.npz")
+    with np.load(good, allow_pickle=False) as z:
+        bad = value(z[array])
+    with pytest.raises(DictionaryFileError, match=words):
+        PartDictionary.load(_rewrite(good, tmp_path / "bad.npz", **{array: bad}))
+
+
+def test_a_corrupted_compressed_member_is_a_dictionary_error(poc_learner, tmp_path):
+    good = poc_learner.dictionary_.save(tmp_path / "good.npz")
+    data = bytearray(good.read_bytes())
+    with zipfile.ZipFile(good) as zf:
+        info = zf.getinfo("candidate_point_indices.npy")
+    start = info.header_offset + 30 + len(info.filename) + len(info.extra)
+    for k in range(start + 20, start + min(info.compress_size, 400)):
+        data[k] ^= 0xA5  # flip bits inside the deflate stream
+    bad = tmp_path / "flipped.npz"
+    bad.write_bytes(bytes(data))
+    with pytest.raises(DictionaryFileError, match="flipped.npz"):
+        PartDictionary.load(bad)

@@ -1,8 +1,11 @@
-"""``partgrasp demo``: the whole method on the proof of concept, headless.
+"""``partgrasp demo``: the whole method, headless.
 
 1. Learn the proof-of-concept dictionary (``examples/poc/demos.yaml``, shipped
-   in the package too) and draw its figures (Fig. 5c, 7, 8, 9).
-2. Grasp a novel object, one never seen in training, from one depth snapshot:
+   in the package too) and draw its figures (Fig. 5c, 7, 8, 9): how learning
+   works, in a few seconds.
+2. Grasp a novel object, one never seen in training, from one depth snapshot
+   with the default dictionary (learned from the training library and shipped
+   with the package) or the one given:
    camera -> cloud -> PartGraspPlanner -> GraspSequencer -> gripper.
 3. Write the trial record, a picture of the chosen grasp on the observed cloud
    (like the paper's Fig. 10) and a Meshcat HTML replay.
@@ -30,9 +33,11 @@ def poc_demos_path() -> Path:
     raise FileNotFoundError("the proof-of-concept demos.yaml is missing from this installation")
 
 
-def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str:
-    from ..learning import learn_dictionary
+def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
+             dictionary_path=None) -> str:
+    from ..dictionary import PartDictionary
     from ..figures import plot_grasp_on_cloud
+    from ..learning import learn_dictionary
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
     from ..transforms import transform_points
@@ -44,8 +49,10 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str
     log.info("learning the proof-of-concept dictionary ...")
     learner, figures = learn_dictionary(poc_demos_path(), output / "dictionary.npz",
                                         figures=output / "figures", seed=seed)
-    dictionary = learner.dictionary_
+    poc = learner.dictionary_
     t_learn = time.perf_counter() - t0
+    dictionary = (PartDictionary.load(dictionary_path) if dictionary_path
+                  else PartDictionary.default())
 
     config = SceneConfig()
     config.object.model = object_model
@@ -74,9 +81,12 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0) -> str
         plot_grasp_on_cloud(cloud, np.eye(4), pc.gripper.stroke, picture,
                             f"no grasp: {status.get('message', 'not planned')}")
     lines = [
-        f"dictionary: {len(dictionary)} prototypes from {len(learner.candidates_)} candidates "
+        f"proof of concept: {len(poc)} prototypes from {len(learner.candidates_)} candidates "
         f"({t_learn:.1f} s) -> {output / 'dictionary.npz'}",
         f"figures: {', '.join(str(f) for f in figures)}",
+        f"grasping with: {dictionary_path or 'the default dictionary'} ({len(dictionary)} "
+        f"prototypes from {len(dictionary.candidates)} candidates of {len(dictionary.grasps)} "
+        "grasps)",
         f"novel object: {object_model}",
         f"plan: {status['code']} ({status['message']}), {status['planning_ms']:.0f} ms"
         if status else "plan: -",

@@ -187,6 +187,9 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
            "trials_per_object": trials_per_object, "objects_sha256": file_sha256(objects_path),
            "protocol": {k: v for k, v in asdict(protocol).items()}}
     if planner in LEARNED:
+        if dictionary_path is None:  # the shipped default
+            from ..dictionary import DEFAULT_DICTIONARY
+            dictionary_path = DEFAULT_DICTIONARY
         PartDictionary.load(dictionary_path)  # fail now, with a clear message, if unreadable
         run["dictionary_sha256"] = file_sha256(dictionary_path)
     dictionary_path = str(dictionary_path) if dictionary_path else None

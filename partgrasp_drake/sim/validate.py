@@ -15,14 +15,13 @@ killed run resumes where it stopped and never mixes two runs' parameters.
 from __future__ import annotations
 
 import logging
-import os
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .._io import write_text_atomic
+from .._io import check_output_path, write_text_atomic
 from .._progress import progress
 from ..demos import Demonstrations, dump_demos, load_demos
 from ..errors import ConfigError
@@ -82,7 +81,7 @@ def validate_demos(demos_path, output, trials: int = 1, workers: int = 1,
     if workers < 1:
         raise ConfigError(f"--workers: expected >= 1, got {workers}")
     output = Path(output)
-    _check_output(output)
+    check_output_path(output)
     demos = load_demos(demos_path)
     rois = load_roi_config()
     results = Path(results) if results else output.with_name(output.name + ".trials.jsonl")
@@ -135,19 +134,6 @@ def _per_object(demos, kept) -> dict:
         o[0] += gi in kept
         o[1] += 1
     return {k: f"{a}/{b}" for k, (a, b) in out.items()}
-
-
-def _check_output(output: Path) -> None:
-    """Fails now, before hours of simulation, if ``output`` cannot be written."""
-    if output.is_dir():
-        raise ConfigError(f"-o {output}: is a directory; expected a YAML file path")
-    parent = output.parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        raise ConfigError(f"-o {output}: {parent} is not a directory")
-    if not os.access(parent, os.W_OK):
-        raise ConfigError(f"-o {output}: {parent} is not writable")
 
 
 def format_report(report: dict) -> str:

@@ -65,8 +65,9 @@ class PartGraspPlanner(LeafSystem):
     ``no_grasp``.
 
     Args:
-        dictionary: a ``PartDictionary`` or the path of its ``.npz`` file
-            (``None`` is allowed for the antipodal and centroid methods).
+        dictionary: a ``PartDictionary`` or the path of its ``.npz`` file;
+            ``None`` (the default) is the dictionary shipped with the package,
+            learned from its training library (``PartDictionary.default()``).
         config: a ``PlannerConfig`` (``planner_config_for(scene_config)`` makes
             the one that fits a ``SceneConfig``).
     """
