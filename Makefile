@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast demo bench clean
+.PHONY: install test test-fast demo bench dictionary library-demos results clean
 
 install: $(STAMP)
 
@@ -25,6 +25,24 @@ test-fast: install
 
 demo: install
 	$(BIN)/partgrasp demo --output out/demo
+
+# The default dictionary shipped in the package, rebuilt byte-identical from the checked-in
+# (already validated) training demonstrations.
+DEFAULT_DICT := partgrasp_drake/data/default_dictionary.npz
+dictionary: install
+	$(BIN)/partgrasp learn examples/library/demos.yaml -o $(DEFAULT_DICT) --compact --seed 0
+
+# The training library's demonstrations, executed in simulation; only those that work are
+# kept (examples/library/demos.yaml). About 10 minutes on 2 cores.
+library-demos: install
+	$(BIN)/python examples/library/teach.py
+	$(BIN)/partgrasp validate-demos examples/library/demos_raw.yaml \
+		-o examples/library/demos.yaml --workers 2
+
+# docs/results.md and its figures (learns the library again, runs the novel-set trials;
+# trial records in out/results/ are resumed).
+results: install
+	$(BIN)/python docs/make_results.py
 
 bench: install
 	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json

@@ -18,6 +18,8 @@ from .gripper import DEFAULT_GRIPPER, Box, GripperModel  # noqa: E402
 from .transforms import transform_points  # noqa: E402
 
 _CMAP = plt.get_cmap("tab10")
+#: Panels per figure at most (a large library's candidates are sampled evenly).
+MAX_PANELS = 49
 
 
 def _save(fig, path: Path) -> Path:
@@ -70,6 +72,9 @@ def plot_candidates(dictionary, path) -> Path:
     objects = sorted({g.object for g in grasps})
     colour = {o: _CMAP(i % 10) for i, o in enumerate(objects)}
     names = {i: g.object for i, g in enumerate(grasps)}
+    if len(cands) > MAX_PANELS:  # a large library: an even sample of its candidates
+        keep = np.linspace(0, len(cands) - 1, MAX_PANELS).round().astype(int)
+        cands = [cands[i] for i in keep]
     n = len(cands)
     cols = min(7, n)
     rows = int(np.ceil(n / cols))
@@ -98,15 +103,40 @@ def plot_embedding(dictionary, path) -> Path:
     for p in dictionary.prototypes:
         ax.scatter(x1[p.candidate_index], X[p.candidate_index, 0], s=160, facecolor="none",
                    edgecolor="k", lw=1.2)
-    for i, c in enumerate(dictionary.candidates):
-        ax.annotate(str(i), (x1[i], X[i, 0]), fontsize=6, xytext=(3, 3),
-                    textcoords="offset points")
+    if len(X) <= 60:  # numbers are legible on a small set only
+        for i, c in enumerate(dictionary.candidates):
+            ax.annotate(str(i), (x1[i], X[i, 0]), fontsize=6, xytext=(3, 3),
+                        textcoords="offset points")
     ax.set_xlabel("2nd kernel principal component")
     ax.set_ylabel("1st kernel principal component")
     ax.set_title("Kernel-PCA embedding of the part candidates\n"
                  "(colour: cluster; ring: prototype = medoid; axes not equally scaled)",
                  fontsize=9)
-    ax.legend(fontsize=7, loc="best")
+    if labels.max() < 12:
+        ax.legend(fontsize=7, loc="best")
+    return _save(fig, path)
+
+
+def plot_embedding_by_group(dictionary, path, group_of, title="family") -> Path:
+    """The kernel-PCA embedding (first two components) coloured by a group of the source
+    object (``group_of(object name) -> str``, e.g. its family); prototypes ringed."""
+    X = dictionary.embedding
+    x1 = X[:, 1] if X.shape[1] > 1 else np.zeros(len(X))
+    groups = [group_of(c.object) for c in dictionary.candidates]
+    names = sorted(set(groups))
+    cmap = plt.get_cmap("tab20")
+    fig, ax = plt.subplots(figsize=(7.5, 6))
+    for k, g in enumerate(names):
+        m = np.array([x == g for x in groups])
+        ax.scatter(x1[m], X[m, 0], s=10, color=cmap(k % 20), label=g, edgecolor="none")
+    idx = [p.candidate_index for p in dictionary.prototypes]
+    ax.scatter(x1[idx], X[idx, 0], s=60, facecolor="none", edgecolor="k", lw=0.8,
+               label="prototypes")
+    ax.set_xlabel("2nd kernel principal component")
+    ax.set_ylabel("1st kernel principal component")
+    ax.set_title(f"Kernel-PCA embedding of {len(X)} part candidates, coloured by {title}",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="best", markerscale=2)
     return _save(fig, path)
 
 
@@ -131,16 +161,17 @@ def plot_projections(dictionary, path) -> Path:
     return _save(fig, path)
 
 
-def plot_prototypes(dictionary, path) -> Path:
-    """Fig. 9: each prototype in G, drawn with the gripper at its grasp width."""
-    protos = dictionary.prototypes
+def plot_prototypes(dictionary, path, page: int = 0, per_page: int = 24) -> Path:
+    """Fig. 9: each prototype in G, drawn with the gripper at its grasp width (prototypes
+    ``page * per_page`` to the next ``per_page``)."""
+    protos = dictionary.prototypes[page * per_page:(page + 1) * per_page]
     cols = min(4, len(protos))
     rows = int(np.ceil(len(protos) / cols))
     fig = plt.figure(figsize=(3.2 * cols, 3.4 * rows))
     for i, p in enumerate(protos):
         ax = fig.add_subplot(rows, cols, i + 1, projection="3d")
         q = _thin(p.points, 700)
-        ax.scatter(q[:, 0], q[:, 1], q[:, 2], s=0.8, color=_CMAP(i % 10))
+        ax.scatter(q[:, 0], q[:, 1], q[:, 2], s=0.8, color=_CMAP(p.index % 10))
         draw_gripper(ax, p.width)
         boxes = np.vstack([b.corners() for b in DEFAULT_GRIPPER.boxes(p.width)])
         _equal_3d(ax, np.vstack([p.points, boxes]))
@@ -150,7 +181,7 @@ def plot_prototypes(dictionary, path) -> Path:
         ax.tick_params(labelsize=5)
         ax.invert_zaxis()  # approach pointing down: the gripper seen coming from above
         ax.view_init(elev=18, azim=-55)
-        ax.set_title(f"prototype {i}: {p.grasp_type}, {p.roi.name}\n"
+        ax.set_title(f"prototype {p.index}: {p.grasp_type}, {p.roi.name}\n"
                      f"{p.cluster_size} candidates, {p.n_objects} object(s)", fontsize=8)
     fig.suptitle("Prototype parts in the gripper frame G, with the gripper at the grasp width",
                  fontsize=10)
@@ -161,10 +192,15 @@ def write_learning_figures(dictionary, directory) -> list[Path]:
     """Writes the four learning figures into ``directory``; returns their paths."""
     d = Path(directory)
     d.mkdir(parents=True, exist_ok=True)
-    return [plot_candidates(dictionary, d / "fig5c_candidates.png"),
-            plot_embedding(dictionary, d / "fig7_embedding.png"),
-            plot_projections(dictionary, d / "fig8_projections.png"),
-            plot_prototypes(dictionary, d / "fig9_prototypes.png")]
+    out = [plot_candidates(dictionary, d / "fig5c_candidates.png"),
+           plot_embedding(dictionary, d / "fig7_embedding.png"),
+           plot_projections(dictionary, d / "fig8_projections.png"),
+           plot_prototypes(dictionary, d / "fig9_prototypes.png")]
+    # More prototypes than one page holds: the others on further pages.
+    pages = -(-len(dictionary.prototypes) // 24)
+    out += [plot_prototypes(dictionary, d / f"fig9_prototypes_{k + 1}.png", page=k)
+            for k in range(1, pages)]
+    return out
 
 
 def plot_grasp_on_cloud(p_WQ, X_WG, width, path, title="", matched_points_W=None) -> Path:
