@@ -134,6 +134,44 @@ def eigengap_n_clusters(W, max_clusters: int | None = None) -> int:
     return int(np.argmax(gaps) + 2)
 
 
+def coverage_n_clusters(D, sizes, tau: float) -> int:
+    """How many prototypes cover every candidate within a mean truncated cost ``tau``.
+
+    ``D / (n_i + n_j)`` is the mean per-point truncated cost between two parts (0: the
+    same surface, 1: nothing within T); greedily pick the candidate that covers the most
+    uncovered ones within ``tau`` until all are covered.
+    """
+    n = np.asarray(sizes, float)
+    near = (np.asarray(D, float) / (n[:, None] + n[None, :])) <= tau
+    covered = np.zeros(len(n), bool)
+    k = 0
+    while not covered.all():
+        i = int(np.argmax((near & ~covered[None, :]).sum(axis=1)))
+        covered |= near[i]
+        k += 1
+    return k
+
+
+def auto_n_clusters(K, D, sizes, tau_range=(0.25, 0.35)) -> tuple[int, tuple[int, int]]:
+    """The number of clusters: the largest eigengap of the normalized Gram matrix ``K``
+    among the counts between the coverage of every candidate within a mean truncated cost
+    ``tau_range[1]`` and within ``tau_range[0]`` (``coverage_n_clusters``); and that window.
+
+    The eigengap alone is the rule of a small, well-separated set (it picks 8 on the
+    proof of concept); on a library of ~2000 candidates the spectrum decays smoothly
+    and its largest gap sits among near-duplicate groups (491 clusters for 1745
+    candidates). The coverage window brings the geometric scale of "the same part"
+    (surfaces 5-7 mm apart on average, for T = 2 cm) to the choice.
+    """
+    lo = coverage_n_clusters(D, sizes, tau_range[1])
+    hi = max(lo, coverage_n_clusters(D, sizes, tau_range[0]))
+    lo = max(2, min(lo, len(K) - 1))
+    hi = max(lo, min(hi, len(K) - 1))
+    lam = normalized_affinity_spectrum(K)
+    gaps = lam[lo - 1:hi] - lam[lo:hi + 1]  # gap after the k-th eigenvalue, k = lo..hi
+    return lo + int(np.argmax(gaps)), (lo, hi)
+
+
 def ncut_value(W, labels) -> float:
     """The k-way normalized cut: sum over clusters A of cut(A, V - A) / assoc(A, V) (Eq. 8)."""
     W = np.array(W, dtype=float)

@@ -22,7 +22,7 @@ from sklearn.utils._param_validation import (Integral, Interval, InvalidParamete
 
 from ._io import check_output_path
 from ._progress import progress
-from .clustering import (default_n_components, default_sigma, eigengap_n_clusters,
+from .clustering import (auto_n_clusters, default_n_components, default_sigma,
                          gram_matrix, kernel_pca, low_rank_affinity, medoids, normalized_cuts)
 from .demos import Demonstrations, load_demos
 from .dictionary import DemoGrasp, PartDictionary, Prototype
@@ -93,9 +93,11 @@ class PartDictionaryLearner(BaseEstimator):
         positive spectrum, and at least as many dimensions as clusters.
     n_clusters : "auto" or int
         Number of prototypes; ``auto`` is the largest eigengap of the
-        normalized Gram matrix, between 2 and ``max_clusters``.
+        normalized Gram matrix among the counts of prototypes that cover every
+        candidate within a mean truncated cost of 0.35 and of 0.25
+        (``clustering.auto_n_clusters``).
     max_clusters : int or None
-        Upper bound for ``auto`` (default: half the number of candidates).
+        Upper bound for ``auto`` (default: none).
     min_points : int
         Candidates with fewer surface points are dropped (with a warning).
     distance : "auto", "exact" or "fast"
@@ -194,9 +196,13 @@ class PartDictionaryLearner(BaseEstimator):
         with progress(4, "learn: clustering", enabled=show) as bar:
             sigma = default_sigma(D) if self.sigma == "auto" else float(self.sigma)
             K = gram_matrix(D, sigma)
-            max_k = self.max_clusters or max(2, len(cands) // 2)
-            k = (eigengap_n_clusters(K, max_k) if self.n_clusters == "auto"
-                 else int(self.n_clusters))
+            if self.n_clusters == "auto":
+                k, window = auto_n_clusters(K, D, [len(c) for c in cands])
+                if self.max_clusters:
+                    k = min(k, self.max_clusters)
+                log.info("clusters: %d (largest eigengap among %d..%d)", k, *window)
+            else:
+                k = int(self.n_clusters)
             if not 1 <= k <= len(cands):
                 raise ValueError(f"n_clusters={k} but there are {len(cands)} candidates")
             bar.update(note=f"{k} clusters")

@@ -22,10 +22,14 @@ plant = MultibodyPlant(0.0)
 parser = Parser(plant)
 models.add_package(parser)
 for url in (models.GRIPPER_URI, models.TABLE_URI,
-            "package://partgrasp_drake/objects/poc/box.sdf"):
+            "package://partgrasp_drake/objects/poc/box.sdf",
+            "package://partgrasp_drake/objects/library/mug_00.sdf"):
     parser.AddModels(url=url)
 plant.Finalize()
+from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+d = PartDictionary.default()
 print(json.dumps({
+    "default_dictionary": str(DEFAULT_DICTIONARY), "prototypes": len(d),
     "module": partgrasp_drake.__file__,
     "package_path": parser.package_map().GetPath("partgrasp_drake"),
     "models_dir": str(models.models_dir()),
@@ -59,7 +63,8 @@ def test_models_resolve_inside_the_installed_package(installed):
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     site = site.resolve()
-    for key in ("module", "package_path", "models_dir", "resolved"):
+    assert out["prototypes"] > 20
+    for key in ("module", "package_path", "models_dir", "resolved", "default_dictionary"):
         path = Path(out[key]).resolve()
         assert path.is_relative_to(site), f"{key} = {path} is not inside {site}"
     assert Path(out["resolved"]).is_file()
