@@ -9,6 +9,7 @@ command as one call (fit, save, figures).
 
 from __future__ import annotations
 
+import hashlib
 import logging
 import os
 import time
@@ -237,7 +238,10 @@ class PartDictionaryLearner(BaseEstimator):
         params = {"spacing": self.spacing, "T": self.T, "sigma": sigma, "n_components": X.shape[1],
                   "n_clusters": k, "min_points": self.min_points, "random_state": seed,
                   "distance": self.distance,
-                  "demos": str(demos.source) if demos.source else None}
+                  # The file's name and content hash, not its path: the same demonstrations
+                  # give the same bytes wherever they are.
+                  "demos": Path(demos.source).name if demos.source else None,
+                  "demos_sha256": _sha256(demos.source) if demos.source else None}
         self.candidates_ = cands
         self.distance_matrix_ = D
         self.sigma_ = sigma
@@ -252,6 +256,13 @@ class PartDictionaryLearner(BaseEstimator):
         self.timings_ = timings
         self.dictionary_ = PartDictionary(protos, grasps, cands, labels, X, D, params)
         return self
+
+
+def _sha256(path) -> str | None:
+    try:
+        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return None
 
 
 def _order_by_support(D, labels, cands):

@@ -27,6 +27,10 @@ class ObservationConfig:
     table_margin: float = 0.006
     #: Fewer object points than this: nothing to plan on.
     min_points: int = 30
+    #: Radius outlier removal after voxel averaging: a point with fewer than this many
+    #: points (itself included) within ``outlier_radius`` is a stray return, not surface.
+    outlier_radius: float = 0.012
+    outlier_min_points: int = 3
     #: Neighbours used to estimate a normal (PCA of the neighbourhood).
     normal_neighbours: int = 12
     #: What each camera saw is rebuilt as a depth buffer over directions binned this
@@ -146,14 +150,17 @@ def crop_points(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0):
 
 
 def voxel_downsample(p, h):
-    """Centroid of the points in each occupied cell of an h grid (order: by cell)."""
+    """Centroid of the points in each occupied cell of the world-aligned h grid (cells
+    ``floor(p / h)``: a point far away does not move the others' cells); ordered by cell."""
     if len(p) == 0:
         return p
-    ijk = np.floor((p - p.min(axis=0)) / h).astype(np.int64)
+    ijk = np.floor(np.asarray(p) / h).astype(np.int64)
+    ijk -= ijk.min(axis=0)  # for the key only: the cells stay those of the world grid
     key = (ijk[:, 0] * (ijk[:, 1].max() + 1) + ijk[:, 1]) * (ijk[:, 2].max() + 1) + ijk[:, 2]
     _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
-    out = np.zeros((len(cnt), 3))
-    np.add.at(out, inv, p)
+    # bincount sums per cell ~20x faster than np.add.at on millions of points.
+    out = np.column_stack([np.bincount(inv, weights=p[:, a], minlength=len(cnt))
+                           for a in range(3)])
     return out / cnt[:, None]
 
 
@@ -173,6 +180,11 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
     if len(p) < config.min_points:
         return None, counts
     v = voxel_downsample(p, config.voxel_size)
+    if config.outlier_min_points > 1 and len(v):
+        n_near = cKDTree(v).query_ball_point(v, config.outlier_radius, return_length=True)
+        keep = n_near >= config.outlier_min_points
+        counts["outliers"] = int((~keep).sum())
+        v = v[keep]
     if len(v) < config.min_points:
         return None, counts
     return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, len(p)), counts
@@ -243,11 +255,19 @@ class DistanceGrid:
         return self.values.ravel()[(i * ny + j) * nz + k]
 
     @classmethod
-    def from_edt(cls, points, T, h) -> "DistanceGrid":
+    def from_edt(cls, points, T, h, max_cells: int = 2_000_000) -> "DistanceGrid":
         """The same table from a Euclidean distance transform of the points' cells:
-        faster to build, distances measured between cell centres (for pre-scores)."""
+        faster to build, distances measured between cell centres (for pre-scores).
+
+        The grid spans the points' box: when that would exceed ``max_cells`` (points
+        spread over much of the workspace), the cells grow instead, so that time and
+        memory stay bounded whatever the cloud (the pre-score gets coarser; the exact
+        score does not use this grid).
+        """
         g = object.__new__(cls)
-        g.T, g.h = float(T), float(h)
+        extent = points.max(axis=0) - points.min(axis=0) + 2 * (T + h)
+        h = max(float(h), float(np.prod(extent) / max_cells) ** (1 / 3))
+        g.T, g.h = float(T), h
         g.lo = points.min(axis=0) - T - h  # one more cell, so the border is surely f = 1
         g.dims = np.ceil((points.max(axis=0) + T + h - g.lo) / h).astype(int) + 1
         occ = np.ones(tuple(g.dims), bool)
