@@ -78,10 +78,10 @@ def check_output_path(path: str | os.PathLike, suffix: str = "") -> Path:
     from .errors import ConfigError
 
     path = Path(path)
-    if suffix and path.suffix != suffix:
-        raise ConfigError(f"{path}: expected a file name ending in {suffix}")
     if path.is_dir():
         raise ConfigError(f"{path}: is a directory; expected a file path")
+    if suffix and path.suffix != suffix:
+        raise ConfigError(f"{path}: expected a file name ending in {suffix}")
     parent = path.parent
     while not parent.exists():
         parent = parent.parent

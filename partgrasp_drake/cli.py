@@ -314,13 +314,18 @@ def _add_evaluate(sub):
     p.add_argument("--pad-friction", type=float, default=None, metavar="MU",
                    help="friction of the gripper's pads and fingers in the simulated world "
                         "(default: the gripper model's, 1.0)")
+    p.add_argument("--depth-noise", type=float, default=0.0, metavar="M",
+                   help="Gaussian depth noise, standard deviation in metres (default 0)")
+    p.add_argument("--dropout", type=float, default=0.0, metavar="F",
+                   help="fraction of depth pixels without a return (default 0)")
     p.set_defaults(func=_cmd_evaluate)
 
 
 def _cmd_evaluate(args) -> int:
     from .sim.evaluate import Protocol, evaluate, format_summary
 
-    protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction)
+    protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction,
+                        depth_noise=args.depth_noise, dropout=args.dropout)
     summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
                        args.planner, args.output, args.summary_json, args.resume, args.workers,
                        protocol, args.scheduler)

@@ -58,3 +58,31 @@ def test_bad_learner_parameters_exit_2_with_one_line(poc_demos_path, tmp_path, c
     assert err.startswith(f"partgrasp learn: error: The '{name}' parameter of "
                           "PartDictionaryLearner must be")
     assert err.count("\n") == 1 and not out.exists()
+
+
+@pytest.mark.parametrize("where, words", [
+    ("a_dir", "is a directory"), ("a_file/dict.npz", "is not a directory"),
+    ("dict.txt", "ending in .npz")])
+def test_a_bad_output_path_fails_before_learning(poc_demos_path, tmp_path, capsys, where, words):
+    (tmp_path / "a_dir").mkdir()
+    (tmp_path / "a_file").write_text("x")
+    import time
+    t0 = time.perf_counter()
+    assert main(["learn", str(poc_demos_path), "-o", str(tmp_path / where)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert words in err and len(err.splitlines()) == 1, err
+    assert time.perf_counter() - t0 < 2.0  # no learning was done first
+
+
+def test_an_unwritable_folder_fails_before_learning(poc_demos_path, tmp_path, capsys):
+    import os
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        if os.access(ro, os.W_OK):
+            pytest.skip("running as a user that can write anywhere (root)")
+        assert main(["learn", str(poc_demos_path), "-o", str(ro / "d.npz")]) == 2
+        assert "not writable" in capsys.readouterr().err
+    finally:
+        ro.chmod(0o700)

@@ -15,7 +15,9 @@ told:
   jitter (same seed, same camera);
 - ``blind``: the planner gets neither the camera's pose (port) nor its
   position (config);
-- ``pad_friction``: the friction of the gripper's fingers and pads.
+- ``pad_friction``: the friction of the gripper's fingers and pads;
+- ``depth_noise`` / ``dropout``: Gaussian depth noise (metres) and the fraction
+  of pixels without a return, seeded per trial.
 
 Results go to a JSON-lines file as trials finish (``results.ResultsFile``:
 each record names the run's parameters, so ``resume`` continues only the same
@@ -52,6 +54,8 @@ class Protocol:
     camera: str = "fixed"
     blind: bool = False
     pad_friction: float | None = None
+    depth_noise: float = 0.0
+    dropout: float = 0.0
     #: Random camera: elevation (degrees) and distance (metres) ranges, aim jitter (metres).
     elevation_deg: tuple[float, float] = (30.0, 55.0)
     distance: tuple[float, float] = (0.5, 0.8)
@@ -64,6 +68,11 @@ class Protocol:
                                                   and self.pad_friction > 0):
             raise ConfigError(f"--pad-friction: expected a positive number, "
                               f"got {self.pad_friction}")
+        if not (math.isfinite(self.depth_noise) and 0 <= self.depth_noise <= 0.05):
+            raise ConfigError(f"--depth-noise: expected metres in [0, 0.05], "
+                              f"got {self.depth_noise}")
+        if not (math.isfinite(self.dropout) and 0 <= self.dropout < 1):
+            raise ConfigError(f"--dropout: expected a fraction in [0, 1), got {self.dropout}")
 
 
 def trial_seed(seed: int, object_name: str, trial: int) -> int:
@@ -106,6 +115,7 @@ def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
     """The ``SceneConfig`` of trial seed ``s``: placement, camera, pad friction."""
     from ..objects import load_object
     from ..systems.scene import object_rest_pose
+    from ..systems.perception import DepthNoiseConfig
     from ..systems.scene_config import SceneConfig, look_at_camera_config
 
     x, y, yaw = trial_placement(s)
@@ -119,6 +129,9 @@ def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
                                 config.table.top_z)
         eye, aim = random_camera(s, X_WO[:3, 3], protocol)
         config.cameras = [look_at_camera_config(eye, aim)]
+    if protocol.depth_noise > 0 or protocol.dropout > 0:
+        config.depth_noise = {c.name: DepthNoiseConfig(protocol.depth_noise, protocol.dropout,
+                                                       seed=s) for c in config.cameras}
     return config
 
 
