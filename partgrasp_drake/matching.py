@@ -34,8 +34,8 @@ from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from .refinement import refine_icp
 from .schedule import SequencerConfig
-from .scoring import (CoarseView, collision_free, grasp_contacts, prescore, score_pose,
-                      upright_penalty)
+from .scoring import (CoarseView, TemplateStack, collision_free, grasp_contacts, prescore,
+                      prescore_visible_all, score_pose, upright_penalty)
 from .templates import Template, prepare_template
 
 T_DEFAULT = 0.02
@@ -53,6 +53,12 @@ class MatchingConfig:
     #: ... and fields to the templates with cells this size.
     grid_size: float = 0.004
     n_seeds: int = 16
+    #: Templates given a full pre-score: the best this many by their template-to-cloud fit
+    #: alone (all of them when the dictionary has no more). Keeps the cost per plan nearly
+    #: flat in the dictionary's size.
+    shortlist: int = 24
+    #: Template points used to draw up the shortlist (the first of the pre-score points).
+    shortlist_points: int = 24
     #: Seeds are moved toward the centre of the surface around them (see surface_seeds).
     seed_shift_radius: float = 0.025
     #: Template anchor: points within this of the nearest distance to z_G qualify ...
@@ -131,32 +137,52 @@ class PartMatcher:
         rng = np.random.default_rng(self.config.seed)
         self._templates = [prepare_template(t, self.config, rng) for t in templates]
         self._template_index = {p.template.index: i for i, p in enumerate(self._templates)}
+        # For the batched shortlist: a few points per template tell which cannot fit.
+        self._stack = TemplateStack.of(self._templates, self.config.shortlist_points)
 
     @property
     def templates(self) -> list[Template]:
         return [p.template for p in self._templates]
 
-    def _hypotheses(self, obs: ObservedCloud, pt, seeds):
-        """Rotations (H, 3, 3) and translations (H, 3) putting the anchor on each seed."""
+    @staticmethod
+    def _seed_frames(obs: ObservedCloud, seeds) -> np.ndarray:
+        """(4S, 3, 3): at each seed its normal and tangents, at four turns about the normal."""
         n, tng = obs.local_frames(seeds)
         tng = tng - np.einsum("ij,ij->i", tng, n)[:, None] * n
         tng /= np.linalg.norm(tng, axis=1, keepdims=True)
         Fs = np.stack([tng, np.cross(n, tng), n], axis=2)            # (S, 3, 3)
-        Rs = np.concatenate([Fs @ _rot_z(a) @ pt.anchor_frame.T
-                             for a in np.arange(4) * np.pi / 2])      # (4S, 3, 3)
-        ts = np.tile(obs.points[seeds], (4, 1)) - Rs @ pt.anchor
-        return Rs, ts
+        return np.concatenate([Fs @ _rot_z(a) for a in np.arange(4) * np.pi / 2])
+
+    @staticmethod
+    def _hypotheses(frames, seed_points, pt):
+        """Rotations (H, 3, 3) and translations (H, 3) putting the anchor on each seed."""
+        Rs = frames @ pt.anchor_frame.T
+        return Rs, np.tile(seed_points, (4, 1)) - Rs @ pt.anchor
+
+    def _shortlist(self, view, frames, seed_points, views) -> list[int]:
+        """The templates worth a full pre-score: ranked by their best hypothesis on the
+        template-to-cloud term alone (a table lookup per template point), the best
+        ``shortlist`` of them (all when there are that few)."""
+        cfg = self.config
+        if len(self._templates) <= cfg.shortlist:
+            return list(range(len(self._templates)))
+        best = prescore_visible_all(self._stack, view, frames, seed_points, cfg, views).min(axis=1)
+        return sorted(np.argsort(best, kind="stable")[:cfg.shortlist].tolist())
 
     def match(self, obs: ObservedCloud) -> list[GraspCandidate]:
         """Ranked grasp candidates on an observation (``observation.observe``)."""
         cfg = self.config
         seeds = surface_seeds(obs, cfg.n_seeds, cfg.seed_shift_radius, cfg.seed)
         view = CoarseView(obs, cfg)
+        frames, seed_points = self._seed_frames(obs, seeds), obs.points[seeds]
+        # Every hypothesis puts the anchor on its seed: a template's ROI lies within its
+        # reach of the seed. The neighbourhoods of the widest reach, nearest first.
+        near = view.sorted_neighbourhoods(seed_points, max(p.reach for p in self._templates))
         scored = []  # (cost, template, R, t)
-        for ti, pt in enumerate(self._templates):
-            Rs, ts = self._hypotheses(obs, pt, seeds)
-            # Every hypothesis puts the anchor on its seed: the ROI lies within reach.
-            nb = view.neighbourhoods(obs.points[seeds], pt.reach)
+        for ti in self._shortlist(view, frames, seed_points, obs.view_points):
+            pt = self._templates[ti]
+            Rs, ts = self._hypotheses(frames, seed_points, pt)
+            nb = near.within(pt.reach)
             costs = prescore(pt, view, Rs, ts, cfg, obs.view_points, np.tile(nb, (4, 1)),
                              self.gripper)
             order = np.argsort(costs, kind="stable")[:max(cfg.n_refine, cfg.n_alternatives)]

@@ -64,15 +64,37 @@ class CoarseView:
         self.weight = len(obs.points) / len(self.points)
         self.grid = DistanceGrid.from_edt(obs.points, config.T, config.observed_grid_size)
 
+    def sorted_neighbourhoods(self, centres, radius) -> "Neighbourhoods":
+        """The coarse points within ``radius`` of each centre, nearest first."""
+        lists = self.tree.query_ball_point(centres, radius)
+        k = max(1, max(len(x) for x in lists))
+        idx = np.full((len(lists), k), len(self.points), dtype=np.int64)
+        dist = np.full((len(lists), k), np.inf)
+        for i, x in enumerate(lists):
+            d = np.linalg.norm(self.points[x] - centres[i], axis=1)
+            o = np.argsort(d, kind="stable")
+            idx[i, :len(x)], dist[i, :len(x)] = np.asarray(x, np.int64)[o], d[o]
+        return Neighbourhoods(idx, dist, len(self.points))
+
     def neighbourhoods(self, centres, radius) -> np.ndarray:
         """(S, K) indices of the coarse points within ``radius`` of each centre, padded
         with the index of the far point."""
-        lists = self.tree.query_ball_point(centres, radius)
-        k = max(1, max(len(x) for x in lists))
-        out = np.full((len(lists), k), len(self.points), dtype=np.int64)
-        for i, x in enumerate(lists):
-            out[i, :len(x)] = x
-        return out
+        return self.sorted_neighbourhoods(centres, radius).within(radius)
+
+
+@dataclass
+class Neighbourhoods:
+    """Per centre, point indices sorted by distance (padded with ``far``)."""
+
+    idx: np.ndarray
+    dist: np.ndarray
+    far: int
+
+    def within(self, radius) -> np.ndarray:
+        """(S, K) indices within ``radius`` (a prefix of each row), padded with ``far``."""
+        inside = self.dist <= radius
+        k = max(1, int(inside.sum(axis=1).max()))
+        return np.where(inside[:, :k], self.idx[:, :k], self.far)
 
 
 def upright_penalty(template: Template, Rs, config) -> np.ndarray:
@@ -81,6 +103,80 @@ def upright_penalty(template: Template, Rs, config) -> np.ndarray:
         return np.zeros(len(Rs))
     up_W = np.asarray(Rs) @ template.up  # (H, 3)
     return config.upright_weight * (1.0 - np.abs(up_W[:, 2]))
+
+
+def prescore_visible(pt: PreparedTemplate, view: CoarseView, Rs, ts, config,
+                     views) -> np.ndarray:
+    """The template-to-cloud half of ``prescore`` alone, per pose: the mean truncated cost
+    of the template's visible pre-score points to the observed cloud, plus the upright
+    penalty (a cheap ranking of which templates can fit at all)."""
+    Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
+    Rt = np.transpose(Rs32, (0, 2, 1))
+    p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
+    vis = visible(np.matmul(pt.sub_normals32[None], Rt), p_W, views)
+    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1)
+    n = vis.sum(axis=1)
+    return np.where(n > 0, f / np.maximum(n, 1), 1.0) + upright_penalty(pt.template, Rs, config)
+
+
+@dataclass
+class TemplateStack:
+    """All templates' pre-score points, normals and anchors stacked, for batched scoring.
+
+    Templates with fewer pre-score points repeat their own (``weight`` keeps each
+    template's mean as it is)."""
+
+    points: np.ndarray    # (T, P, 3) float32, in G
+    normals: np.ndarray   # (T, P, 3) float32
+    weight: np.ndarray    # (T, P) 1 for a real point, 0 for a repeat
+    anchors: np.ndarray   # (T, 3)
+    frames: np.ndarray    # (T, 3, 3) anchor frames
+    up: np.ndarray        # (T, 3) demonstrated up in G (zeros: none)
+
+    @classmethod
+    def of(cls, templates: list[PreparedTemplate], n_points: int | None = None
+           ) -> "TemplateStack":
+        """The first ``n_points`` pre-score points of each template (all: None)."""
+        P = max(len(t.sub_points) for t in templates)
+        P = min(P, n_points) if n_points else P
+        pts = np.zeros((len(templates), P, 3), np.float32)
+        nrm = np.zeros_like(pts)
+        w = np.zeros((len(templates), P), np.float32)
+        for i, t in enumerate(templates):
+            k = min(len(t.sub_points), P)
+            rep = np.arange(P) % k
+            pts[i], nrm[i], w[i, :k] = t.sub_points32[rep], t.sub_normals32[rep], 1.0
+        up = np.array([t.template.up if t.template.up is not None else np.zeros(3)
+                       for t in templates], float)
+        return cls(pts, nrm, w, np.array([t.anchor for t in templates]),
+                   np.array([t.anchor_frame for t in templates]), up)
+
+
+def prescore_visible_all(stack: TemplateStack, view: CoarseView, frames, seed_points, config,
+                         views) -> np.ndarray:
+    """``prescore_visible`` of every template at every seed hypothesis at once: (T, H).
+
+    ``frames`` (H, 3, 3) are the seed frames (``PartMatcher._seed_frames``) and
+    ``seed_points`` (H/4, 3) the seeds; a template's hypothesis h has rotation
+    ``frames[h] @ anchor_frame.T`` and puts its anchor on the seed.
+    """
+    F = frames.astype(np.float32)
+    A = stack.frames.astype(np.float32)
+    Rs = np.matmul(F[None], np.swapaxes(A, 1, 2)[:, None])                  # (T, H, 3, 3)
+    seeds = np.tile(seed_points, (4, 1)).astype(np.float32)                   # (H, 3)
+    ts = seeds[None] - np.matmul(Rs, stack.anchors.astype(np.float32)[:, None, :, None])[..., 0]
+    Rt = np.swapaxes(Rs, 2, 3)
+    p_W = np.matmul(stack.points[:, None], Rt) + ts[:, :, None, :]           # (T, H, P, 3)
+    n_W = np.matmul(stack.normals[:, None], Rt)
+    vis = visible(n_W, p_W, views) & (stack.weight[:, None, :] > 0)
+    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=2)
+    n = vis.sum(axis=2)
+    cost = np.where(n > 0, f / np.maximum(n, 1), 1.0)
+    if config.upright_weight:
+        up_z = (Rs[:, :, 2, :] * stack.up.astype(np.float32)[:, None, :]).sum(axis=2)
+        has_up = np.any(stack.up != 0, axis=1)[:, None]
+        cost = cost + np.where(has_up, config.upright_weight * (1 - np.abs(up_z)), 0.0)
+    return cost
 
 
 def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neighbours,
