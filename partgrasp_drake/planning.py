@@ -66,6 +66,24 @@ class StaticModel:
 
 
 @dataclass
+class FallbackConfig:
+    """Geometric grasps for when the parts do not fit: never worse than a naive planner."""
+
+    #: Generators added when the best accepted part grasp fits worse than ``max_score``
+    #: (or none is accepted). On the novel set no grasp of fit cost above 0.3 succeeded.
+    methods: tuple[str, ...] = ("antipodal", "centroid")
+    max_score: float = 0.3
+    #: Their own ranking keys are scaled by this behind ``max_score``.
+    weight: float = 0.5
+
+    def validate(self, where: str = "fallback") -> None:
+        bad = [m for m in self.methods if m in LEARNED or m not in METHODS]
+        if bad:
+            raise ValueError(f"{where}.methods: expected geometric methods (antipodal, "
+                             f"centroid), got {bad}")
+
+
+@dataclass
 class PlannerConfig:
     """How the planner plans (lengths in metres), and what it knows of the world."""
 
@@ -90,6 +108,7 @@ class PlannerConfig:
     matching: MatchingConfig = field(default_factory=MatchingConfig)
     baselines: BaselineConfig = field(default_factory=BaselineConfig)
     filtering: FilterConfig = field(default_factory=FilterConfig)
+    fallback: FallbackConfig = field(default_factory=FallbackConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 5
     #: Check the gripper's Drake model against the static scene with SceneGraph queries.
@@ -108,7 +127,7 @@ class PlannerConfig:
         if not np.all(np.asarray(self.workspace.half_extents, float) > 0):
             raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
         for name, sub in (("gripper", self.gripper), ("motion", self.motion),
-                          ("observation", self.observation)):
+                          ("observation", self.observation), ("fallback", self.fallback)):
             try:
                 sub.validate(f"{where}.{name}")
             except ValueError as e:
@@ -194,6 +213,10 @@ class GraspPlanner:
         self.dictionary = dictionary
         self.generator = make_generator(c.method, dictionary, c.matching, c.baselines,
                                         c.gripper, c.motion.pregrasp_distance)
+        # Geometric candidates for when no part fits well (see FallbackConfig).
+        self.fallbacks = ([make_generator(m, None, c.matching, c.baselines, c.gripper,
+                                          c.motion.pregrasp_distance)
+                           for m in c.fallback.methods] if c.method in LEARNED else [])
         scene = None
         if c.check_static_scene:
             scene = StaticScene(c.gripper, c.table_z,
@@ -252,10 +275,20 @@ class GraspPlanner:
         if obs is None:
             return [], status
         candidates = self.generator(obs)
+        result = self.filter.filter(candidates, obs.points, self.config.max_candidates)
+        fb = self.config.fallback
+        if self.fallbacks and (not result.accepted or result.accepted[0].score > fb.max_score):
+            # No part fits well, or every part grasp collides: geometric grasps join in,
+            # ranked behind the good part fits, all through the same filter.
+            extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key)
+                     for gen in self.fallbacks for g in gen(obs)]
+            parts = [c if c.score <= fb.max_score else replace(c, rank_key=c.rank_key + 1.0)
+                     for c in candidates]
+            candidates = sorted(parts + extra, key=lambda c: c.rank_key)
+            result = self.filter.filter(candidates, obs.points, self.config.max_candidates)
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")
-        result = self.filter.filter(candidates, obs.points, self.config.max_candidates)
         n = len(candidates)
         if not result.accepted:
             counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))

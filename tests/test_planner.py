@@ -221,3 +221,26 @@ def test_planner_config_for_a_scene_takes_every_fact_from_it():
     # The workspace follows the table.
     lo, hi = c.workspace.box(c.table_z)
     assert lo[2] < 0.2 < hi[2]
+
+
+def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
+    from partgrasp_drake.planning import FallbackConfig
+
+    cloud = single_view(BOX)[0]
+    d = poc_learner.dictionary_
+    views = (tuple(CAMERA),)
+    parts_only = PartGraspPlanner(d, PlannerConfig(view_points=views,
+                                                   fallback=FallbackConfig(methods=())))
+    strict = PartGraspPlanner(d, PlannerConfig(view_points=views,
+                                               fallback=FallbackConfig(max_score=0.0)))
+    lenient = PartGraspPlanner(d, PlannerConfig(view_points=views,
+                                                fallback=FallbackConfig(max_score=10.0)))
+    a, sa = parts_only.plan(cloud)
+    b, sb = strict.plan(cloud)    # every part fit is "bad": geometric grasps go first
+    c, sc = lenient.plan(cloud)   # every part fit is "good": nothing changes
+    assert sa.chosen_method == "part" and sc.chosen_method == "part"
+    assert sb.chosen_method in ("antipodal", "centroid") and sb.code == PLANNED
+    np.testing.assert_array_equal(a[0].X_WG, c[0].X_WG)
+    assert sb.n_candidates > sa.n_candidates
+    with pytest.raises(ConfigError, match="fallback.methods"):
+        PlannerConfig(fallback=FallbackConfig(methods=("part",))).validate()
