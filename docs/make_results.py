@@ -147,6 +147,15 @@ def success_section(lines, trials: int, workers: int):
                  f"{pct(p['successes'], p['trials'], *p['wilson_95'])} |")
     lines.append(f"| planning ms (median) | | {d['planning_ms_median']:.0f} | "
                  f"{p['planning_ms_median']:.0f} |")
+    for g in d["per_group"]:
+        a, b = d["per_group"][g], p["per_group"][g]
+        diff = 100 * (a["success_rate"] - b["success_rate"])
+        overlap = a["wilson_95"][0] <= b["wilson_95"][1] and b["wilson_95"][0] <= a["wilson_95"][1]
+        lines.append("")
+        lines.append(f"On `{g}` the default dictionary is {abs(diff):.0f} points "
+                     f"{'above' if diff >= 0 else 'below'} the proof of concept"
+                     + (" (the intervals overlap: no difference shown)." if overlap
+                        else " (the intervals do not overlap)."))
     fails = {k: v["failures"] for k, v in rows.items()}
     lines += ["", "Failures by reason: " + "; ".join(
         f"{k}: " + (", ".join(f"{r} {n}" for r, n in sorted(v.items())) or "none")
