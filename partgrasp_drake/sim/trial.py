@@ -205,15 +205,17 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
     ``grasp_width``) or planned by ``grasp_source`` (see ``build_scene``).
     ``meshcat`` (a ``pydrake.geometry.Meshcat``) shows the trial live;
     ``record`` writes a standalone HTML replay to that path (a Meshcat is
-    created for it if none is given). ``caching=False`` runs with Drake's
-    caching disabled (slow: for checking that no result hangs on a stale
-    cache). Bad input raises a ``PartGraspError``; a failing simulation is a
+    created for it if none is given); both open with the camera framed on the
+    workspace (``systems.visualization.frame_workspace``). ``caching=False``
+    runs with Drake's caching disabled (slow: for checking that no result
+    hangs on a stale cache). Bad input raises a ``PartGraspError``; a failing simulation is a
     result (``simulation_error``), not an exception.
     """
     from pydrake.geometry import Meshcat, Rgba
     from pydrake.systems.analysis import Simulator
 
     from ..systems.scene import SceneConfig, build_scene
+    from ..systems.visualization import frame_workspace
 
     config = config or SceneConfig()
     criteria = criteria or TrialCriteria()
@@ -229,6 +231,9 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
     if not caching:
         context.DisableCaching()
     build_time = time.perf_counter() - t_build
+    if meshcat is not None:
+        # Open framed on the workspace, live and in the recorded HTML.
+        frame_workspace(meshcat, config.table.top_z, scene.X_WO)
 
     end = config.sequencer.end_time() + 0.02
     error = None
