@@ -5,15 +5,17 @@ Clouds are real snapshots of the default scene's camera (one depth camera at
 (0.45, 0, 0.45) m looking at the workspace; the perception system removes
 invalid pixels and crops to the workspace box) of a few objects, at several
 resolutions. Dictionaries are the proof-of-concept dictionary learned with
-several numbers of prototypes. Each plan is repeated (the planner's memo
-cleared each time) and timed with ``PartGraspPlanner.plan``: everything from
-the Drake PointCloud to the filtered list, Drake collision queries included.
+several numbers of prototypes, plus the default dictionary (the training
+library's) and the ``antipodal`` baseline in the same run (their ratio is
+printed). Each plan is repeated and timed with ``PartGraspPlanner.plan`` (no
+memo: plans live in a context): everything from the Drake PointCloud to the
+filtered list, Drake collision queries included.
 
     python benchmarks/planning_latency.py [--json PATH] [--repeats N]
 
 Prints a table; with --json writes {"rows": [...]} with median_ms, p95_ms,
 n_prototypes and n_points per row (plus object, resolution, n_object_points).
-Target: median <= 50 ms for 10 prototypes and a 640x480 snapshot.
+Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal) and ``planner``.
 """
 
 from __future__ import annotations
@@ -60,35 +62,49 @@ def main(argv=None):
     from partgrasp_drake.sim.demo import poc_demos_path
     from partgrasp_drake.systems.planner import PlannerConfig
 
-    dictionaries = {k: PartDictionaryLearner(n_clusters=k).fit(poc_demos_path()).dictionary_
-                    for k in PROTOTYPES}
+    from partgrasp_drake.dictionary import PartDictionary
+
+    dictionaries = {f"poc-{k}": PartDictionaryLearner(n_clusters=k).fit(poc_demos_path())
+                    .dictionary_ for k in PROTOTYPES}
+    dictionaries["default"] = PartDictionary.default()
     clouds = [(m, r, *snapshot(m, *r)) for m in OBJECTS for r in RESOLUTIONS]
     rows = []
-    header = (f"{'object':<16} {'camera':>9} {'points':>7} {'object pts':>10} {'protos':>6} "
-              f"{'median ms':>9} {'p95 ms':>7}  status")
+    header = (f"{'object':<16} {'camera':>9} {'points':>7} {'object pts':>10} {'planner':>9} "
+              f"{'dictionary':>10} {'protos':>6} {'median ms':>9} {'p95 ms':>7}  status")
     print(header)
     print("-" * len(header))
-    for model, (w, h), cloud, views in clouds:
-        for k, d in dictionaries.items():
-            if (w, h) != (640, 480) and k != 10:
+
+    def measure(model, res, cloud, views, method, name, d):
+        planner = PartGraspPlanner(d, PlannerConfig(method=method, view_points=tuple(views)))
+        planner.plan(cloud)  # warm-up (first KD-trees, Drake query)
+        times = []
+        for _ in range(args.repeats):
+            t0 = time.perf_counter()
+            _, status = planner.plan(cloud)
+            times.append((time.perf_counter() - t0) * 1e3)
+        row = {"object": Path(model).stem, "resolution": f"{res[0]}x{res[1]}",
+               "planner": method, "dictionary": name,
+               "n_prototypes": len(d) if d is not None else 0,
+               "n_points": int(cloud.size()), "n_object_points": status.n_points,
+               "median_ms": round(float(np.median(times)), 2),
+               "p95_ms": round(float(np.percentile(times, 95)), 2), "status": status.code}
+        rows.append(row)
+        print(f"{row['object']:<16} {row['resolution']:>9} {row['n_points']:>7} "
+              f"{row['n_object_points']:>10} {method:>9} {name:>10} {row['n_prototypes']:>6} "
+              f"{row['median_ms']:>9.1f} {row['p95_ms']:>7.1f}  {row['status']}", flush=True)
+        return row
+
+    for model, res, cloud, views in clouds:
+        for name, d in dictionaries.items():
+            if res != (640, 480) and name != "poc-10":
                 continue  # resolution sweep at 10 prototypes only
-            cfg = PlannerConfig(view_points=tuple(views))
-            planner = PartGraspPlanner(d, cfg)
-            planner.plan(cloud)  # warm-up (first KD-trees, Drake query)
-            times = []
-            for _ in range(args.repeats):
-                t0 = time.perf_counter()
-                _, status = planner.plan(cloud)
-                times.append((time.perf_counter() - t0) * 1e3)
-            row = {"object": Path(model).stem, "resolution": f"{w}x{h}", "n_prototypes": len(d),
-                   "n_points": int(cloud.size()), "n_object_points": status.n_points,
-                   "median_ms": round(float(np.median(times)), 2),
-                   "p95_ms": round(float(np.percentile(times, 95)), 2),
-                   "status": status.code}
-            rows.append(row)
-            print(f"{row['object']:<16} {row['resolution']:>9} {row['n_points']:>7} "
-                  f"{row['n_object_points']:>10} {row['n_prototypes']:>6} "
-                  f"{row['median_ms']:>9.1f} {row['p95_ms']:>7.1f}  {row['status']}", flush=True)
+            measure(model, res, cloud, views, "part", name, d)
+        if res == (640, 480):
+            a = measure(model, res, cloud, views, "antipodal", "-", None)
+            part = next(r for r in rows if r["object"] == a["object"]
+                        and r["resolution"] == a["resolution"] and r["dictionary"] == "default")
+            a["part_over_antipodal"] = round(part["median_ms"] / a["median_ms"], 2)
+            print(f"  part (default dictionary) / antipodal: {a['part_over_antipodal']:.1f}x")
     if args.json:
         write_json_atomic(args.json, {"benchmark": "planning_latency", "rows": rows})
         print(f"wrote {args.json}")
