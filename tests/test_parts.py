@@ -47,7 +47,7 @@ def test_candidates_are_object_surface_inside_the_roi_in_G(poc_demos_path):
         p_OQ = transform_points(c.X_OG, c.points)
         cloud, _ = models[c.object].sample_surface(0.004, object_seed(0, c.object))
         d = np.min(np.linalg.norm(p_OQ[:50, None] - cloud[None], axis=2), axis=1)
-        assert d.max() < 1e-9
+        assert d.max() < 1e-7  # clouds are kept at float32 precision (~1e-8 m here)
         # ... and every surface point inside the ROI was taken.
         inside = c.roi.contains(whole[c.grasp_index].points)
         assert inside.sum() == len(c)
