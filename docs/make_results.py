@@ -75,7 +75,7 @@ def library_section(lines):
 
 
 def learning_section(lines, check_shipped: bool):
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.figures import plot_embedding_by_group, plot_prototypes
     from partgrasp_drake.learning import PartDictionaryLearner
 
@@ -165,10 +165,68 @@ def success_section(lines, trials: int, workers: int):
          for k, v in rows.items()}, indent=1))
 
 
+NOISE = [(0.0, 0.0), (0.001, 0.05), (0.002, 0.05), (0.004, 0.05), (0.002, 0.20)]
+
+
+def noise_section(lines, trials: int, workers: int):
+    """Success against depth noise and dropout, with the hard protocol (random camera,
+    pads at friction 0.5), the default dictionary."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.sim.evaluate import Protocol, evaluate
+
+    lines += ["## Sensor noise", "",
+              f"`partgrasp evaluate --objects examples/novel/objects.yaml --camera random "
+              f"--pad-friction 0.5 --depth-noise S --dropout F --trials-per-object {trials}` "
+              "(default dictionary, seed 0: the same placements and cameras for every noise "
+              "level).", "", "| depth noise σ | dropout | easy | hard | all |",
+              "|---|---|---|---|---|"]
+    res = []
+    for sigma, drop in NOISE:
+        tag = f"noise_{sigma * 1000:g}mm_{drop * 100:g}pct"
+        sm = evaluate(DEFAULT_DICTIONARY, NOVEL, trials, 0, "part", OUT / f"{tag}.jsonl",
+                      resume=True, workers=workers,
+                      protocol=Protocol(camera="random", pad_friction=0.5, depth_noise=sigma,
+                                        dropout=drop))
+        res.append((sigma, drop, sm))
+        g = sm["per_group"]
+        lines.append(f"| {sigma * 1000:g} mm | {drop * 100:g} % | "
+                     + " | ".join(pct(x["successes"], x["trials"], *x["wilson_95"])
+                                  for x in (g["easy"], g["hard"], sm)) + " |")
+    base = res[0][2]["success_rate"]
+    target = next(sm for sg, dr, sm in res if (sg, dr) == (0.002, 0.05))["success_rate"]
+    ratio = target / base if base else float("nan")
+    lines += ["", f"At σ = 2 mm with 5 % dropout the planner keeps {100 * ratio:.0f} % of its "
+              f"noise-free success (target ≥ 85 %: {'met' if ratio >= 0.85 else 'NOT met'}).",
+              ""]
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    series = {"dropout 5 % (σ = 0: none)": [res[0]] + [r for r in res if r[1] == 0.05],
+              "dropout 20 %": [r for r in res if r[1] == 0.20]}
+    for (label, pts), marker in zip(series.items(), ("o", "s")):
+        xs = [1000 * sg for sg, _, _ in pts]
+        ys = [100 * sm["success_rate"] for _, _, sm in pts]
+        err = [[100 * (sm["success_rate"] - sm["wilson_95"][0]) for _, _, sm in pts],
+               [100 * (sm["wilson_95"][1] - sm["success_rate"]) for _, _, sm in pts]]
+        ax.errorbar(xs, ys, yerr=err, marker=marker, capsize=3, label=label)
+    ax.set_xlabel("depth noise σ (mm)")
+    ax.set_ylabel("success (%), 95 % interval")
+    ax.set_ylim(0, 105)
+    ax.legend(fontsize=8)
+    ax.set_title("Default dictionary, random camera, pads at μ = 0.5", fontsize=9)
+    fig.savefig(FIGS / "noise.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    lines += ["![Success against sensor noise](figures/noise.png)", ""]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=10, help="trials per novel object")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--noise-trials", type=int, default=5,
+                    help="trials per novel object and noise level")
     ap.add_argument("--no-check", action="store_true",
                     help="do not require the shipped dictionary to equal the one learned now")
     args = ap.parse_args(argv)
@@ -178,6 +236,7 @@ def main(argv=None) -> int:
     library_section(lines)
     learning_section(lines, not args.no_check)
     success_section(lines, args.trials, args.workers)
+    noise_section(lines, args.noise_trials, args.workers)
     from partgrasp_drake._io import write_text_atomic
     write_text_atomic(DOCS / "results.md", "\n".join(lines) + "\n")
     print(f"wrote {DOCS / 'results.md'}")
