@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast demo bench dictionary library-demos results clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results clean
 
 install: $(STAMP)
 
@@ -22,6 +22,18 @@ test: install
 # Everything but the Drake simulation tests, for quick iteration.
 test-fast: install
 	$(BIN)/python -m pytest -q --durations=15 -m "not sim"
+
+# Property-based tests of every loader (tests/test_fuzz_loaders.py) with many more examples
+# than `make test` runs, from a random seed (`make fuzz FUZZ_SEED=...` repeats a run).
+FUZZ_EXAMPLES ?= 2000
+ifeq ($(FUZZ_SEED),)
+FUZZ_SEED := $(shell od -An -N4 -tu4 /dev/urandom | tr -d ' ')
+endif
+fuzz: install
+	@echo "make fuzz: $(FUZZ_EXAMPLES) examples per test, seed $(FUZZ_SEED)"
+	PARTGRASP_FUZZ_EXAMPLES=$(FUZZ_EXAMPLES) PARTGRASP_FUZZ_RANDOM=1 \
+		$(BIN)/python -m pytest -q --durations=15 tests/test_fuzz_loaders.py \
+		--hypothesis-seed=$(FUZZ_SEED)
 
 demo: install
 	$(BIN)/partgrasp demo --output out/demo

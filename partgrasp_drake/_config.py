@@ -69,7 +69,15 @@ def from_mapping(cls: type[T], data: Any, where: str = "", *, file: str | None =
     return _dataclass(cls, data, where, _Ctx(file, error))
 
 
+def printable(name) -> str:
+    """``name`` as it may appear in a one-line message: itself, or its repr if it holds line
+    breaks or other non-printable characters."""
+    s = str(name)
+    return s if s.isprintable() else repr(s)
+
+
 def _child(path: str, name: str) -> str:
+    name = printable(name)
     return f"{path}.{name}" if path else name
 
 
@@ -82,7 +90,7 @@ def _dataclass(cls, data, path, ctx):
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     unknown = sorted(set(map(str, data)) - set(fields))
     if unknown:
-        ctx.fail(path, f"unknown field(s) {', '.join(unknown)} "
+        ctx.fail(path, f"unknown field(s) {', '.join(map(printable, unknown))} "
                        f"(expected some of: {', '.join(fields)})")
     missing = [n for n, f in fields.items() if n not in data
                and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]

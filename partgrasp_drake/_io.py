@@ -59,6 +59,12 @@ def load_yaml(path: str | os.PathLike, error: type[PartGraspError]) -> Any:
         raise error(f"{path}: not valid YAML: {_yaml_problem(e)}") from None
     except UnicodeDecodeError as e:
         raise error(f"{path}: not a text file ({e.reason} at byte {e.start})") from None
+    except RecursionError:
+        raise error(f"{path}: not valid YAML: nested too deeply") from None
+    except Exception as e:  # noqa: BLE001 - pyyaml's constructors raise ValueError
+        # (2001-02-30), AttributeError (!!timestamp nope), ... on bad tagged or typed scalars
+        raise error(f"{path}: not valid YAML: {type(e).__name__}: "
+                    f"{' '.join(str(e).split())[:200]}") from None
 
 
 def _yaml_problem(e: yaml.YAMLError) -> str:

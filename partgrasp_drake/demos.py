@@ -25,7 +25,7 @@ from typing import Literal
 import numpy as np
 import yaml
 
-from ._config import NonEmptyStr, Vector3, from_mapping
+from ._config import NonEmptyStr, Vector3, from_mapping, printable
 from ._io import load_yaml
 from .errors import DemoFileError
 from .gripper import MAX_OPENING
@@ -97,7 +97,7 @@ def parse_demos(data, source: str | Path = "<demos>", base_dir: Path | None = No
         _fail(f"{src}: objects", "expected a non-empty mapping of name -> {model: PATH}")
     objects: dict[str, Path] = {}
     for name, entry in spec.objects.items():
-        where = f"{src}: objects.{name}.model"
+        where = f"{src}: objects.{printable(name)}.model"
         try:
             path = resolve_uri(entry.model, base_dir)
         except FileNotFoundError as e:

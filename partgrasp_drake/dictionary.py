@@ -19,7 +19,6 @@ import io
 import json
 import logging
 import zipfile
-import zlib
 from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -172,10 +171,10 @@ class PartDictionary:
         try:
             with np.load(path, allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
-        except (zipfile.BadZipFile, zlib.error, OSError, ValueError, EOFError, KeyError,
-                NotImplementedError, RuntimeError) as e:
-            raise DictionaryFileError(f"{path}: not a readable .npz dictionary "
-                                      f"({type(e).__name__}: {str(e)[:120]})") from None
+        except Exception as e:  # noqa: BLE001 - zipfile, zlib and numpy's header parser raise
+            # BadZipFile, zlib.error, OSError, ValueError, EOFError, SyntaxError, TokenError, ...
+            raise DictionaryFileError(f"{path}: not a readable .npz dictionary ({type(e).__name__}:"
+                                      f" {' '.join(str(e).split())[:120]})") from None
         return _from_arrays(path, arrays)
 
     @classmethod
@@ -240,8 +239,9 @@ def _from_arrays(path, a) -> PartDictionary:
         raise DictionaryFileError(f"{path}: not a partgrasp_drake dictionary (no metadata)")
     try:
         meta = json.loads(str(a["metadata"]))
-    except (json.JSONDecodeError, TypeError, ValueError) as e:
-        raise DictionaryFileError(f"{path}: metadata: not valid JSON ({e})") from None
+    except (json.JSONDecodeError, TypeError, ValueError, RecursionError) as e:
+        raise DictionaryFileError(f"{path}: metadata: not valid JSON "
+                                  f"({type(e).__name__}: {str(e)[:120]})") from None
     if not isinstance(meta, dict) or meta.get("format") != FORMAT:
         raise DictionaryFileError(f"{path}: not a partgrasp_drake dictionary "
                                   f"(format {meta.get('format') if isinstance(meta, dict) else None!r})")
@@ -309,7 +309,7 @@ def _candidate_clouds_v2(a, meta, whole, whole_n):
     idx, off = a["candidate_point_indices"], a["candidate_offsets"]
     if (idx.ndim != 1 or idx.dtype.kind not in "iu" or off.ndim != 1 or off.dtype.kind not in "iu"
             or len(off) != len(meta["candidates"]) + 1 or off[0] != 0 or off[-1] != len(idx)
-            or np.any(np.diff(off) < 0)):
+            or np.any(off[1:] < off[:-1])):
         raise BadField("candidate_offsets: do not partition candidate_point_indices into "
                    f"{len(meta['candidates'])} candidates")
     pts, nrm, sel = [], [], []

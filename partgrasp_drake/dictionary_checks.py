@@ -20,17 +20,24 @@ def check_unpack(pts, off, what):
     if not np.all(np.isfinite(pts)):
         raise BadField(f"{what}_points: expected finite values")
     if (off.ndim != 1 or off.dtype.kind not in "iu" or len(off) < 1 or off[0] != 0
-            or off[-1] != len(pts) or np.any(np.diff(off) < 0)):
+            or off[-1] != len(pts) or np.any(off[1:] < off[:-1])):
         raise BadField(f"{what}_offsets: do not partition {what}_points")
     pts = pts.astype(float)
     return [pts[a:b] for a, b in zip(off[:-1], off[1:])]
 
 
 def check_finite_number(v, where, lo=-math.inf, hi=math.inf) -> float:
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not _isfinite(v) \
             or not lo <= v <= hi:
         raise BadField(f"{where}: expected a finite number in [{lo}, {hi}], got {v!r}")
     return float(v)
+
+
+def _isfinite(v) -> bool:
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an int too large for a float
+        return False
 
 
 def check_index(v, n, where) -> int:
@@ -42,7 +49,7 @@ def check_index(v, n, where) -> int:
 def check_pose(v, where) -> np.ndarray:
     try:
         X = np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise BadField(f"{where}: expected a 4x4 pose") from None
     if X.shape != (4, 4) or not np.all(np.isfinite(X)):
         raise BadField(f"{where}: expected a finite 4x4 pose, got shape {X.shape}")

@@ -43,7 +43,7 @@ def read_records(path) -> list[dict]:
             continue
         try:
             record = json.loads(line)
-        except (json.JSONDecodeError, UnicodeDecodeError):
+        except (ValueError, RecursionError):  # not JSON, not UTF-8, too deep, too many digits
             if i == len(lines) - 1:  # an interrupted write: that record is simply re-run
                 log.warning("%s: dropping an incomplete last line", path)
                 continue
@@ -93,7 +93,7 @@ class ResultsFile:
         try:
             json.loads(data[cut:])
             complete = True
-        except (json.JSONDecodeError, UnicodeDecodeError):
+        except (ValueError, RecursionError):
             complete = False
         with open(self.path, "rb+") as f:
             if complete:

@@ -24,6 +24,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.sensors import CameraConfig
 
+from .._config import printable
 from ..errors import ConfigError
 from ..models import TABLE_URI
 from ..schedule import SequencerConfig
@@ -147,9 +148,9 @@ class SceneConfig:
             raise ValueError(f"{where}.cameras: camera names must be unique, got {names}")
         for name, noise in self.depth_noise.items():
             if name not in names:
-                raise ValueError(f"{where}.depth_noise.{name}: no camera of that name "
+                raise ValueError(f"{where}.depth_noise.{printable(name)}: no camera of that name "
                                  f"(cameras: {names})")
-            noise.validate(f"{where}.depth_noise.{name}")
+            noise.validate(f"{where}.depth_noise.{printable(name)}")
         if self.pad_friction is not None and not (math.isfinite(self.pad_friction)
                                                   and self.pad_friction > 0):
             raise ValueError(f"{where}.pad_friction: expected a positive number, "
@@ -194,7 +195,11 @@ def load_scene_config(path: str | Path) -> SceneConfig:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: file not found")
-    return scene_config_from_yaml(path.read_text(), f"{path}: scene", path.parent)
+    try:
+        text = path.read_text()
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{path}: not a text file ({e.reason} at byte {e.start})") from None
+    return scene_config_from_yaml(text, f"{path}: scene", path.parent)
 
 
 def scene_config_from_yaml(text: str, where: str = "scene",
@@ -269,7 +274,7 @@ def _check(schema, value, where: str) -> None:
         if not isinstance(value, dict):
             raise ConfigError(f"{where}: expected a mapping, got {value!r}")
         for k, v in value.items():
-            _check(args[1], v, f"{where}.{k}")
+            _check(args[1], v, f"{where}.{printable(k)}")
         return
     if schema is np.ndarray:
         if not (isinstance(value, list) and all(
@@ -287,7 +292,7 @@ def _check(schema, value, where: str) -> None:
                           f"got {type(value).__name__}")
     unknown = sorted(set(map(str, value)) - set(fields) - {"_tag"})
     if unknown:
-        raise ConfigError(f"{where}: unknown field(s) {', '.join(unknown)} "
+        raise ConfigError(f"{where}: unknown field(s) {', '.join(map(printable, unknown))} "
                           f"(expected some of: {', '.join(fields)})")
     for name, v in value.items():
         if name == "_tag":
@@ -305,17 +310,19 @@ def _check_scalar(tp, value, where: str) -> None:
     ok = {bool: lambda v: isinstance(v, bool),
           int: lambda v: (isinstance(v, int) and not isinstance(v, bool))
           or (isinstance(v, float) and v.is_integer()),
-          float: lambda v: (isinstance(v, (int, float)) and not isinstance(v, bool))
+          float: lambda v: (isinstance(v, (int, float)) and not isinstance(v, bool)
+                            and _is_number(str(v)))
           or (isinstance(v, str) and _is_number(v)),  # YAML 1.1 reads 1e-3 as a string
           str: lambda v: isinstance(v, str)}[tp]
     if not ok(value):
         what = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
+        if tp is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+            what[float] = "a finite number"
         raise ConfigError(f"{where}: expected {what[tp]}, got {value!r}")
 
 
 def _is_number(text: str) -> bool:
     try:
-        float(text)
+        return math.isfinite(float(text))
     except ValueError:
         return False
-    return True
