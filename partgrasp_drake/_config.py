@@ -128,6 +128,13 @@ def _is_number(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
+def _is_finite(v) -> bool:
+    try:
+        return math.isfinite(v)
+    except OverflowError:  # an int too large for a float (YAML reads 1e400 as one)
+        return False
+
+
 def _convert(tp, value, path, ctx):
     origin = typing.get_origin(tp)
     if origin is Annotated:
@@ -135,7 +142,7 @@ def _convert(tp, value, path, ctx):
         for mark in marks:
             if isinstance(mark, _FixedNumbers):
                 if (not isinstance(value, (list, tuple)) or len(value) != mark.n
-                        or not all(_is_number(v) and math.isfinite(v) for v in value)):
+                        or not all(_is_number(v) and _is_finite(v) for v in value)):
                     ctx.fail(path, f"expected a list of {mark.n} finite numbers, got {value!r}")
                 return tuple(float(v) for v in value)
         out = _convert(inner, value, path, ctx)
@@ -193,7 +200,7 @@ def _convert(tp, value, path, ctx):
     if tp is float:
         if not _is_number(value):
             ctx.fail(path, f"expected a number, got {value!r}")
-        if not math.isfinite(value):
+        if not _is_finite(value):
             ctx.fail(path, f"expected a finite number, got {value!r}")
         return float(value)
     if tp is str:

@@ -319,6 +319,12 @@ def test_valid_rois_load(workdir, data):
 
 @fuzz_settings()
 @given(data=st.one_of(st.just(ROIS), valid_rois()).flatmap(mutated))
+@example(data={"format_version": 1, "grasp_types": {"pinch": {  # regression: OverflowError
+    "default_width": 0.07, "rois": [{"name": "a", "center": [0, 0, 0],
+                                     "half_extents": [0.05, 10 ** 400, 0.05]}]}}})
+@example(data={"format_version": 1, "grasp_types": {"pinch": {
+    "default_width": 10 ** 400, "rois": [{"name": "a", "center": [0, 0, 0],
+                                          "half_extents": [0.05, 0.05, 0.05]}]}}})
 def test_mutated_rois(workdir, data):
     cfg = load_or_error(load_roi_config, write(workdir / "rois.yaml", data), ConfigError)
     if cfg is not None:
