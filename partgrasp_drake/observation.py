@@ -31,6 +31,12 @@ class ObservationConfig:
     #: points (itself included) within ``outlier_radius`` is a stray return, not surface.
     outlier_radius: float = 0.012
     outlier_min_points: int = 3
+    #: Background removal: a plane holding points spread wider than this (a wall, a
+    #: floor, a shelf board: no gripper takes it) is not the object; its points within
+    #: ``plane_tolerance`` are dropped (up to ``max_planes`` of them). 0: keep all.
+    max_plane_extent: float = 0.35
+    plane_tolerance: float = 0.005
+    max_planes: int = 3
     #: Neighbours used to estimate a normal (PCA of the neighbourhood).
     normal_neighbours: int = 12
     #: What each camera saw is rebuilt as a depth buffer over directions binned this
@@ -164,6 +170,38 @@ def voxel_downsample(p, h):
     return out / cnt[:, None]
 
 
+def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, seed: int = 0):
+    """``p`` without the inliers of planes wider than ``config.max_plane_extent``: the
+    points left and how many were dropped. RANSAC, seeded: the same cloud, the same result."""
+    rng = np.random.default_rng(seed)
+    dropped = 0
+    for _ in range(config.max_planes):
+        if len(p) < 3 * config.min_points:
+            break
+        tri = p[rng.integers(0, len(p), (n_hypotheses, 3))]
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        norm = np.linalg.norm(n, axis=1)
+        ok = norm > 1e-9
+        n, tri = n[ok] / norm[ok, None], tri[ok]
+        if not len(n):
+            break
+        # Inlier counts of every hypothesis on a subsample, the best one on all points.
+        sub = p[rng.choice(len(p), min(len(p), 2000), replace=False)]
+        counts = (np.abs((sub[None] - tri[:, None, 0]) @ n[..., None])[..., 0]
+                  <= config.plane_tolerance).sum(axis=1)
+        b = int(np.argmax(counts))
+        inl = np.abs((p - tri[b, 0]) @ n[b]) <= config.plane_tolerance
+        q = p[inl] - p[inl].mean(axis=0)
+        if len(q) < config.min_points:
+            break
+        _, _, vt = np.linalg.svd(q[:: max(1, len(q) // 2000)], full_matrices=False)
+        span = np.percentile(q @ vt[:2].T, 98, axis=0) - np.percentile(q @ vt[:2].T, 2, axis=0)
+        if span.max() <= config.max_plane_extent:
+            break  # the largest plane left is small enough to be (part of) an object
+        p, dropped = p[~inl], dropped + int(inl.sum())
+    return p, dropped
+
+
 def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, workspace=None,
             view_points=(), occlusion: bool = True):
     """The object points of a raw cloud as an ``ObservedCloud``: ``(obs, counts)``.
@@ -185,6 +223,8 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
         keep = n_near >= config.outlier_min_points
         counts["outliers"] = int((~keep).sum())
         v = v[keep]
+    if config.max_plane_extent > 0 and len(v) >= config.min_points:
+        v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:
         return None, counts
     return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, len(p)), counts

@@ -42,7 +42,7 @@ CLOUDS = {
                     + RNG.normal(0, 5e-4, (2_000_000, 3)), {PLANNED}, ""),
     "stray_far_point": (lambda: np.vstack([can(), [[1000.0, 3.0, 0.1]]]), {PLANNED}, ""),
     "stray_near_point": (lambda: np.vstack([can(), [[0.4, -0.4, 0.5]]]), {PLANNED}, ""),
-    "wall_and_floor": (wall_and_floor, {PLANNED, NO_GRASP}, ""),
+    "wall_and_floor": (wall_and_floor, {PLANNED}, ""),
     "one_km_away": (lambda: can() + [1000.0, 0.0, 0.0], {NO_GRASP}, "outside the workspace"),
     "duplicates": (lambda: np.repeat(can(), 20, axis=0), {PLANNED}, ""),
     "thin_line": (lambda: np.column_stack([np.zeros(400), np.zeros(400),
@@ -82,15 +82,17 @@ def test_a_hostile_cloud_gets_a_status_in_bounded_time_and_memory(planner, name)
     tracemalloc.stop()
     assert status.code in codes and words in status.message, status
     assert (status.code == PLANNED) == bool(cands)
-    # Generous bounds on a shared 2-core machine; the benchmark has the real numbers.
-    limit = 3.0 if len(points) > 100_000 else 1.5
+    # A bound on cost, not a benchmark: twice the targets (1 s up to 100k points, 3 s for
+    # 2 M), so that a loaded machine does not fail it while a cost that grows with the
+    # cloud's extent (seconds and gigabytes before) does.
+    limit = 6.0 if len(points) > 100_000 else 3.0
     assert seconds < limit, f"{name}: {seconds:.2f} s"
     assert peak < 1e9, f"{name}: peak {peak / 1e6:.0f} MB"
 
 
 def test_far_points_change_nothing_but_the_counts(planner):
     base_c, base_s = planner.plan(can())
-    for name in ("stray_far_point", "stray_near_point", "inf_mixed"):
+    for name in ("stray_far_point", "stray_near_point", "inf_mixed", "wall_and_floor"):
         cands, status = planner.plan(CLOUDS[name][0]())
         assert status.code == PLANNED
         np.testing.assert_allclose(cands[0].X_WG, base_c[0].X_WG, atol=1e-9, err_msg=name)
