@@ -183,6 +183,10 @@ class PartDictionaryLearner(BaseEstimator):
                  len(demos.objects))
         if len(cands) < 2:
             raise ValueError(f"only {len(cands)} part candidate(s): clustering needs at least 2")
+        if self.n_clusters != "auto" and not self.n_clusters <= len(cands):
+            # Before the distance matrix, the long stage: fail in seconds, not minutes.
+            raise ValueError(f"n_clusters={self.n_clusters} but there are only {len(cands)} "
+                             "part candidates")
 
         t0 = time.perf_counter()
         n_blocks = -(-len(cands) // 64)

@@ -86,3 +86,12 @@ def test_an_unwritable_folder_fails_before_learning(poc_demos_path, tmp_path, ca
         assert "not writable" in capsys.readouterr().err
     finally:
         ro.chmod(0o700)
+
+
+def test_more_clusters_than_candidates_fails_before_the_distance_matrix(poc_demos_path,
+                                                                        tmp_path, capsys):
+    assert main(["learn", str(poc_demos_path), "-o", str(tmp_path / "d.npz"), "--clusters",
+                 "99", "--no-progress"]) == 2
+    err = capsys.readouterr().err
+    assert "n_clusters=99 but there are only 27 part candidates" in err
+    assert "distance matrix" not in err and not (tmp_path / "d.npz").exists()
