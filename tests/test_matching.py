@@ -185,3 +185,25 @@ def test_seeds_move_off_the_rims():
     # Farthest-point seeds sit on the plate's rim (5 cm out); shifted ones are inside it.
     assert np.all(np.max(np.abs(plate[raw][:, :2]), axis=1)[:4] > 0.049)
     assert np.all(np.max(np.abs(plate[moved][:, :2]), axis=1) < 0.044)
+
+
+def test_the_batched_shortlist_score_equals_the_per_template_one():
+    """The fast path (all templates at once) against its reference, template by template."""
+    from partgrasp_drake.dictionary import PartDictionary
+    from partgrasp_drake.observation import surface_seeds
+    from partgrasp_drake.scoring import CoarseView, prescore_visible, prescore_visible_all
+
+    m = PartMatcher(prototype_templates(PartDictionary.default()), MatchingConfig())
+    obs = observed(single_view("package://partgrasp_drake/objects/novel/saucepan.sdf")[0])
+    cfg = m.config
+    seeds = surface_seeds(obs, cfg.n_seeds, cfg.seed_shift_radius, cfg.seed)
+    view, frames = CoarseView(obs, cfg), m._seed_frames(obs, seeds)
+    batched = prescore_visible_all(m._stack, view, frames, obs.points[seeds], cfg,
+                                   obs.view_points)
+    # The stack holds each template's first shortlist_points pre-score points.
+    for i, pt in enumerate(m._templates):
+        k = min(len(pt.sub_points), cfg.shortlist_points)
+        pt.sub_points32, pt.sub_normals32 = pt.sub_points32[:k], pt.sub_normals32[:k]
+        ref = prescore_visible(pt, view, *m._hypotheses(frames, obs.points[seeds], pt), cfg,
+                               obs.view_points)
+        np.testing.assert_allclose(batched[i], ref, atol=1e-5, err_msg=f"template {i}")
