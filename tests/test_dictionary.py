@@ -200,7 +200,7 @@ def test_bad_parameters_are_named_before_any_work(params, name):
 
 
 def test_more_clusters_than_candidates(poc_demos_path):
-    with pytest.raises(ValueError, match="n_clusters=40 but there are 27 candidates"):
+    with pytest.raises(ValueError, match="n_clusters=40 but there are only 27 part candidates"):
         PartDictionaryLearner(n_clusters=40).fit(poc_demos_path)
 
 
