@@ -242,6 +242,18 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
+def _add_trial_run_args(p, resume_help: str) -> None:
+    """--workers, --scheduler and --resume: how a command of many trials runs."""
+    p.add_argument("--workers", type=int, default=1, metavar="W",
+                   help="simulation processes (default 1; this machine has %d cores)"
+                        % (os.cpu_count() or 1))
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run the trials on this Dask cluster (distributed.Client(ADDRESS))")
+    p.add_argument("--resume", action="store_true",
+                   help=f"continue an interrupted run: {resume_help} (only a run with the "
+                        "same parameters)")
+
+
 # --- validate-demos -------------------------------------------------------------------------
 
 @subcommand
@@ -259,13 +271,7 @@ def _add_validate(sub):
     p.add_argument("--trials", type=int, default=1, metavar="N",
                    help="trials per grasp, each with small pose noise (default 1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the pose noise (default 0)")
-    p.add_argument("--workers", type=int, default=1, metavar="W",
-                   help="simulation processes (default 1; this machine has %d cores)"
-                        % (os.cpu_count() or 1))
-    p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run the trials on this Dask cluster (distributed.Client(ADDRESS))")
-    p.add_argument("--resume", action="store_true",
-                   help="continue an interrupted run: skip trials already in the records")
+    _add_trial_run_args(p, "skip trials already in the records")
     p.set_defaults(func=_cmd_validate)
 
 
@@ -297,13 +303,7 @@ def _add_evaluate(sub):
     p.add_argument("--planner", default="part", choices=_planner_choices())
     p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per trial")
     p.add_argument("--summary-json", metavar="PATH", help="also write the summary as JSON")
-    p.add_argument("--resume", action="store_true",
-                   help="continue an interrupted evaluation: skip trials already in --output")
-    p.add_argument("--workers", type=int, default=1, metavar="W",
-                   help="simulation processes (default 1; this machine has %d cores)"
-                        % (os.cpu_count() or 1))
-    p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run the trials on this Dask cluster (distributed.Client(ADDRESS))")
+    _add_trial_run_args(p, "skip trials already in --output")
     p.add_argument("--camera", choices=["fixed", "random"], default="fixed",
                    help="fixed: the scene's default camera; random: per trial, azimuth over "
                         "360°, elevation 30-55°, 0.5-0.8 m away, aimed at the object "

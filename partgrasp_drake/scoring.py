@@ -76,11 +76,6 @@ class CoarseView:
             idx[i, :len(x)], dist[i, :len(x)] = np.asarray(x, np.int64)[o], d[o]
         return Neighbourhoods(idx, dist, len(self.points))
 
-    def neighbourhoods(self, centres, radius) -> np.ndarray:
-        """(S, K) indices of the coarse points within ``radius`` of each centre, padded
-        with the index of the far point."""
-        return self.sorted_neighbourhoods(centres, radius).within(radius)
-
 
 @dataclass
 class Neighbourhoods:
