@@ -5,8 +5,12 @@ time, and trials per minute on 1 and 2 processes.
 
 Prints a table and, with ``--json``, writes ``{"rows": [...]}`` (atomically). Each trial is a
 scripted proof-of-concept grasp in the default scene (2 ms SAP steps, point contact, one
-640x480 depth camera); "build" is parsing the models and building the diagram, "sim" is
-``Simulator.AdvanceTo`` over the whole trial. Takes about a minute.
+640x480 depth camera), four per object with varied placements; "build" is parsing the
+models and building the diagram, "sim" is ``Simulator.AdvanceTo`` over the whole trial.
+"fresh diagram" builds a diagram per trial (``run_trial``); "one world/object" builds it
+once per object and resets the context per trial (``sim.trial.TrialWorld``, as
+``evaluate`` and ``validate-demos`` run). The last row says whether both ways gave the
+same successes. Takes about two minutes.
 """
 
 from __future__ import annotations
@@ -28,21 +32,39 @@ GRASPS = [
 ]
 
 
-def one_trial(k: int) -> dict:
-    """Runs grasp ``k % len(GRASPS)`` and returns its costs."""
-    from partgrasp_drake.sim.trial import run_trial
+def _grasp_config(k: int, trials: int):
+    """Trial ``k`` of ``trials``: object by object (as evaluations run), placements varied."""
     from partgrasp_drake.systems.scene import SceneConfig
     from partgrasp_drake.transforms import make_pose
 
-    obj, (x, y, z, r, p, yw), width = GRASPS[k % len(GRASPS)]
+    per = max(1, trials // len(GRASPS))
+    obj, (x, y, z, r, p, yw), width = GRASPS[(k // per) % len(GRASPS)]
     cfg = SceneConfig()
     cfg.object.model = f"package://partgrasp_drake/objects/poc/{obj}.sdf"
+    j = k % per
+    cfg.object.x, cfg.object.y, cfg.object.yaw_deg = 0.01 * (j % 3 - 1), 0.01 * (j % 2), 30.0 * j
+    return cfg, make_pose((x, y, z), rpy=np.radians([r, p, yw])), width
+
+
+def one_trial(k: int, trials: int = 8, reuse: bool = False) -> dict:
+    """Runs scripted trial ``k`` of ``trials`` and returns its costs; ``reuse``: in this
+    process's shared ``TrialWorld`` (built once per object) rather than a fresh diagram."""
+    from partgrasp_drake.sim.trial import run_trial, shared_world
+
+    cfg, X_OG, width = _grasp_config(k, trials)
     cpu0, wall0 = time.process_time(), time.perf_counter()
-    result = run_trial(cfg, X_OG=make_pose((x, y, z), rpy=np.radians([r, p, yw])),
-                       grasp_width=width)
+    if reuse:
+        result = shared_world(cfg).run(cfg, X_OG=X_OG, grasp_width=width)
+    else:
+        result = run_trial(cfg, X_OG=X_OG, grasp_width=width)
     return {"wall_s": time.perf_counter() - wall0, "cpu_s": time.process_time() - cpu0,
             "build_s": result.build_time, "sim_wall_s": result.wall_time,
-            "sim_time_s": result.sim_time, "success": result.success}
+            "sim_time_s": result.sim_time, "success": result.success, "k": k}
+
+
+def _reused(args):
+    k, trials = args
+    return one_trial(k, trials, reuse=True)
 
 
 def render_cost(repeats: int) -> dict:
@@ -100,8 +122,8 @@ def _row(name, processes, trials, elapsed, runs, render=None):
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", metavar="PATH", help="also write the rows as JSON here")
-    parser.add_argument("--trials", type=int, default=8,
-                        help="trials per measurement (default 8)")
+    parser.add_argument("--trials", type=int, default=16,
+                        help="trials per measurement (default 16: 4 per object)")
     args = parser.parse_args(argv)
     if args.trials < 1:
         parser.error("--trials must be >= 1")
@@ -110,22 +132,36 @@ def main(argv=None) -> int:
     render = render_cost(repeats=15)
     rows.append({"name": "render + cloud (640x480, depth only)", "processes": 1, **render})
 
-    one_trial(0)  # warm up imports and VTK
+    n = args.trials
+    one_trial(0, n)  # warm up imports and VTK
     t0 = time.perf_counter()
-    runs = [one_trial(k) for k in range(args.trials)]
-    rows.append(_row("trial, 1 process", 1, args.trials, time.perf_counter() - t0, runs))
+    fresh = [one_trial(k, n) for k in range(n)]
+    rows.append(_row("trial, 1 process, fresh diagram", 1, n, time.perf_counter() - t0, fresh))
+
+    t0 = time.perf_counter()
+    reused = [one_trial(k, n, reuse=True) for k in range(n)]
+    rows.append(_row("trials, 1 process, one world/object", 1, n, time.perf_counter() - t0,
+                     reused))
 
     ctx = mp.get_context("spawn")  # no forked Drake/VTK state
     with ctx.Pool(2) as pool:
         pool.map(one_trial, range(2))  # warm up both workers
         t0 = time.perf_counter()
-        runs = pool.map(one_trial, range(args.trials), chunksize=1)
+        # Contiguous halves: each process runs its objects' trials in a row, as evaluate does.
+        runs = pool.map(_reused, [(k, n) for k in range(n)], chunksize=max(1, n // 2))
         elapsed = time.perf_counter() - t0
-    rows.append(_row("trials, 2 processes", 2, args.trials, elapsed, runs))
+    rows.append(_row("trials, 2 processes, one world/object", 2, n, elapsed, runs))
+    # The same successes whichever way a trial is run (a fresh diagram or a reused one).
+    same = [a["success"] for a in fresh] == [b["success"] for b in reused] == \
+        [b["success"] for b in sorted(runs, key=lambda r: r["k"])]
+    rows.append({"name": "same successes fresh / reused", "processes": 1, "value": bool(same)})
 
     print(f"{'measurement':38s} {'proc':>4s} {'ok':>5s} {'wall s':>7s} {'cpu s':>6s} "
           f"{'build s':>7s} {'RTF':>5s} {'trials/min':>10s} {'render+cloud ms':>15s}")
     for r in rows:
+        if "value" in r:
+            print(f"{r['name']:38s} {r['processes']:4d} {str(r['value']):>5s}")
+            continue
         ok = f"{r['successes']}/{r['trials']}" if "trials" in r else ""
         fmt = lambda k, f: (f % r[k]) if k in r else ""  # noqa: E731
         print(f"{r['name']:38s} {r['processes']:4d} {ok:>5s} {fmt('wall_s_per_trial', '%.2f'):>7s} "

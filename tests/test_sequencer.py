@@ -247,3 +247,26 @@ def test_sequencer_outputs_are_the_same_without_caching():
         np.testing.assert_array_equal(a[1], b[1])
         np.testing.assert_array_equal(a[2], b[2])
     assert {o[0] for o in runs[0]} >= {Phase.WAIT, Phase.APPROACH, Phase.HOLD}
+
+
+@pytest.mark.parametrize("X_WG", [X_WG_SIDE,
+                                  make_pose((0.0, 0.03, 0.05), rpy=np.radians([180, 20, 75])),
+                                  make_pose((0.05, 0.0, 0.12), rpy=np.radians([-120, 35, -160]))])
+def test_gantry_desired_state_is_the_pose_command_as_joint_state(X_WG):
+    """The direct joint command equals what GantryPoseController makes of the pose command."""
+    from partgrasp_drake.systems.gantry import gantry_state_from_pose
+
+    cfg = SequencerConfig()
+    sim, _, seq = _sequencer_sim(cfg, X_WG, 0.07)
+    ctx = seq.GetMyContextFromRoot(sim.get_context())
+    for phase in (Phase.WAIT, Phase.TO_SAFE_HEIGHT, Phase.TO_PREGRASP, Phase.APPROACH,
+                  Phase.LIFT, Phase.HOLD):
+        if phase != Phase.WAIT:
+            sim.AdvanceTo(_mid(cfg, phase))
+        direct = seq.GetOutputPort("gantry_desired_state").Eval(ctx)
+        X = seq.GetOutputPort("X_WG_command").Eval(ctx)
+        V = seq.GetOutputPort("V_WG_command").Eval(ctx)
+        # Unwrapped near the command itself, as a gantry tracking it would measure.
+        ref = direct[[5, 4, 3]]
+        # (rates to 1e-5: the controller inverts the rate map with a 1e-6 damping)
+        np.testing.assert_allclose(direct, gantry_state_from_pose(X, V, ref), atol=1e-5)

@@ -139,12 +139,15 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
             record: str | None = None, protocol: Protocol = Protocol()) -> dict:
     """Runs one trial and returns its JSON record."""
     from ..systems.scene_config import camera_poses
-    from .trial import run_trial
+    from .trial import run_trial, shared_world
 
     s = trial_seed(seed, obj.name, trial)
     config = trial_scene(obj, s, protocol)
-    result = run_trial(config, grasp_source=planner.clone(), record=record,
-                       give_camera_poses=not protocol.blind)
+    if record is not None:
+        result = run_trial(config, grasp_source=planner.clone(), record=record,
+                           give_camera_poses=not protocol.blind)
+    else:  # the diagram is built once per object and reset per trial
+        result = shared_world(config, planner, not protocol.blind).run(config)
     # What the planner decided, as its status and grasp_candidates ports said.
     plan = result.plan or {}
     best = plan.get("best")

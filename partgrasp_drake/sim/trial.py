@@ -194,14 +194,203 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
                        message=f"lifted {base['lift_height'] * 100:.1f} cm and held", **base)
 
 
+def world_key(config) -> str:
+    """What must be equal for two scene configs to share a ``TrialWorld``: everything but
+    the object's placement (x, y, yaw), the cameras' poses and the depth-noise seeds."""
+    from copy import deepcopy
+
+    from pydrake.common.schema import Transform
+    from pydrake.common.yaml import yaml_dump_typed
+
+    c = deepcopy(config)
+    c.object.x = c.object.y = c.object.yaw_deg = 0.0
+    for cam in c.cameras:
+        cam.X_PB = Transform()
+    for noise in (c.depth_noise or {}).values():
+        noise.seed = 0
+    return yaml_dump_typed(c)
+
+
+class TrialWorld:
+    """The diagram of a trial, built once and reset for each trial run in it.
+
+    ``run`` resets the context to the diagram's defaults and sets in it what
+    may change between the trials of one world: the object's placement, the
+    cameras' poses (``RgbdSensor.SetX_PB``), the depth-noise seeds and, for a
+    scripted world, the grasp (all of them live in the context). Everything
+    else of the ``SceneConfig`` (object model, cameras' intrinsics, friction,
+    plant, sequencer) is fixed at construction: ``accepts(config)`` says
+    whether a config fits. A world has a grasp source (a planner: its state is
+    in the context too, so it starts afresh each trial) or is scripted. Results
+    equal those of a world built for the trial alone (tested).
+    """
+
+    def __init__(self, config=None, *, grasp_source=None, give_camera_poses: bool = True,
+                 meshcat=None, caching: bool = True, realtime_rate: float = 0.0):
+        from pydrake.systems.analysis import Simulator
+
+        from ..systems.scene import SceneConfig, build_scene
+
+        config = config or SceneConfig()
+        t0 = time.perf_counter()
+        self.key = world_key(config)
+        self.scene = build_scene(config, grasp_source=grasp_source,
+                                 give_camera_poses=give_camera_poses, meshcat=meshcat)
+        self.simulator = Simulator(self.scene.diagram)
+        self.simulator.set_target_realtime_rate(realtime_rate)
+        if not caching:
+            self.simulator.get_mutable_context().DisableCaching()
+        self._defaults = self.scene.diagram.CreateDefaultContext()
+        self.build_time = time.perf_counter() - t0
+        self.trials_run = 0
+
+    def accepts(self, config) -> bool:
+        return world_key(config) == self.key
+
+    def _reset(self, config, X_OG, grasp_width):
+        from pydrake.math import RigidTransform
+
+        from ..gripper import DEFAULT_GRIPPER
+        from ..systems.scene import object_rest_pose
+
+        sc, context = self.scene, self.simulator.get_mutable_context()
+        context.SetTimeStateAndParametersFrom(self._defaults)
+        sc.monitor_log.FindMutableLog(context).Clear()
+        oc = config.object
+        X_WO = object_rest_pose(sc.object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg,
+                                config.table.top_z)
+        sc.plant.SetFreeBodyPose(sc.plant.GetMyMutableContextFromRoot(context), sc.object_body,
+                                 RigidTransform(X_WO))
+        if sc.cameras is not None:
+            for sensor, noise, cam in zip(sc.cameras.sensors, sc.cameras.noises, config.cameras):
+                sensor.SetX_PB(sensor.GetMyMutableContextFromRoot(context),
+                               cam.X_PB.GetDeterministicValue())
+                if noise is not None:
+                    noise.set_seed(noise.GetMyMutableContextFromRoot(context),
+                                   config.depth_noise[cam.name].seed)
+        X_WG = width = None
+        if sc.scripted is not None:
+            if X_OG is not None:
+                X_WG = X_WO @ np.asarray(X_OG, float)
+                width = DEFAULT_GRIPPER.stroke if grasp_width is None else float(grasp_width)
+            sc.scripted.set_grasp(sc.scripted.GetMyMutableContextFromRoot(context),
+                                  X_WG if X_WG is not None else np.eye(4),
+                                  width if width is not None else 0.0,
+                                  1.0 if X_WG is not None else 0.0)
+        return X_WO, X_WG, width
+
+    def run(self, config=None, *, X_OG=None, grasp_width: float | None = None,
+            criteria: TrialCriteria | None = None, record: str | Path | None = None,
+            live: bool = False) -> TrialResult:
+        """Runs one trial of ``config`` (which must be ``accepts``-ed) in this world."""
+        from pydrake.geometry import Rgba
+
+        from ..errors import ConfigError
+        from ..systems.scene import SceneConfig
+        from ..systems.visualization import frame_workspace
+
+        config = config or SceneConfig()
+        criteria = criteria or TrialCriteria()
+        sc, simulator = self.scene, self.simulator
+        if not self.accepts(config):
+            raise ConfigError("TrialWorld.run: this scene config differs from the world's in "
+                              "more than the placement, camera poses and noise seeds")
+        if X_OG is not None:
+            if sc.scripted is None:
+                raise ConfigError("TrialWorld.run: a scripted grasp X_OG in a world with a "
+                                  "grasp source")
+            if np.asarray(X_OG).shape != (4, 4):
+                raise ConfigError(f"run_trial: X_OG must be a 4x4 pose, got shape "
+                                  f"{np.asarray(X_OG).shape}")
+        meshcat = sc.meshcat
+        X_WO, X_WG_scripted, width_scripted = self._reset(config, X_OG, grasp_width)
+        context = simulator.get_mutable_context()
+        if meshcat is not None:
+            frame_workspace(meshcat, config.table.top_z, X_WO)
+        end = config.sequencer.end_time() + 0.02
+        error = None
+        t_wall = time.perf_counter()
+        if sc.visualizer is not None:
+            sc.visualizer.DeleteRecording()
+            sc.visualizer.StartRecording(set_transforms_while_recording=live or record is None)
+        try:
+            simulator.Initialize()
+            # Stop early when the sequencer refuses the grasp: nothing more will happen.
+            simulator.AdvanceTo(min(end, config.sequencer.latch_time + 2 * config.monitor_period))
+            motion = sc.sequencer.latched_motion(sc.sequencer.GetMyContextFromRoot(context))
+            if motion is None or not motion.aborted:
+                simulator.AdvanceTo(end)
+        except (RuntimeError, ValueError, SystemExit) as e:  # Drake's failed checks may SystemExit
+            error = f"{type(e).__name__}: {e}"
+            log.warning("trial: simulation failed at t = %.3f s: %s", context.get_time(), error)
+        wall = time.perf_counter() - t_wall
+        self.trials_run += 1
+
+        motion = sc.sequencer.latched_motion(sc.sequencer.GetMyContextFromRoot(context))
+        X_WG = X_WG_scripted if X_WG_scripted is not None else (motion.X_WG if motion else None)
+        width = (width_scripted if X_WG_scripted is not None
+                 else (motion.width if motion else None))
+
+        samples = sc.samples(context)
+        if error is not None:
+            result = TrialResult(False, "simulation_error", message=error,
+                                 phase_reached=phase_name(samples[-1].phase) if samples
+                                 else "wait")
+        else:
+            result = judge(samples, X_WO, criteria)
+
+        snapshot = None
+        if sc.cameras is not None:
+            cloud = sc.cameras.snapshot_port().Eval(
+                sc.cameras.snapshot.GetMyContextFromRoot(context))
+            snapshot = np.array(cloud.xyzs().T)  # a copy: the port's memory is reused
+            if meshcat is not None and cloud.size() > 0:
+                meshcat.SetObject("snapshot_cloud", cloud, point_size=0.003,
+                                  rgba=Rgba(0.1, 0.4, 0.9, 1.0))
+        if meshcat is not None:
+            if sc.visualizer is not None:
+                sc.visualizer.StopRecording()
+                sc.visualizer.PublishRecording()  # a replay in the live viewer too
+            if record is not None:
+                write_text_atomic(record, meshcat.StaticHtml())
+                log.info("trial: wrote the Meshcat recording to %s", record)
+
+        return replace(
+            result, sim_time=float(context.get_time()), wall_time=wall,
+            build_time=self.build_time if self.trials_run == 1 else 0.0,
+            X_WO=np.asarray(X_WO).tolist(),
+            X_WG=None if X_WG is None else np.asarray(X_WG).tolist(),
+            grasp_width=None if width is None else float(width), object=str(config.object.model),
+            plan=None if sc.grasp_source is None else plan_record(sc.grasp_source, context),
+            snapshot_cloud=snapshot)
+
+
+_SHARED: dict = {}
+
+
+def shared_world(config, grasp_source=None, give_camera_poses: bool = True) -> TrialWorld:
+    """This process's ``TrialWorld`` for ``config`` (and ``grasp_source``: a planner whose
+    clone the world holds), built when the last one does not fit. One world at a time:
+    evaluations run trial after trial of one object, so a world serves them all."""
+    key = (world_key(config), None if grasp_source is None else id(grasp_source),
+           give_camera_poses)
+    if _SHARED.get("key") != key:
+        _SHARED.clear()
+        _SHARED["world"] = TrialWorld(
+            config, grasp_source=None if grasp_source is None else grasp_source.clone(),
+            give_camera_poses=give_camera_poses)
+        _SHARED["key"] = key
+    return _SHARED["world"]
+
+
 def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp_source=None,
               criteria: TrialCriteria | None = None, meshcat=None, live: bool = False,
               record: str | Path | None = None, realtime_rate: float = 0.0,
               caching: bool = True, give_camera_poses: bool = True) -> TrialResult:
-    """Simulates one grasp and returns its ``TrialResult``.
+    """Simulates one grasp in a world built for it and returns its ``TrialResult``.
 
     ``config`` is a ``SceneConfig`` (default scene if None). The grasp is
-    either scripted (``X_OG``, 4x4 pose of G in the object frame, and
+    either scripted (``X_OG``, 4x4 pose of G in the object frame O, and
     ``grasp_width``) or planned by ``grasp_source`` (see ``build_scene``).
     ``meshcat`` (a ``pydrake.geometry.Meshcat``) shows the trial live;
     ``record`` writes a standalone HTML replay to that path (a Meshcat is
@@ -209,83 +398,21 @@ def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp
     workspace (``systems.visualization.frame_workspace``). ``caching=False``
     runs with Drake's caching disabled (slow: for checking that no result
     hangs on a stale cache). Bad input raises a ``PartGraspError``; a failing simulation is a
-    result (``simulation_error``), not an exception.
+    result (``simulation_error``), not an exception. Many trials of one object:
+    ``TrialWorld`` builds the diagram once.
     """
-    from pydrake.geometry import Meshcat, Rgba
-    from pydrake.systems.analysis import Simulator
+    from pydrake.geometry import Meshcat
 
-    from ..systems.scene import SceneConfig, build_scene
-    from ..systems.visualization import frame_workspace
+    from ..errors import ConfigError
 
-    config = config or SceneConfig()
-    criteria = criteria or TrialCriteria()
+    if X_OG is not None and grasp_source is not None:
+        raise ConfigError("build_scene: give a scripted grasp X_OG or a grasp_source, not both")
     if record is not None and meshcat is None:
         meshcat = Meshcat()
-    t_build = time.perf_counter()
-    scene = build_scene(config, X_OG=X_OG, grasp_width=grasp_width, grasp_source=grasp_source,
-                        give_camera_poses=give_camera_poses,
-                        meshcat=meshcat)
-    simulator = Simulator(scene.diagram)
-    simulator.set_target_realtime_rate(realtime_rate)
-    context = simulator.get_mutable_context()
-    if not caching:
-        context.DisableCaching()
-    build_time = time.perf_counter() - t_build
-    if meshcat is not None:
-        # Open framed on the workspace, live and in the recorded HTML.
-        frame_workspace(meshcat, config.table.top_z, scene.X_WO)
-
-    end = config.sequencer.end_time() + 0.02
-    error = None
-    t_wall = time.perf_counter()
-    if scene.visualizer is not None:
-        scene.visualizer.StartRecording(set_transforms_while_recording=live or record is None)
-    try:
-        simulator.Initialize()
-        # Stop early when the sequencer refuses the grasp: nothing more will happen.
-        simulator.AdvanceTo(min(end, config.sequencer.latch_time + 2 * config.monitor_period))
-        motion = scene.sequencer.latched_motion(scene.sequencer.GetMyContextFromRoot(context))
-        if motion is None or not motion.aborted:
-            simulator.AdvanceTo(end)
-    except (RuntimeError, ValueError, SystemExit) as e:  # Drake's failed checks may SystemExit
-        error = f"{type(e).__name__}: {e}"
-        log.warning("trial: simulation failed at t = %.3f s: %s", context.get_time(), error)
-    wall = time.perf_counter() - t_wall
-
-    motion = scene.sequencer.latched_motion(scene.sequencer.GetMyContextFromRoot(context))
-    X_WG = scene.X_WG if scene.X_WG is not None else (motion.X_WG if motion else None)
-    width = scene.grasp_width if scene.X_WG is not None else (motion.width if motion else None)
-
-    samples = scene.samples(context)
-    if error is not None:
-        result = TrialResult(False, "simulation_error", message=error,
-                             phase_reached=phase_name(samples[-1].phase) if samples else "wait")
-    else:
-        result = judge(samples, scene.X_WO, criteria)
-
-    snapshot = None
-    if scene.cameras is not None:
-        cloud = scene.cameras.snapshot_port().Eval(
-            scene.cameras.snapshot.GetMyContextFromRoot(context))
-        snapshot = np.array(cloud.xyzs().T)  # a copy: the port's memory is reused
-        if meshcat is not None and cloud.size() > 0:
-            meshcat.SetObject("snapshot_cloud", cloud, point_size=0.003,
-                              rgba=Rgba(0.1, 0.4, 0.9, 1.0))
-    if meshcat is not None:
-        if scene.visualizer is not None:
-            scene.visualizer.StopRecording()
-            scene.visualizer.PublishRecording()  # a replay in the live viewer too
-        if record is not None:
-            write_text_atomic(record, meshcat.StaticHtml())
-            log.info("trial: wrote the Meshcat recording to %s", record)
-
-    return replace(
-        result, sim_time=float(context.get_time()), wall_time=wall, build_time=build_time,
-        X_WO=np.asarray(scene.X_WO).tolist(),
-        X_WG=None if X_WG is None else np.asarray(X_WG).tolist(),
-        grasp_width=None if width is None else float(width), object=str(config.object.model),
-        plan=None if grasp_source is None else plan_record(grasp_source, context),
-        snapshot_cloud=snapshot)
+    world = TrialWorld(config, grasp_source=grasp_source, give_camera_poses=give_camera_poses,
+                       meshcat=meshcat, caching=caching, realtime_rate=realtime_rate)
+    return world.run(config, X_OG=X_OG, grasp_width=grasp_width, criteria=criteria,
+                     record=record, live=live)
 
 
 def plan_record(source, root_context) -> dict:

@@ -56,12 +56,13 @@ def _trial_seed(seed: int, grasp: int, trial: int) -> int:
 def run_validation_trial(task) -> dict:
     """One trial of one grasp (a task of ``validate_demos``); returns its record."""
     from ..systems.scene_config import SceneConfig
-    from .trial import run_trial
+    from .trial import shared_world
 
     grasp, trial, obj, model, X_OG, width = task
     config = SceneConfig(cameras=[])  # a scripted grasp needs no camera
     config.object.model = str(model)
-    result = run_trial(config, X_OG=np.asarray(X_OG), grasp_width=width)
+    # Demonstrations come object by object: one diagram per object, reset per grasp.
+    result = shared_world(config).run(config, X_OG=np.asarray(X_OG), grasp_width=width)
     return {"grasp": grasp, "trial": trial, "object": obj, "success": bool(result.success),
             "failure_reason": result.failure_reason, "message": result.message,
             "lift_height": result.lift_height}

@@ -17,7 +17,7 @@ cost. Camera frame convention (Drake's): +z forward along the optical axis,
 # No ``from __future__ import annotations``: the config dataclasses here are loaded by
 # ``pydrake.common.yaml.yaml_load_typed``, which needs their field types as real types.
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from pydrake.common.schema import Transform
@@ -179,7 +179,9 @@ class DepthNoise(LeafSystem):
         output_ports:
         - depth_image
 
-    Dropped pixels become +inf ("no return"), as the camera reports them.
+    Dropped pixels become +inf ("no return"), as the camera reports them. The
+    seed is a parameter of the context (``set_seed``), so one diagram serves
+    trials with different noise.
     """
 
     def __init__(self, width: int, height: int, config: DepthNoiseConfig):
@@ -188,11 +190,17 @@ class DepthNoise(LeafSystem):
         self._config = config
         model = AbstractValue.Make(ImageDepth32F(width, height))
         self._in = self.DeclareAbstractInputPort("depth_image", model)
+        self._seed = self.DeclareAbstractParameter(AbstractValue.Make(int(config.seed)))
         self.DeclareAbstractOutputPort("depth_image", lambda: model.Clone(), self._calc)
+
+    def set_seed(self, context, seed: int) -> None:
+        """Sets the noise seed in this system's ``context``."""
+        context.get_mutable_abstract_parameter(self._seed).set_value(int(seed))
 
     def _calc(self, context, output):
         image = self._in.Eval(context)
-        noisy = apply_depth_noise(image.data, self._config)
+        seed = context.get_abstract_parameter(self._seed).get_value()
+        noisy = apply_depth_noise(image.data, replace(self._config, seed=seed))
         out = output.get_mutable_value()
         out.resize(image.width(), image.height())
         out.mutable_data[:] = noisy

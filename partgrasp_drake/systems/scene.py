@@ -3,16 +3,16 @@
 ::
 
     camera(s) -> point cloud -> [snapshot] -> grasp source (planner) --X_WG, grasp_width-->
-        GraspSequencer --X_WG_command, V_WG_command--> GantryPoseController --> plant (gantry PD)
+        GraspSequencer --gantry_desired_state--> plant (gantry PD)
                        --wsg_position--> SchunkWsgPositionController --> plant (fingers)
 
 The plant holds the table (``SceneConfig.table``: its top at ``table.top_z``,
 placed as ``scene_config.static_models`` says), one object (placed so that the
 lowest point of its collision geometry touches the table top), our gripper
 (``models/gripper/wsg50_style.sdf``) welded to a PD gantry (``systems.gantry``).
-Without a grasp source the grasp comes from constant sources (a scripted
-``X_OG``). A ``TrialMonitor`` samples the trial into a ``VectorLogSink`` (the log
-is in the context: ``Scene.samples``). ``build_scene`` returns a ``Scene`` handle;
+Without a grasp source the grasp comes from a ``ScriptedGrasp`` (a scripted
+``X_OG``, held as context parameters). A ``TrialMonitor`` samples the trial into
+a ``VectorLogSink`` (the log is in the context: ``Scene.samples``). ``build_scene`` returns a ``Scene`` handle;
 the configuration types live in ``scene_config``.
 """
 
@@ -29,15 +29,16 @@ from pydrake.manipulation import SchunkWsgPositionController
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
-from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource, VectorLogSink
+from pydrake.systems.framework import (AbstractParameterIndex, BasicVector, Diagram,
+                                       DiagramBuilder, LeafSystem, NumericParameterIndex)
+from pydrake.systems.primitives import VectorLogSink
 
 from ..errors import ConfigError, ModelError
 from ..gripper import DEFAULT_GRIPPER
 from ..models import GRIPPER_URI, add_package, add_static_model, resolve_uri
 from ..objects import ObjectModel, load_object
 from ..transforms import make_pose
-from .gantry import GantryPoseController, add_gantry, set_gantry_default_pose
+from .gantry import add_gantry, set_gantry_default_pose
 from .monitor import Sample, TrialMonitor, add_trial_monitor, samples_from_log
 from .perception import CameraRig, add_cameras
 from .scene_config import (ObjectConfig, SceneConfig, TableConfig, WsgConfig,  # noqa: F401
@@ -85,6 +86,46 @@ class GraspOkFromStatus(LeafSystem):
         output.SetAtIndex(0, 1.0 if self._is_planned(self._in.Eval(context)) else 0.0)
 
 
+class ScriptedGrasp(LeafSystem):
+    """A fixed grasp for the sequencer, held as parameters of the context.
+
+    .. pydrake_system::
+
+        name: ScriptedGrasp
+        output_ports:
+        - X_WG
+        - grasp_width
+        - grasp_ok
+
+    ``set_grasp`` changes it in a context, so one diagram serves many scripted
+    trials (``sim.trial.TrialWorld``).
+    """
+
+    def __init__(self, X_WG=None, grasp_width: float = 0.0, ok: float = 1.0):
+        super().__init__()
+        X = RigidTransform() if X_WG is None else _rigid_transform(X_WG)
+        self._X = self.DeclareAbstractParameter(AbstractValue.Make(X))
+        self._w_ok = self.DeclareNumericParameter(BasicVector([float(grasp_width), float(ok)]))
+        self.DeclareAbstractOutputPort(
+            "X_WG", lambda: AbstractValue.Make(RigidTransform()),
+            lambda c, out: out.set_value(c.get_abstract_parameter(self._X).get_value()),
+            {self.abstract_parameter_ticket(AbstractParameterIndex(self._X))})
+        deps = {self.numeric_parameter_ticket(NumericParameterIndex(self._w_ok))}
+        self.DeclareVectorOutputPort(
+            "grasp_width", 1, lambda c, out: out.SetAtIndex(
+                0, c.get_numeric_parameter(self._w_ok)[0]), deps)
+        self.DeclareVectorOutputPort(
+            "grasp_ok", 1, lambda c, out: out.SetAtIndex(
+                0, c.get_numeric_parameter(self._w_ok)[1]), deps)
+
+    def set_grasp(self, context, X_WG, grasp_width: float, ok: float = 1.0) -> None:
+        """Sets the grasp (4x4 or RigidTransform) in this system's ``context``."""
+        X = X_WG if isinstance(X_WG, RigidTransform) else _rigid_transform(X_WG)
+        context.get_mutable_abstract_parameter(self._X).set_value(X)
+        context.get_mutable_numeric_parameter(self._w_ok).SetFromVector(
+            [float(grasp_width), float(ok)])
+
+
 def status_is_planned(status) -> bool:
     """Whether a planner status means "a grasp was planned" (see ``GraspOkFromStatus``)."""
     for attr in ("code", "name", "status"):
@@ -115,7 +156,6 @@ class Scene:
     object: object
     table: list                       #: the static models' instances
     sequencer: GraspSequencer
-    gantry_controller: GantryPoseController
     wsg_controller: SchunkWsgPositionController
     monitor: TrialMonitor
     monitor_log: VectorLogSink
@@ -123,6 +163,7 @@ class Scene:
     grasp_source: LeafSystem | None = None
     visualizer: MeshcatVisualizer | None = None
     meshcat: Meshcat | None = None
+    scripted: ScriptedGrasp | None = None  #: the scripted grasp's source (no grasp source)
 
     @property
     def object_body(self):
@@ -249,11 +290,10 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
         raise ModelError(f"{oc.model}: the object's first link must be free (not welded)")
 
     sequencer = builder.AddNamedSystem("grasp_sequencer", GraspSequencer(config.sequencer))
-    gantry_controller = builder.AddNamedSystem("gantry_controller", GantryPoseController())
-    builder.Connect(sequencer.GetOutputPort("X_WG_command"), gantry_controller.GetInputPort("X_WG"))
-    builder.Connect(sequencer.GetOutputPort("V_WG_command"), gantry_controller.GetInputPort("V_WG"))
-    builder.Connect(plant.get_state_output_port(gantry), gantry_controller.GetInputPort("gantry_state"))
-    builder.Connect(gantry_controller.get_output_port(), plant.get_desired_state_input_port(gantry))
+    # The sequencer's joint trajectory drives the gantry directly (GantryPoseController
+    # would turn its pose command back into the same joint state, at a cost every step).
+    builder.Connect(sequencer.GetOutputPort("gantry_desired_state"),
+                    plant.get_desired_state_input_port(gantry))
 
     w = config.wsg
     wsg = builder.AddNamedSystem("wsg_controller", SchunkWsgPositionController(
@@ -270,7 +310,7 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     except ValueError as e:
         raise ConfigError(f"scene.{e}") from None
 
-    X_WG = None
+    X_WG, scripted = None, None
     if grasp_source is not None:
         _connect_grasp_source(builder, grasp_source, rig, sequencer, give_camera_poses)
     else:
@@ -283,14 +323,11 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
             ok = 1.0
         else:
             ok = 0.0  # nothing to grasp: the sequencer aborts and stays home
-        X_src = builder.AddNamedSystem("scripted_X_WG", ConstantValueSource(
-            AbstractValue.Make(_rigid_transform(X_WG if X_WG is not None else np.eye(4)))))
-        w_src = builder.AddNamedSystem("scripted_grasp_width", ConstantVectorSource(
-            [grasp_width if grasp_width is not None else 0.0]))
-        ok_src = builder.AddNamedSystem("scripted_grasp_ok", ConstantVectorSource([ok]))
-        builder.Connect(X_src.get_output_port(), sequencer.GetInputPort("X_WG"))
-        builder.Connect(w_src.get_output_port(), sequencer.GetInputPort("grasp_width"))
-        builder.Connect(ok_src.get_output_port(), sequencer.GetInputPort("grasp_ok"))
+        scripted = builder.AddNamedSystem("scripted_grasp", ScriptedGrasp(
+            X_WG if X_WG is not None else np.eye(4),
+            grasp_width if grasp_width is not None else 0.0, ok))
+        for name in ("X_WG", "grasp_width", "grasp_ok"):
+            builder.Connect(scripted.GetOutputPort(name), sequencer.GetInputPort(name))
 
     monitor, monitor_log = add_trial_monitor(
         builder, plant, gripper_instance=gripper, object_instance=obj, table_instance=table,
@@ -307,9 +344,10 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     return Scene(diagram=diagram, plant=plant, scene_graph=scene_graph, config=config,
                  object_model=object_model, X_WO=X_WO, X_WG=X_WG, grasp_width=grasp_width,
                  gripper=gripper, gantry=gantry, object=obj, table=table, sequencer=sequencer,
-                 gantry_controller=gantry_controller, wsg_controller=wsg, monitor=monitor,
+                 wsg_controller=wsg, monitor=monitor,
                  monitor_log=monitor_log,
-                 cameras=rig, grasp_source=grasp_source, visualizer=visualizer, meshcat=meshcat)
+                 cameras=rig, grasp_source=grasp_source, visualizer=visualizer, meshcat=meshcat,
+                 scripted=scripted)
 
 
 def _connect_grasp_source(builder, source: LeafSystem, rig: CameraRig, sequencer,

@@ -19,6 +19,8 @@ log = logging.getLogger(__name__)
 # Periodic events need a period; the latch fires once at latch_time and then
 # never again within any simulation we run.
 _NEVER_AGAIN = 1e9
+# Sequencer coordinates [x, y, z, roll, pitch, yaw] -> gantry chain order (GANTRY_JOINTS).
+_CHAIN = np.array([0, 1, 2, 5, 4, 3])
 
 
 class GraspSequencer(LeafSystem):
@@ -36,6 +38,7 @@ class GraspSequencer(LeafSystem):
         - V_WG_command
         - wsg_position
         - phase
+        - gantry_desired_state
 
     ``X_WG`` (RigidTransform) and ``grasp_width`` (size 1, metres) are the
     grasp: the pose of the gripper frame G in the world and the pre-grasp
@@ -51,6 +54,11 @@ class GraspSequencer(LeafSystem):
     for ``SchunkWsgPositionController.desired_position`` (negative while
     closing, to squeeze at the force limit); ``phase`` (size 1) is the
     current ``schedule.Phase`` code (``phase_name`` gives its name).
+    ``gantry_desired_state`` (size 12) is the same command as the gantry's joint
+    state ``[q, v]`` in ``gantry.GANTRY_JOINTS`` order, for
+    ``plant.get_desired_state_input_port(gantry)`` directly: the planned joint
+    trajectory itself, without the pose round trip of ``GantryPoseController``
+    (which stays for pose commands from elsewhere).
     """
 
     def __init__(self, config: SequencerConfig | None = None):
@@ -80,6 +88,7 @@ class GraspSequencer(LeafSystem):
                                        self._calc_velocity, deps)
         self.DeclareVectorOutputPort("wsg_position", 1, self._calc_wsg, deps)
         self.DeclareVectorOutputPort("phase", 1, self._calc_phase, deps)
+        self.DeclareVectorOutputPort("gantry_desired_state", 12, self._calc_gantry, deps)
 
     @property
     def config(self) -> SequencerConfig:
@@ -122,6 +131,11 @@ class GraspSequencer(LeafSystem):
         _, q, q_dot, _ = self._sample(context)
         w = angular_velocity_from_rpy_dot(q[3:], q_dot[3:])
         output.set_value(SpatialVelocity(w, q_dot[:3]))
+
+    def _calc_gantry(self, context, output: BasicVector):
+        _, q, q_dot, _ = self._sample(context)
+        # q = [x, y, z, roll, pitch, yaw]; the chain is x, y, z, yaw, pitch, roll.
+        output.SetFromVector(np.concatenate([q[_CHAIN], q_dot[_CHAIN]]))
 
     def _calc_wsg(self, context, output: BasicVector):
         output.SetAtIndex(0, self._sample(context)[3])
