@@ -8,6 +8,9 @@ filter and the executor with the part planner:
 - ``centroid``: the naive floor: one top-down grasp at the centre of the
   cloud's horizontal bounding box, a little below its top, closing across the
   box's narrower side, fully open.
+- ``top-down``: top-down grasps across the cloud's horizontal minor axis at
+  several places along its major axis, each a little below the local top,
+  opened to the local width plus clearance (the planner's fallback).
 
 The template baselines (``per-example``, ``whole-object``) are the matcher
 with other templates (``templates``); ``generators`` maps method names to all.
@@ -48,6 +51,10 @@ class BaselineConfig:
     centroid_depth: float = 0.02
     #: Ranking: added cost per 10 cm between G and the observed centroid.
     centroid_weight: float = 0.05
+    #: Top-down: places along the major axis (evenly spread over its extent) ...
+    topdown_positions: int = 7
+    #: ... each taking the points within this half-length along the major axis.
+    topdown_slice: float = 0.015
     seed: int = 0
 
 
@@ -67,6 +74,43 @@ def centroid_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     X[:3, :3] = look_at_rotation([0, 0, -1], [minor[0], minor[1], 0.0])
     X[:3, 3] = [centre[0], centre[1], p[:, 2].max() - config.centroid_depth]
     return [GraspCandidate(X, gripper.stroke, -1, 0.0, 0.0, method="centroid")]
+
+
+def topdown_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
+                   gripper: GripperModel = DEFAULT_GRIPPER) -> list[GraspCandidate]:
+    """Top-down grasps across the cloud's horizontal minor axis (see the module doc).
+
+    At each of ``topdown_positions`` places along the major axis, the points
+    within ``topdown_slice`` give the local top (G ``centroid_depth`` below it)
+    and the local extent across; slices wider than the opening are skipped.
+    Ranked by the distance to the centroid (``centroid_weight``).
+    """
+    config = config or BaselineConfig()
+    p = obs.points
+    mean = p[:, :2].mean(axis=0)
+    xy = p[:, :2] - mean
+    _, vecs = np.linalg.eigh(xy.T @ xy)
+    minor, major = vecs[:, 0], vecs[:, 1]
+    u, v = xy @ major, xy @ minor
+    pad = 2 * config.antipodal_finger_clearance
+    out = []
+    for s in np.linspace(u.min(), u.max(), config.topdown_positions + 2)[1:-1]:
+        near = np.abs(u - s) <= config.topdown_slice
+        if near.sum() < 3:
+            continue
+        lo, hi = v[near].min(), v[near].max()
+        if hi - lo + pad > gripper.stroke:
+            continue
+        centre = mean + major * s + minor * (lo + hi) / 2
+        X = np.eye(4)
+        X[:3, :3] = look_at_rotation([0, 0, -1], [minor[0], minor[1], 0.0])
+        X[:3, 3] = [centre[0], centre[1], p[near, 2].max() - config.centroid_depth]
+        dc = float(np.linalg.norm(centre - obs.centroid[:2]))
+        out.append(GraspCandidate(X, min(gripper.stroke, hi - lo + pad), -1, 0.0,
+                                  config.centroid_weight * dc / 0.1, distance_to_centroid=dc,
+                                  method="top-down"))
+    out.sort(key=lambda c: c.rank_key)
+    return out
 
 
 def antipodal_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,

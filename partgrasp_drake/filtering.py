@@ -11,6 +11,13 @@ The safe height and pre-grasp distance are the executor's
 - ``collision_at_grasp``: observed points lie inside the palm or fingers at the grasp;
 - ``collision_on_approach``: ... inside the volume they sweep from the pre-grasp;
 - ``collision_on_descent``: ... inside the volume they sweep coming down to the pre-grasp;
+- ``fingertips_at_table``: the lowest point of the fingers (their real tips, from the
+  gripper model's boxes) would be less than ``tip_clearance`` above the table top at
+  the grasp (a grasp that starts pressed into the table drags along it);
+- ``collision_with_unseen``: more than ``max_unseen_in_gripper`` of the points standing
+  for space no camera saw behind the object (``observation.unseen_points``) lie inside
+  the palm or fingers at the grasp or along the approach: the hidden part of a body
+  seen from one side is, roughly, as deep as it looks wide;
 - ``too_few_points_between_pads``: the pads would close on fewer than
   ``min_points_between_pads`` observed points;
 - ``collision_with_scene``: the gripper's collision geometry (its Drake
@@ -58,6 +65,12 @@ class FilterConfig:
         (0, 0.018, 0), (0, -0.018, 0))
     #: Only the best ranked this many candidates are repaired (each repair costs checks).
     max_repairs: int = 8
+    #: The fingers' lowest point stays this far above the table top at the grasp.
+    tip_clearance: float = 0.004
+    #: Check the gripper against the guessed unseen space behind the object.
+    check_unseen: bool = True
+    #: Unseen-space points tolerated inside the gripper (the guess is coarse, 1 cm).
+    max_unseen_in_gripper: int = 2
 
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
@@ -167,19 +180,30 @@ class GraspFilter:
 
     def __init__(self, config: FilterConfig | None = None, scene: StaticScene | None = None,
                  gripper: GripperModel = DEFAULT_GRIPPER,
-                 motion: SequencerConfig | None = None):
+                 motion: SequencerConfig | None = None, table_z: float | None = None):
         self.config = config or FilterConfig()
         self.scene, self.gripper = scene, gripper
         self.motion = motion or SequencerConfig()
+        self.table_z = table_z
 
-    def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
-        """The reason to reject the grasp, or None if it passes."""
+    def tip_height(self, X_WG, width: float) -> float:
+        """World height of the gripper's lowest point (palm or finger box corner) at X_WG."""
+        X_WG = np.asarray(X_WG, float)
+        corners = np.concatenate([b.corners() for b in self.gripper.boxes(width)])
+        return float((corners @ X_WG[:3, :3].T + X_WG[:3, 3])[:, 2].min())
+
+    def check(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> str | None:
+        """The reason to reject the grasp, or None if it passes. ``p_unseen`` (M, 3):
+        points standing for unseen space (``observation.unseen_points``), if any."""
         cfg, g = self.config, self.gripper
         pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
         X_WG = np.asarray(X_WG, float)
         if not 0 < width <= g.stroke + 1e-9:
             return "width_out_of_range"
         R, t = X_WG[:3, :3], X_WG[:3, 3]
+        if self.table_z is not None and \
+                self.tip_height(X_WG, width) < self.table_z + cfg.tip_clearance:
+            return "fingertips_at_table"
         p_G = (np.asarray(p_W, float) - t) @ R
         boxes = g.boxes(width)
         at_grasp = np.zeros(len(p_G), bool)
@@ -203,6 +227,13 @@ class GraspFilter:
                 descent |= _swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
             if descent.sum() > cfg.max_points_in_gripper:
                 return "collision_on_descent"
+        if cfg.check_unseen and p_unseen is not None and len(p_unseen):
+            u_G = (np.asarray(p_unseen, float) - t) @ R
+            hidden = np.zeros(len(u_G), bool)
+            for b in boxes:  # at the grasp and swept back to the pre-grasp
+                hidden |= _swept_box_mask(u_G, b, [0, 0, -1], pregrasp, 0.0)
+            if hidden.sum() > cfg.max_unseen_in_gripper:
+                return "collision_with_unseen"
         if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
             return "too_few_points_between_pads"
         if self.scene is not None:
@@ -219,31 +250,43 @@ class GraspFilter:
                     return "collision_with_scene"
         return None
 
-    def repair(self, X_WG, width, p_W):
-        """The first of ``repair_offsets`` that makes the grasp pass, as a new X_WG, or None."""
+    def repair(self, X_WG, width, p_W, p_unseen=None, reason: str | None = None):
+        """The first of ``repair_offsets`` that makes the grasp pass, as a new X_WG, or None.
+
+        Fingertips at the table are first lifted straight back along -z of G just
+        enough to clear it (when the approach points down at all).
+        """
         X_WG = np.asarray(X_WG, float)
-        for offset in self.config.repair_offsets:
+        offsets = [np.asarray(o, float) for o in self.config.repair_offsets]
+        if reason == "fingertips_at_table" and self.table_z is not None and X_WG[2, 2] < -0.1:
+            deficit = self.table_z + self.config.tip_clearance - self.tip_height(X_WG, width)
+            back = (deficit + 1e-4) / -X_WG[2, 2]  # metres back along -z of G
+            offsets.insert(0, np.array([0.0, 0.0, -back]))
+        for offset in offsets:
             X = X_WG.copy()
-            X[:3, 3] = X_WG[:3, 3] + X_WG[:3, :3] @ np.asarray(offset, float)
-            if self.check(X, width, p_W) is None:
+            X[:3, 3] = X_WG[:3, 3] + X_WG[:3, :3] @ offset
+            if self.check(X, width, p_W, p_unseen) is None:
                 return X
         return None
 
-    def filter(self, candidates, p_W, max_accepted: int | None = None) -> FilterResult:
-        """Checks candidates in rank order; stops after ``max_accepted`` pass.
+    def filter(self, candidates, p_W, max_accepted: int | None = None,
+               p_unseen=None) -> FilterResult:
+        """Checks candidates in rank order; stops after ``max_accepted`` pass. ``p_unseen``:
+        points standing for unseen space (see ``check``).
 
         A candidate rejected for a collision (or for closing on too little) among the
         first ``max_repairs`` is shifted slightly (``repair``) and kept if that clears it.
         """
         accepted, rejected = [], []
         repairable = {"collision_at_grasp", "collision_on_approach", "collision_on_descent",
-                      "collision_with_scene", "too_few_points_between_pads"}
+                      "collision_with_scene", "too_few_points_between_pads",
+                      "fingertips_at_table", "collision_with_unseen"}
         for i, c in enumerate(candidates):
             if max_accepted is not None and len(accepted) >= max_accepted:
                 break
-            reason = self.check(c.X_WG, c.width, p_W)
+            reason = self.check(c.X_WG, c.width, p_W, p_unseen)
             if reason in repairable and i < self.config.max_repairs:
-                X = self.repair(c.X_WG, c.width, p_W)
+                X = self.repair(c.X_WG, c.width, p_W, p_unseen, reason)
                 if X is not None:
                     accepted.append(replace(c, X_WG=X))
                     continue

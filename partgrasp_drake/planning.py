@@ -29,7 +29,7 @@ from .filtering import FilterConfig, GraspFilter, StaticScene
 from .generators import LEARNED, METHODS, make_generator
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig
-from .observation import ObservationConfig, observe
+from .observation import ObservationConfig, UnseenConfig, observe, unseen_points
 from .schedule import SequencerConfig
 from .transforms import make_pose
 
@@ -71,7 +71,7 @@ class FallbackConfig:
 
     #: Generators added when the best accepted part grasp fits worse than ``max_score``
     #: (or none is accepted). On the novel set no grasp of fit cost above 0.3 succeeded.
-    methods: tuple[str, ...] = ("antipodal", "centroid")
+    methods: tuple[str, ...] = ("antipodal", "top-down")
     max_score: float = 0.3
     #: Their own ranking keys are scaled by this behind ``max_score``.
     weight: float = 0.5
@@ -80,7 +80,29 @@ class FallbackConfig:
         bad = [m for m in self.methods if m in LEARNED or m not in METHODS]
         if bad:
             raise ValueError(f"{where}.methods: expected geometric methods (antipodal, "
-                             f"centroid), got {bad}")
+                             f"centroid, top-down), got {bad}")
+
+
+@dataclass
+class RankingConfig:
+    """Preferences added to every candidate's rank key, whichever generator proposed it."""
+
+    #: Added per 10 cm of gravity's lever arm about the closing line (from the grasp to
+    #: the centre of mass estimated from the observed and the guessed unseen points):
+    #: pads at low friction let a long lever twist the object out of the hand.
+    torque_weight: float = 0.1
+
+    def validate(self, where: str = "ranking") -> None:
+        if not self.torque_weight >= 0:
+            raise ValueError(f"{where}.torque_weight: expected >= 0, got {self.torque_weight}")
+
+
+def lever_arm(X_WG, com) -> float:
+    """Gravity's lever arm (m) about the closing line x of G through G, for a centre of
+    mass at ``com``: |((com - p_WG) x z_W) . x_G|."""
+    X_WG = np.asarray(X_WG, float)
+    r = np.asarray(com, float) - X_WG[:3, 3]
+    return float(abs(np.dot(np.cross(r, [0.0, 0.0, 1.0]), X_WG[:3, 0])))
 
 
 @dataclass
@@ -109,6 +131,9 @@ class PlannerConfig:
     baselines: BaselineConfig = field(default_factory=BaselineConfig)
     filtering: FilterConfig = field(default_factory=FilterConfig)
     fallback: FallbackConfig = field(default_factory=FallbackConfig)
+    #: The guess of the space the cameras could not see (for the filter and the ranking).
+    unseen: UnseenConfig = field(default_factory=UnseenConfig)
+    ranking: RankingConfig = field(default_factory=RankingConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 5
     #: Check the gripper's Drake model against the static scene with SceneGraph queries.
@@ -127,7 +152,8 @@ class PlannerConfig:
         if not np.all(np.asarray(self.workspace.half_extents, float) > 0):
             raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
         for name, sub in (("gripper", self.gripper), ("motion", self.motion),
-                          ("observation", self.observation), ("fallback", self.fallback)):
+                          ("observation", self.observation), ("fallback", self.fallback),
+                          ("ranking", self.ranking)):
             try:
                 sub.validate(f"{where}.{name}")
             except ValueError as e:
@@ -222,7 +248,7 @@ class GraspPlanner:
             scene = StaticScene(c.gripper, c.table_z,
                                 [(m.model, m.X_WM()) for m in c.static_models],
                                 margin=c.filtering.margin)
-        self.filter = GraspFilter(c.filtering, scene, c.gripper, c.motion)
+        self.filter = GraspFilter(c.filtering, scene, c.gripper, c.motion, c.table_z)
 
     def observe(self, cloud, camera_poses=None):
         """``(obs, status)``: the observation of ``cloud``, or None and the status saying why."""
@@ -270,22 +296,37 @@ class GraspPlanner:
         ms = (time.perf_counter() - t0) * 1e3
         return cands, replace(status, planning_ms=ms)
 
+    def _rank(self, candidates, com):
+        """Adds the shared preferences (``RankingConfig``) to the rank keys, and sorts."""
+        w = self.config.ranking.torque_weight
+        out = []
+        for c in candidates:
+            arm = lever_arm(c.X_WG, com)
+            out.append(replace(c, lever_arm=arm, rank_key=c.rank_key + w * arm / 0.1))
+        return sorted(out, key=lambda c: c.rank_key)
+
     def _plan(self, cloud, camera_poses):
         obs, status = self.observe(cloud, camera_poses)
         if obs is None:
             return [], status
-        candidates = self.generator(obs)
-        result = self.filter.filter(candidates, obs.points, self.config.max_candidates)
-        fb = self.config.fallback
+        c = self.config
+        # Space no camera saw behind the object: an obstacle for fingers and palm, and
+        # (with what was seen) the estimate of where the mass is.
+        unseen = unseen_points(obs, config=c.unseen) if c.filtering.check_unseen \
+            else np.zeros((0, 3))
+        com = np.concatenate([obs.points, unseen]).mean(axis=0)
+        candidates = self._rank(self.generator(obs), com)
+        result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
+        fb = c.fallback
         if self.fallbacks and (not result.accepted or result.accepted[0].score > fb.max_score):
             # No part fits well, or every part grasp collides: geometric grasps join in,
             # ranked behind the good part fits, all through the same filter.
-            extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key)
-                     for gen in self.fallbacks for g in gen(obs)]
-            parts = [c if c.score <= fb.max_score else replace(c, rank_key=c.rank_key + 1.0)
-                     for c in candidates]
-            candidates = sorted(parts + extra, key=lambda c: c.rank_key)
-            result = self.filter.filter(candidates, obs.points, self.config.max_candidates)
+            extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
+            extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
+            parts = [k if k.score <= fb.max_score else replace(k, rank_key=k.rank_key + 1.0)
+                     for k in candidates]
+            candidates = sorted(parts + extra, key=lambda k: k.rank_key)
+            result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")

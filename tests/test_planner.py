@@ -239,7 +239,7 @@ def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
     b, sb = strict.plan(cloud)    # every part fit is "bad": geometric grasps go first
     c, sc = lenient.plan(cloud)   # every part fit is "good": nothing changes
     assert sa.chosen_method == "part" and sc.chosen_method == "part"
-    assert sb.chosen_method in ("antipodal", "centroid") and sb.code == PLANNED
+    assert sb.chosen_method in FallbackConfig().methods and sb.code == PLANNED
     np.testing.assert_array_equal(a[0].X_WG, c[0].X_WG)
     assert sb.n_candidates > sa.n_candidates
     with pytest.raises(ConfigError, match="fallback.methods"):
