@@ -57,6 +57,13 @@ def test_scripted_trials_in_one_world_equal_fresh_builds():
         _same(a, b)
     assert reused[0].success and not reused[2].success
     assert reused[1].X_WO != reused[0].X_WO
+    # Where the fingers first touched, in the object's frame: on the cylinder's side.
+    touch = reused[0].first_touch
+    assert touch["phase"] in ("approach", "close") and touch["by"]
+    r = np.hypot(*touch["p_O"][:2])
+    assert 0.025 < r < 0.045 and abs(touch["p_O"][2]) < 0.08
+    # Too narrow: the fingertips land on it before closing.
+    assert reused[2].first_touch["phase"] in ("to_pregrasp", "approach")
 
 
 @pytest.mark.sim

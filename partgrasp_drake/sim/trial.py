@@ -78,6 +78,12 @@ class TrialResult:
     finger_width_after_close: float | None = None
     touched_object_before_close: bool = False
     object_displacement_before_close: float = 0.0
+    #: ... and its rotation then (degrees).
+    object_rotation_before_close_deg: float = 0.0
+    #: Where the gripper first touched the object: ``{"t", "phase", "by"`` (left, right,
+    #: palm or several joined by +), ``"p_W"``, ``"p_O"`` (in the object's rest frame)}``;
+    #: None if it never did.
+    first_touch: dict | None = None
     message: str = ""
     sim_time: float = 0.0
     wall_time: float = 0.0
@@ -131,10 +137,12 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
     before = [s for s in samples
               if Phase.TO_SAFE_HEIGHT <= s.phase < Phase.CLOSE or s.phase == Phase.ABORTED]
     touched = any(s.gripper_touches_object for s in before)
-    disp = moved(before[-1], X_WO_rest)[0] if before else 0.0
+    disp, turn = moved(before[-1], X_WO_rest) if before else (0.0, 0.0)
     base = dict(lift_height=0.0, held_through_hold=False, slip_distance=0.0, slip_angle_deg=0.0,
                 phase_reached=reached, finger_width_after_close=None,
-                touched_object_before_close=touched, object_displacement_before_close=disp)
+                touched_object_before_close=touched, object_displacement_before_close=disp,
+                object_rotation_before_close_deg=turn,
+                first_touch=_first_touch(samples, X_WO_rest))
 
     def fail(reason, message, **kw):
         return TrialResult(success=False, failure_reason=reason, message=message,
@@ -381,6 +389,23 @@ def shared_world(config, grasp_source=None, give_camera_poses: bool = True) -> T
             give_camera_poses=give_camera_poses)
         _SHARED["key"] = key
     return _SHARED["world"]
+
+
+def _first_touch(samples, X_WO_rest) -> dict | None:
+    """Where and when the gripper first touched the object (see ``TrialResult``)."""
+    for s in samples:
+        if s.gripper_touches_object:
+            by = "+".join(n for n, f in (("left", s.left_touches_object),
+                                         ("right", s.right_touches_object),
+                                         ("palm", s.palm_touches_object)) if f)
+            out = {"t": round(float(s.t), 4), "phase": phase_name(s.phase), "by": by,
+                   "p_W": None, "p_O": None}
+            if s.touch_point is not None:
+                p_O = invert(X_WO_rest) @ np.append(s.touch_point, 1.0)
+                out["p_W"] = [round(float(v), 4) for v in s.touch_point]
+                out["p_O"] = [round(float(v), 4) for v in p_O[:3]]
+            return out
+    return None
 
 
 def run_trial(config=None, *, X_OG=None, grasp_width: float | None = None, grasp_source=None,

@@ -19,10 +19,11 @@ from pydrake.systems.framework import BasicVector, LeafSystem, TriggerType
 from pydrake.systems.primitives import LogVectorOutput, VectorLog
 
 #: Layout of the ``sample`` vector: phase, X_WO (16, row-major), X_WG (16), finger
-#: width, then the five contact flags of ``Sample`` (0 or 1) in their field order.
+#: width, the five contact flags of ``Sample`` (0 or 1) in their field order, then one
+#: gripper-object contact point in W (3; NaN when none touches).
 _FLAGS = ("left_touches_object", "right_touches_object", "palm_touches_object",
           "gripper_touches_table", "object_touches_table")
-SAMPLE_SIZE = 1 + 16 + 16 + 1 + len(_FLAGS)
+SAMPLE_SIZE = 1 + 16 + 16 + 1 + len(_FLAGS) + 3
 
 
 @dataclass(frozen=True)
@@ -39,6 +40,9 @@ class Sample:
     palm_touches_object: bool
     gripper_touches_table: bool
     object_touches_table: bool
+    #: A point (W) where the gripper touches the object (the first such contact found;
+    #: None when none does).
+    touch_point: np.ndarray | None = None
 
     @property
     def gripper_touches_object(self) -> bool:
@@ -58,8 +62,13 @@ def samples_from_log(log: VectorLog) -> list[Sample]:
         v = data[:, k]
         out.append(Sample(float(t), int(round(v[0])), v[1:17].reshape(4, 4).copy(),
                           v[17:33].reshape(4, 4).copy(), float(v[33]),
-                          *(bool(f > 0.5) for f in v[34:34 + len(_FLAGS)])))
+                          *(bool(f > 0.5) for f in v[34:34 + len(_FLAGS)]),
+                          _point(v[34 + len(_FLAGS):37 + len(_FLAGS)])))
     return out
+
+
+def _point(v):
+    return None if not np.all(np.isfinite(v)) else np.array(v, float)
 
 
 class TrialMonitor(LeafSystem):
@@ -111,23 +120,28 @@ class TrialMonitor(LeafSystem):
         self.DeclareVectorOutputPort("sample", SAMPLE_SIZE, self._calc)
 
     def _pairs(self, contacts: ContactResults):
+        """(body A, body B, a contact point in W) of every contact."""
         for i in range(contacts.num_point_pair_contacts()):
             info = contacts.point_pair_contact_info(i)
-            yield info.bodyA_index(), info.bodyB_index()
+            yield info.bodyA_index(), info.bodyB_index(), info.contact_point
         for i in range(contacts.num_hydroelastic_contacts()):
             surface = contacts.hydroelastic_contact_info(i).contact_surface()
-            yield self._geometry_body.get(surface.id_M()), self._geometry_body.get(surface.id_N())
+            yield (self._geometry_body.get(surface.id_M()),
+                   self._geometry_body.get(surface.id_N()), surface.centroid)
 
     def _calc(self, context, output: BasicVector):
         poses = self._poses.Eval(context)
         flags = dict.fromkeys(_FLAGS, False)
-        for a, b in self._pairs(self._contacts.Eval(context)):
+        touch = None
+        for a, b, point in self._pairs(self._contacts.Eval(context)):
             for x, y in ((a, b), (b, a)):
                 if y in self._object:
                     flags["left_touches_object"] |= x == self._left
                     flags["right_touches_object"] |= x == self._right
                     flags["palm_touches_object"] |= x == self._palm
                     flags["object_touches_table"] |= x in self._table
+                    if touch is None and x in self._gripper:
+                        touch = point  # a bound method: called only for the one kept
                 elif y in self._table and x in self._gripper:
                     flags["gripper_touches_table"] = True
         q = self._gripper_state.Eval(context)
@@ -135,7 +149,8 @@ class TrialMonitor(LeafSystem):
             [self._phase.Eval(context)[0]],
             poses[int(self._object_body)].GetAsMatrix4().ravel(),
             poses[int(self._palm)].GetAsMatrix4().ravel(),
-            [q[1] - q[0]], [float(flags[f]) for f in _FLAGS]]))
+            [q[1] - q[0]], [float(flags[f]) for f in _FLAGS],
+            np.full(3, np.nan) if touch is None else np.asarray(touch(), float)]))
 
 
 def add_trial_monitor(builder, plant, *, gripper_instance, object_instance, table_instance,
