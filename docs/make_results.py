@@ -9,6 +9,11 @@
    embedding coloured by family.
 4. Success of the default dictionary against the proof-of-concept one on
    ``examples/novel/objects.yaml`` (10 trials per object, 95 % Wilson intervals).
+5. Transfer under the hard protocol (random camera, pads at friction 0.5), with and
+   without the camera pose: the part planner against every baseline, per group, with
+   the hand-designed ceilings (``examples/novel/ceilings.json``).
+6. The paper's Fig. 1 measured (success against ROI scale, on the novel set and on
+   training objects), and success against dictionary size and number of demonstrations.
 
 Trial records go to ``out/results/`` and are resumed when present (same parameters
 only), so a re-run after an interruption costs only what is missing.
@@ -221,22 +226,301 @@ def noise_section(lines, trials: int, workers: int):
     lines += ["![Success against sensor noise](figures/noise.png)", ""]
 
 
+HARD = dict(camera="random", pad_friction=0.5)
+TARGETS = {"easy": 0.97, "hard": 0.90, "irregular": 0.90}
+
+
+def _rate(s) -> str:
+    return pct(s["successes"], s["trials"], *s["wilson_95"])
+
+
+def _fpfh_available() -> bool:
+    from partgrasp_drake.learning import PartDictionaryLearner
+    return "dissimilarity" in PartDictionaryLearner().get_params()
+
+
+def transfer_section(lines, trials: int, workers: int):
+    """Every method under the hard protocol, pose given and blind, per group."""
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.sim.evaluate import Protocol, evaluate
+
+    runs = [("part", "part", False, DEFAULT_DICTIONARY), ("part, blind", "part", True,
+                                                             DEFAULT_DICTIONARY)]
+    if _fpfh_available():
+        from partgrasp_drake.learning import PartDictionaryLearner
+        path = OUT / "library_fpfh.npz"
+        if not path.exists():
+            PartDictionaryLearner(dissimilarity="fpfh", random_state=0).fit(
+                LIB / "demos.yaml").dictionary_.save(path)
+        runs.append(("part (FPFH)", "part", False, path))
+    runs += [(m, m, False, DEFAULT_DICTIONARY)
+             for m in ("whole-object", "per-example", "antipodal", "centroid", "top-down")]
+    res = {}
+    for label, method, blind, dpath in runs:
+        tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
+            .replace(")", "")
+        res[label] = evaluate(dpath, NOVEL, trials, 0, method, OUT / f"{tag}.jsonl",
+                              resume=True, workers=workers,
+                              protocol=Protocol(**HARD, blind=blind))
+    groups = list(res["part"]["per_group"])
+    ceilings = {}
+    cpath = NOVEL.parent / "ceilings.json"
+    if cpath.exists():
+        data = json.loads(cpath.read_text())
+        ceilings = data.get("objects", data)
+    lines += ["## Transfer under the hard protocol", "",
+              f"`partgrasp evaluate --objects examples/novel/objects.yaml --camera random "
+              f"--pad-friction 0.5 [--blind] --planner P --trials-per-object {trials}` "
+              "(default dictionary unless said, seed 0: the same placements and cameras for "
+              "every planner; random camera: azimuth over 360°, elevation 30–55°, 0.5–0.8 m). "
+              "Successes, rate, 95 % Wilson interval.", "",
+              "| planner | " + " | ".join(groups) + " | all | plan ms |",
+              "|---|" + "---|" * (len(groups) + 2)]
+    for label, sm in res.items():
+        lines.append(f"| {label} | " + " | ".join(_rate(sm["per_group"][g]) for g in groups)
+                     + f" | {_rate(sm)} | {sm['planning_ms_median'] or 0:.0f} |")
+    if ceilings:
+        obj_group = res["part"]["_object_groups"]
+        per_g = {}
+        for name, g in obj_group.items():
+            c = ceilings.get(name)
+            if isinstance(c, dict) and "successes" in c:
+                k, n = per_g.get(g, (0, 0))
+                per_g[g] = (k + c["successes"], n + c.get("trials", 10))
+        lines.append("| *hand-designed ceiling* | " + " | ".join(
+            f"{per_g[g][0]}/{per_g[g][1]}" if g in per_g else "–" for g in groups) + " | | |")
+    lines.append("")
+    part = res["part"]
+    checks = []
+    for g, target in TARGETS.items():
+        if g in part["per_group"]:
+            r = part["per_group"][g]["success_rate"]
+            checks.append(f"`{g}` {100 * r:.0f} % (target ≥ {100 * target:.0f} %: "
+                          f"{'met' if r >= target else 'NOT met'})")
+    if "hard" in res["part, blind"]["per_group"]:
+        r = res["part, blind"]["per_group"]["hard"]["success_rate"]
+        checks.append(f"blind `hard` {100 * r:.0f} % (target ≥ 80 %: "
+                      f"{'met' if r >= 0.8 else 'NOT met'})")
+    lines += ["Targets with the camera pose given: " + "; ".join(checks) + ".", ""]
+    worse = [(label, g) for label in res if label not in ("part", "part, blind", "part (FPFH)")
+             for g in groups
+             if res[label]["per_group"][g]["success_rate"] > part["per_group"][g]["success_rate"]]
+    lines.append("`part` is at least every baseline on every group." if not worse else
+                 "`part` is below a baseline on: " + ", ".join(f"{g} ({label})"
+                                                                for label, g in worse) + ".")
+    if "hard" in groups:
+        d = 100 * (part["per_group"]["hard"]["success_rate"]
+                   - res["whole-object"]["per_group"]["hard"]["success_rate"])
+        lines += ["", f"The paper's claim on the part-only group: `part` is {abs(d):.0f} points "
+                  f"{'above' if d >= 0 else 'below'} `whole-object` (goal ≥ 10 above: "
+                  f"{'met' if d >= 10 else 'NOT met'}); `per-example` "
+                  f"{_rate(res['per-example']['per_group']['hard'])}."]
+    lines += ["", "Failures by reason:", ""]
+    for label, sm in res.items():
+        lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in
+                                                 sorted(sm["failures"].items())) or "none"))
+    lines += ["", "Per object (`part`, pose given / blind):", "",
+              "| object | group | part | part, blind | antipodal | ceiling |",
+              "|---|---|---|---|---|---|"]
+    for name, s in part["per_object"].items():
+        c = ceilings.get(name)
+        cs = f"{c['successes']}/{c.get('trials', 10)}" if isinstance(c, dict) and \
+            "successes" in c else "–"
+        lines.append(f"| {name} | {part['_object_groups'][name]} | {_rate(s)} | "
+                     f"{_rate(res['part, blind']['per_object'][name])} | "
+                     f"{_rate(res['antipodal']['per_object'][name])} | {cs} |")
+    lines.append("")
+    (OUT / "transfer_summary.json").write_text(json.dumps(
+        {k: {kk: vv for kk, vv in v.items() if not kk.startswith("_")}
+         for k, v in res.items()}, indent=1))
+    return res
+
+
+ROI_SCALES = (0.5, 0.75, 1.0, 1.5, 2.5)
+DICT_SIZES = (10, 30, 60)
+DEMO_FRACTIONS = (0.25, 0.5)
+
+
+def _scaled_rois(scale: float):
+    """The default ROIs with their y and z extents (and centres) scaled about G; x stays
+    bounded by the opening."""
+    from dataclasses import replace as dc_replace
+
+    from partgrasp_drake.parts import load_roi_config
+
+    cfg = load_roi_config()
+    types = {}
+    for name, t in cfg.grasp_types.items():
+        rois = tuple(dc_replace(r, center=(r.center[0], scale * r.center[1],
+                                           scale * r.center[2]),
+                                half_extents=(r.half_extents[0], scale * r.half_extents[1],
+                                              scale * r.half_extents[2])) for r in t.rois)
+        types[name] = dc_replace(t, rois=rois)
+    return dc_replace(cfg, grasp_types=types)
+
+
+def _training_objects() -> Path:
+    """An objects file of one training object per library family (group ``training``)."""
+    from partgrasp_drake.demos import load_demos
+
+    names = {}
+    for obj in load_demos(LIB / "demos.yaml").objects:
+        names.setdefault(family(obj), obj)
+    path = OUT / "training_objects.yaml"
+    rows = [f"  - {{name: {n}, model: package://partgrasp_drake/objects/library/{n}.sdf, "
+            f"group: training}}" for n in names.values()]
+    path.write_text("# one training object per family (make_results.py)\nobjects:\n"
+                    + "\n".join(rows) + "\n")
+    return path
+
+
+def curves_section(lines, trials: int, workers: int):
+    """Fig. 1 (ROI scale), dictionary size and demonstrations, under the hard protocol."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from partgrasp_drake.demos import load_demos
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learning import PartDictionaryLearner
+    from partgrasp_drake.sim.evaluate import Protocol, evaluate
+
+    protocol = Protocol(**HARD)
+    train = _training_objects()
+
+    def learned(tag, **kw):
+        path = OUT / f"curve_{tag}.npz"
+        if not path.exists():
+            demos = kw.pop("demos", LIB / "demos.yaml")
+            PartDictionaryLearner(random_state=0, **kw).fit(demos).dictionary_.save(path)
+        return path
+
+    def run(tag, path, objects, method="part"):
+        return evaluate(path, objects, trials, 0, method, OUT / f"curve_{tag}.jsonl",
+                        resume=True, workers=workers, protocol=protocol)
+
+    roi = []
+    for sc in ROI_SCALES:
+        path = DEFAULT_DICTIONARY if sc == 1.0 else learned(f"roi{sc:g}", rois=_scaled_rois(sc))
+        roi.append((f"{sc:g}×", run(f"roi{sc:g}_novel", path, NOVEL),
+                    run(f"roi{sc:g}_train", path, train)))
+    roi.append(("whole object", run("whole_novel", DEFAULT_DICTIONARY, NOVEL, "whole-object"),
+                run("whole_train", DEFAULT_DICTIONARY, train, "whole-object")))
+    sizes = [(k, run(f"k{k}_novel", learned(f"k{k}", n_clusters=k), NOVEL)) for k in DICT_SIZES]
+    from partgrasp_drake.dictionary import PartDictionary
+    sizes.append((len(PartDictionary.load(DEFAULT_DICTIONARY)), roi[2][1]))
+    demos = load_demos(LIB / "demos.yaml")
+    fracs = []
+    for f in DEMO_FRACTIONS:
+        rng = np.random.default_rng(0)
+        keep = sorted(rng.choice(len(demos.grasps), int(f * len(demos.grasps)), replace=False))
+        dpath = OUT / f"demos_{f:g}.yaml"
+        if not dpath.exists():
+            from partgrasp_drake._io import write_text_atomic
+            from partgrasp_drake.demos import Demonstrations, dump_demos
+            grasps = [demos.grasps[i] for i in keep]
+            used = {g.object for g in grasps}
+            sub = Demonstrations({k: v for k, v in demos.objects.items() if k in used}, grasps)
+            write_text_atomic(dpath, dump_demos(sub, dpath.parent,
+                                                f"{len(keep)} of examples/library/demos.yaml "
+                                                "(make_results.py, seed 0)"))
+        fracs.append((len(keep), run(f"demos{f:g}_novel", learned(f"demos{f:g}", demos=dpath),
+                                     NOVEL)))
+    fracs.append((len(demos.grasps), roi[2][1]))
+
+    lines += ["## The paper's Fig. 1, dictionary size and demonstrations", "",
+              f"Hard protocol (random camera, pads at μ = 0.5), {trials} trials per object, "
+              "seed 0. ROI scale: the default ROIs (`partgrasp_drake/rois.yaml`) with their "
+              "extents along y and z of G (and centres) scaled, x bounded by the opening as "
+              "always; each scale learns its own dictionary from the library; the far end is "
+              "the whole-object planner. Training objects: one per library family.", "",
+              "| ROI scale | novel: easy | novel: hard | novel: irregular | novel: all "
+              "| training objects |", "|---|---|---|---|---|---|"]
+    for label, nov, tr in roi:
+        g = nov["per_group"]
+        lines.append(f"| {label} | " + " | ".join(_rate(g[x]) if x in g else "–"
+                                                 for x in ("easy", "hard", "irregular"))
+                     + f" | {_rate(nov)} | {_rate(tr)} |")
+    rates = [100 * n["success_rate"] for _, n, _ in roi]
+    peak = int(np.argmax(rates))
+    shape = ("an inverted U (best at an intermediate scale, as the paper predicts)"
+             if 0 < peak < len(rates) - 1 and rates[peak] > max(rates[0], rates[-1])
+             else "no inverted U (the paper predicts one: best at intermediate part sizes)")
+    lines += ["", f"On the novel set the curve shows {shape}; best at {roi[peak][0]} "
+              f"({rates[peak]:.0f} %). Intervals at {trials} trials per object are wide: "
+              "read differences inside them as none.", "",
+              "| prototypes | novel: all | hard |", "|---|---|---|"]
+    for k, sm in sizes:
+        lines.append(f"| {k} | {_rate(sm)} | "
+                     f"{_rate(sm['per_group']['hard']) if 'hard' in sm['per_group'] else '–'} |")
+    lines += ["", "| demonstrations | novel: all | hard |", "|---|---|---|"]
+    for n, sm in fracs:
+        lines.append(f"| {n} | {_rate(sm)} | "
+                     f"{_rate(sm['per_group']['hard']) if 'hard' in sm['per_group'] else '–'} |")
+    lines.append("")
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
+
+    def errbar(ax, xs, sms, label, marker="o"):
+        ys = [100 * s["success_rate"] for s in sms]
+        err = [[100 * (s["success_rate"] - s["wilson_95"][0]) for s in sms],
+               [100 * (s["wilson_95"][1] - s["success_rate"]) for s in sms]]
+        ax.errorbar(xs, ys, yerr=err, marker=marker, capsize=3, label=label)
+
+    xs = list(range(len(roi)))
+    errbar(axes[0], xs, [n for _, n, _ in roi], "novel set")
+    errbar(axes[0], xs, [t for _, _, t in roi], "training objects", "s")
+    axes[0].set_xticks(xs, [lab for lab, _, _ in roi], fontsize=8)
+    axes[0].set_xlabel("part size (ROI scale)")
+    axes[0].legend(fontsize=8)
+    errbar(axes[1], [k for k, _ in sizes], [s for _, s in sizes], "novel set")
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel("prototypes in the dictionary")
+    errbar(axes[2], [n for n, _ in fracs], [s for _, s in fracs], "novel set")
+    axes[2].set_xlabel("demonstrations used")
+    for ax in axes:
+        ax.set_ylim(0, 105)
+        ax.set_ylabel("success (%), 95 % interval")
+    fig.suptitle("Hard protocol: random camera, pads at μ = 0.5", fontsize=9)
+    fig.savefig(FIGS / "fig1_curves.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    lines += ["![Success against part size, dictionary size and demonstrations]"
+              "(figures/fig1_curves.png)", ""]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=10, help="trials per novel object")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--noise-trials", type=int, default=5,
                     help="trials per novel object and noise level")
+    ap.add_argument("--transfer-trials", type=int, default=10,
+                    help="trials per novel object and planner under the hard protocol")
+    ap.add_argument("--curve-trials", type=int, default=3,
+                    help="trials per object and point of the Fig. 1 / size curves")
+    ap.add_argument("--only", nargs="*", default=None,
+                    help="only these sections (library learning success noise transfer "
+                         "curves); the others are left out of the page")
     ap.add_argument("--no-check", action="store_true",
                     help="do not require the shipped dictionary to equal the one learned now")
     args = ap.parse_args(argv)
     lines = ["# Results", "",
              "Regenerated by `make results` (`docs/make_results.py`) on this project's "
              "2-core machine. Every rate has its 95 % Wilson interval.", ""]
-    library_section(lines)
-    learning_section(lines, not args.no_check)
-    success_section(lines, args.trials, args.workers)
-    noise_section(lines, args.noise_trials, args.workers)
+    OUT.mkdir(parents=True, exist_ok=True)
+    want = (lambda name: args.only is None or name in args.only)
+    if want("library"):
+        library_section(lines)
+    if want("learning"):
+        learning_section(lines, not args.no_check)
+    if want("transfer"):
+        transfer_section(lines, args.transfer_trials, args.workers)
+    if want("curves"):
+        curves_section(lines, args.curve_trials, args.workers)
+    if want("success"):
+        success_section(lines, args.trials, args.workers)
+    if want("noise"):
+        noise_section(lines, args.noise_trials, args.workers)
     from partgrasp_drake._io import write_text_atomic
     write_text_atomic(DOCS / "results.md", "\n".join(lines) + "\n")
     print(f"wrote {DOCS / 'results.md'}")

@@ -369,6 +369,9 @@ class UnseenConfig:
     #: the mean outward normal raised to at least this elevation (degrees).
     blind_distance: float = 0.7
     blind_min_elevation_deg: float = 20.0
+    #: Blind, the planner plans as if that guessed camera had taken the cloud (normals,
+    #: what a camera saw, unseen space); False: with no camera at all.
+    guess_view_when_blind: bool = True
 
 
 def estimated_view_point(points: np.ndarray, normals: np.ndarray,
@@ -391,6 +394,16 @@ def estimated_view_point(points: np.ndarray, normals: np.ndarray,
         u = np.array([*(u[:2] / h * np.sqrt(1 - s * s)), s]) if h > 1e-9 else \
             np.array([0.0, 0.0, 1.0])
     return c + config.blind_distance * u
+
+
+def guess_view_point(obs: ObservedCloud, config: UnseenConfig | None = None) -> np.ndarray:
+    """``estimated_view_point`` of an observation made by no known camera (on the coarse
+    grid of ``config.voxel_size``, normals outward from the centroid)."""
+    config = config or UnseenConfig()
+    coarse = voxel_downsample(obs.points, config.voxel_size)
+    c = ObservedCloud.from_points(coarse, (), obs.table_z, occlusion=False)
+    n, _ = c.local_frames()
+    return estimated_view_point(coarse, n, config)
 
 
 def unseen_points(obs: ObservedCloud, view_points=None,

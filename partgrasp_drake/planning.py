@@ -29,7 +29,8 @@ from .filtering import FilterConfig, GraspFilter, StaticScene
 from .generators import LEARNED, METHODS, make_generator
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig
-from .observation import ObservationConfig, UnseenConfig, observe, unseen_points
+from .observation import (ObservationConfig, ObservedCloud, UnseenConfig, guess_view_point,
+                          observe, unseen_points)
 from .schedule import SequencerConfig
 from .transforms import make_pose
 
@@ -180,7 +181,8 @@ class PlannerStatus:
     #: Lowest and highest corner of the observed object points' box (None: none seen).
     bounds_min: tuple | None = None
     bounds_max: tuple | None = None
-    #: Where the camera positions came from: camera_poses (port), config, or none.
+    #: Where the camera positions came from: camera_poses (port), config, estimated (blind:
+    #: guessed from the cloud, ``observation.guess_view_point``) or none.
     view_source: str = "none"
     #: The generator of the chosen grasp (a method name; "" when none).
     chosen_method: str = ""
@@ -268,6 +270,13 @@ class GraspPlanner:
                               workspace=c.workspace.box(c.table_z), view_points=views,
                               occlusion=c.matching.occlusion_weight > 0)
         base["n_object_points"] = counts["object"]
+        if obs is not None and not len(views) and c.unseen.guess_view_when_blind:
+            # Blind: plan as if the camera stood where the seen faces turn to.
+            view = guess_view_point(obs, c.unseen)
+            obs = ObservedCloud.from_points(obs.points, [view], c.table_z,
+                                            c.matching.occlusion_weight > 0, c.observation,
+                                            obs.n_raw)
+            base["view_source"] = "estimated"
         if obs is not None:
             lo, hi = obs.bounds
             return obs, PlannerStatus(PLANNED, "", n_points=len(obs.points),

@@ -126,19 +126,27 @@ def test_camera_poses_port_is_what_visibility_uses(poc_learner, via_collector):
     cloud, _ = single_view(CYLINDER)
     told = PartGraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),)))
     wrong = PartGraspPlanner(d, PlannerConfig(view_points=((-0.45, 0.0, 0.45),)))
-    blind = PartGraspPlanner(d, PlannerConfig())
+    no_guess = PlannerConfig()
+    no_guess.unseen.guess_view_when_blind = False
+    blind = PartGraspPlanner(d, no_guess)
+    guessing = PartGraspPlanner(d, PlannerConfig())
     _, s_told, c_told, _, _ = _diagram(told, cloud)
     _, s_port, c_port, _, _ = _diagram(wrong, cloud, [camera_pose()], via_collector)
     _, s_blind, c_blind, _, _ = _diagram(blind, cloud)
+    _, s_guess, c_guess, _, _ = _diagram(guessing, cloud)
     a = s_told.GetOutputPort("grasp_candidates").Eval(c_told)
     b = s_port.GetOutputPort("grasp_candidates").Eval(c_port)
     assert s_port.GetOutputPort("status").Eval(c_port).view_source == "camera_poses"
     assert s_blind.GetOutputPort("status").Eval(c_blind).view_source == "none"
+    assert s_guess.GetOutputPort("status").Eval(c_guess).view_source == "estimated"
     assert [c.prototype for c in a] == [c.prototype for c in b]
     np.testing.assert_allclose(a[0].X_WG, b[0].X_WG, atol=1e-12)
-    # Blind, the unseen back counts against every part: the fit costs more.
+    # Blind, the unseen back counts against every part: the fit costs more ...
     c = s_blind.GetOutputPort("grasp_candidates").Eval(c_blind)
     assert c and c[0].score > a[0].score
+    # ... unless the camera is guessed from the cloud: then it fits about as if told.
+    g = s_guess.GetOutputPort("grasp_candidates").Eval(c_guess)
+    assert g and g[0].score < c[0].score
 
 
 def test_a_smaller_gripper_never_opens_wider_than_its_stroke(poc_learner):
