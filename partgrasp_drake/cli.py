@@ -83,6 +83,10 @@ def _add_learn(sub):
                    help="surface sample spacing in metres (default 0.004)")
     p.add_argument("--distance", choices=["auto", "exact", "fast"], default="auto",
                    help="distance-matrix implementation (default auto: exact below 64 parts)")
+    p.add_argument("--dissimilarity", choices=["paper", "fpfh"], default="paper",
+                   help="what to cluster on: the paper's truncated nearest-point "
+                        "dissimilarity (default), or the scale-robust descriptor distance "
+                        "(mean FPFH histogram plus global moments, partgrasp_drake.features)")
     p.add_argument("--compact", action="store_true",
                    help="leave the n x n distance matrix out of the file (the planners do not "
                         "need it; the learning figures do)")
@@ -105,23 +109,33 @@ def _parse_clusters(text: str):
     return k
 
 
+def _sqrt_sigma(sigma: float) -> str:
+    """sqrt(sigma) for the summary line: whole numbers for the paper's point-count distances,
+    three digits for the descriptor distances (of order 0.1)."""
+    s = sigma ** 0.5
+    return f"{s:.0f}" if s >= 10 else f"{s:.3g}"
+
+
 def _cmd_learn(args) -> int:
     from .learning import learn_dictionary
 
     learner, figures = learn_dictionary(args.demos, args.output, _parse_clusters(args.clusters),
                                         args.figures, args.seed, args.rois, args.spacing,
                                         args.distance, show_progress=not args.no_progress,
-                                        compact=args.compact, scheduler=args.scheduler)
+                                        compact=args.compact, scheduler=args.scheduler,
+                                        dissimilarity=args.dissimilarity)
     d = learner.dictionary_
     t = learner.timings_
     n = len(learner.candidates_)
     print(f"{len(d)} prototypes from {n} part candidates of "
-          f"{len(d.grasps)} demonstrated grasps (sqrt(sigma) = {learner.sigma_ ** 0.5:.0f}, "
+          f"{len(d.grasps)} demonstrated grasps (sqrt(sigma) = {_sqrt_sigma(learner.sigma_)}, "
           f"kernel PCA d = {learner.n_components_}, clusters = "
           f"{'auto -> ' if args.clusters == 'auto' else ''}{learner.n_clusters_}); "
           f"compression {n / len(d):.1f} candidates per prototype")
     print(f"time: candidates {t['candidates']:.1f} s, distance matrix "
-          f"{t['distance_matrix']:.1f} s, clustering {t['clustering']:.1f} s")
+          f"{t['distance_matrix']:.1f} s"
+          + (f" (descriptors {t['descriptors']:.1f} s)" if "descriptors" in t else "")
+          + f", clustering {t['clustering']:.1f} s")
     print()
     print(d.summary_table())
     print()

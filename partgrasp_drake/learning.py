@@ -29,6 +29,8 @@ from .demos import Demonstrations, load_demos
 from .dictionary import DemoGrasp, PartDictionary, Prototype
 from .dissimilarity import T_DEFAULT, distance_matrix
 from .errors import ConfigError, PartGraspError
+from .features import (block_count, descriptor_distance_matrix, descriptor_settings,
+                       part_descriptors)
 from .objects import DEFAULT_SPACING
 from .parts import DEFAULT_MIN_POINTS, ROIConfig, extract_candidates, load_roi_config
 
@@ -37,7 +39,7 @@ log = logging.getLogger(__name__)
 
 def learn_dictionary(demos_path, output, clusters="auto", figures=None, seed=0, rois=None,
                      spacing=0.004, distance="auto", show_progress=False, compact=False,
-                     scheduler=None):
+                     scheduler=None, dissimilarity="paper"):
     """Fits on ``demos_path``, saves to ``output``; returns the learner and the figure paths.
 
     Bad parameters and data that cannot be clustered raise ``ConfigError``
@@ -46,7 +48,7 @@ def learn_dictionary(demos_path, output, clusters="auto", figures=None, seed=0, 
     """
     learner = PartDictionaryLearner(rois=rois, spacing=spacing, n_clusters=clusters,
                                     distance=distance, random_state=seed,
-                                    progress=show_progress)
+                                    progress=show_progress, dissimilarity=dissimilarity)
     check_output_path(output, ".npz")  # before any work: a bad path fails in a second
     try:
         if scheduler:
@@ -105,6 +107,14 @@ class PartDictionaryLearner(BaseEstimator):
         Distance-matrix implementation (see ``dissimilarity``).
     n_jobs : int or None
         joblib workers for the distance matrix (None: the active joblib config).
+    dissimilarity : "paper" or "fpfh"
+        What the distance matrix holds: the paper's truncated nearest-point
+        dissimilarity (Sec. IV-A; default), or the scale-robust descriptor
+        distance of ``features`` (mean FPFH histogram plus global moments, the
+        paper's Sec. VII proposal; ``T``, ``distance`` and ``n_jobs`` then do not
+        apply). Its values read like the paper's mean truncated cost per point, so
+        that ``sigma="auto"`` and the coverage window of ``n_clusters="auto"``
+        keep their meaning.
     progress : bool
         Progress bars (tqdm on a terminal, plain lines otherwise) on the long stages:
         candidates, distance matrix, clustering.
@@ -116,7 +126,9 @@ class PartDictionaryLearner(BaseEstimator):
     Fitted attributes (after ``fit``): ``candidates_``, ``distance_matrix_``,
     ``sigma_``, ``gram_``, ``n_components_``, ``embedding_``, ``affinity_``,
     ``n_clusters_``, ``labels_``, ``medoid_indices_``, ``dictionary_``,
-    ``seed_``, ``timings_`` (seconds per stage).
+    ``seed_``, ``timings_`` (seconds per stage); with ``dissimilarity="fpfh"`` also
+    ``descriptors_`` (N, 42) and ``timings_["descriptors"]`` (included in
+    ``timings_["distance_matrix"]``).
     """
 
     _parameter_constraints: dict = {
@@ -131,6 +143,7 @@ class PartDictionaryLearner(BaseEstimator):
         "distance": [StrOptions({"auto", "exact", "fast"})],
         "n_jobs": [None, Integral],
         "progress": ["boolean"],
+        "dissimilarity": [StrOptions({"paper", "fpfh"})],
         # Seeds feed numpy's default_rng too, which takes no negative ints.
         "random_state": [None, Interval(Integral, 0, 2 ** 32 - 1, closed="both"),
                          np.random.RandomState],
@@ -140,7 +153,7 @@ class PartDictionaryLearner(BaseEstimator):
                  sigma="auto", n_components="auto", n_clusters="auto",
                  max_clusters: int | None = None, min_points: int = DEFAULT_MIN_POINTS,
                  distance: str = "auto", n_jobs: int | None = None, random_state=0,
-                 progress: bool = False):
+                 progress: bool = False, dissimilarity: str = "paper"):
         self.rois = rois
         self.spacing = spacing
         self.T = T
@@ -153,6 +166,7 @@ class PartDictionaryLearner(BaseEstimator):
         self.n_jobs = n_jobs
         self.random_state = random_state
         self.progress = progress
+        self.dissimilarity = dissimilarity
 
     def _seed(self) -> int:
         """The integer seed of this fit: an int ``random_state`` as is (so that a seed keeps
@@ -160,6 +174,18 @@ class PartDictionaryLearner(BaseEstimator):
         if isinstance(self.random_state, Integral):
             return int(self.random_state)
         return int(check_random_state(self.random_state).randint(np.iinfo(np.int32).max))
+
+    def _descriptor_matrix(self, cands, show, timings) -> np.ndarray:
+        """The descriptor distance matrix of the candidates (``features``); sets
+        ``descriptors_`` and ``timings["descriptors"]``."""
+        t0 = time.perf_counter()
+        n_blocks = block_count([c.points for c in cands])
+        with progress(n_blocks, f"learn: descriptors ({len(cands)} parts)", enabled=show) as bar:
+            desc = part_descriptors([c.points for c in cands], [c.normals for c in cands],
+                                    progress=lambda done, total: bar.update())
+        timings["descriptors"] = time.perf_counter() - t0
+        self.descriptors_ = desc
+        return descriptor_distance_matrix(desc)
 
     def fit(self, demos: Demonstrations | str | Path, y=None) -> "PartDictionaryLearner":
         """Learns the dictionary; returns ``self`` (the result is ``self.dictionary_``).
@@ -189,12 +215,18 @@ class PartDictionaryLearner(BaseEstimator):
                              "part candidates")
 
         t0 = time.perf_counter()
-        n_blocks = -(-len(cands) // 64)
-        with progress(n_blocks, f"learn: distance matrix ({len(cands)} parts)",
-                      enabled=show) as bar:
-            D = distance_matrix([c.points for c in cands], self.T, method=self.distance,
-                                n_jobs=self.n_jobs, block_size=64,
-                                progress=lambda done, total, s: bar.update())
+        # The coverage rule of auto_n_clusters reads D / (n_i + n_j) as a mean cost per
+        # point; descriptor distances are per part already: sizes of 1/2 make it read D.
+        sizes = [len(c) for c in cands]
+        if self.dissimilarity == "fpfh":
+            D, sizes = self._descriptor_matrix(cands, show, timings), [0.5] * len(cands)
+        else:
+            n_blocks = -(-len(cands) // 64)
+            with progress(n_blocks, f"learn: distance matrix ({len(cands)} parts)",
+                          enabled=show) as bar:
+                D = distance_matrix([c.points for c in cands], self.T, method=self.distance,
+                                    n_jobs=self.n_jobs, block_size=64,
+                                    progress=lambda done, total, s: bar.update())
         timings["distance_matrix"] = time.perf_counter() - t0
 
         t0 = time.perf_counter()
@@ -202,7 +234,7 @@ class PartDictionaryLearner(BaseEstimator):
             sigma = default_sigma(D) if self.sigma == "auto" else float(self.sigma)
             K = gram_matrix(D, sigma)
             if self.n_clusters == "auto":
-                k, window = auto_n_clusters(K, D, [len(c) for c in cands])
+                k, window = auto_n_clusters(K, D, sizes)
                 if self.max_clusters:
                     k = min(k, self.max_clusters)
                 log.info("clusters: %d (largest eigengap among %d..%d)", k, *window)
@@ -246,6 +278,9 @@ class PartDictionaryLearner(BaseEstimator):
                   # give the same bytes wherever they are.
                   "demos": Path(demos.source).name if demos.source else None,
                   "demos_sha256": _sha256(demos.source) if demos.source else None}
+        if self.dissimilarity != "paper":
+            # Only then: a default dictionary's parameters (and file bytes) stay as they were.
+            params.update(dissimilarity=self.dissimilarity, descriptor=descriptor_settings())
         self.candidates_ = cands
         self.distance_matrix_ = D
         self.sigma_ = sigma

@@ -26,10 +26,12 @@ Templates come from ``templates``; the gripper from ``gripper.GripperModel``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
 from .candidates import GraspCandidate
+from .features import matching_descriptors
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from .refinement import refine_icp
@@ -113,6 +115,13 @@ class MatchingConfig:
     #: (sign-free: a part may be symmetric). Training objects are taken to rest z up.
     upright_weight: float = 0.2
     seed: int = 0
+    #: Ranking by part shape: "paper" (the fit cost above) or "fpfh": after refinement, the
+    #: share ``descriptor_weight`` of each candidate's fit cost in its rank key goes to the
+    #: descriptor distance (``features``: FPFH and moments) between the template and the
+    #: observed points in its ROI, so that a part of another size but the same shape can
+    #: still rank well (``features.TemplateDescriptors.rerank``).
+    dissimilarity: Literal["paper", "fpfh"] = "paper"
+    descriptor_weight: float = 0.5
 
 
 def _rot_z(a: float) -> np.ndarray:
@@ -139,6 +148,8 @@ class PartMatcher:
         self._template_index = {p.template.index: i for i, p in enumerate(self._templates)}
         # For the batched shortlist: a few points per template tell which cannot fit.
         self._stack = TemplateStack.of(self._templates, self.config.shortlist_points)
+        # With dissimilarity "fpfh": the templates' descriptors, once per matcher (else None).
+        self._descriptors = matching_descriptors(self._templates, self.config)
 
     @property
     def templates(self) -> list[Template]:
@@ -209,6 +220,8 @@ class PartMatcher:
         taken = {id(c) for c in chosen}
         rest = [x for x in scored if id(x) not in taken][:cfg.n_alternatives]
         out += [self._candidate(obs, ti, R, t, prescored=cost) for cost, ti, R, t in rest]
+        if self._descriptors is not None:
+            out = self._descriptors.rerank(obs, out, cfg.descriptor_weight)
         out.sort(key=lambda c: c.rank_key)
         return out
 

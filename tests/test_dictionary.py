@@ -111,7 +111,7 @@ def test_get_params_and_set_params_round_trip():
     params = learner.get_params()
     assert set(params) == {"rois", "spacing", "T", "sigma", "n_components", "n_clusters",
                            "max_clusters", "min_points", "distance", "n_jobs", "random_state",
-                           "progress"}
+                           "progress", "dissimilarity"}
     assert (params["n_clusters"], params["spacing"], params["distance"],
             params["random_state"]) == (5, 0.005, "fast", 3)
     other = PartDictionaryLearner().set_params(**params)
