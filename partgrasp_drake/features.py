@@ -626,7 +626,12 @@ class TemplateDescriptors:
         """Candidates with ``rank_key`` moved by ``weight * (d - score)``: the fit cost's
         share in the key becomes ``(1 - weight) * score + weight * d``, with ``d`` the
         descriptor distance between the template (its side the cameras see at the pose)
-        and the observed points in its ROI. ``score`` (the paper's fit) is kept as is."""
+        and the observed points in its ROI. ``score`` (the paper's fit) is kept as is.
+
+        ``score`` holds what the fit cost holds -- the cost of observed points inside the
+        gripper, and for the unrefined alternatives the pre-score's +1 of a gripper in the
+        cloud or the table -- so those terms keep ``1 - weight`` of their weight too.
+        """
         which = [k for k, c in enumerate(candidates) if c.prototype in self.index]
         poses = [(self.index[candidates[k].prototype], candidates[k].X_WG[:3, :3],
                   candidates[k].X_WG[:3, 3]) for k in which]
