@@ -246,22 +246,26 @@ def transfer_section(lines, trials: int, workers: int):
 
     runs = [("part", "part", False, DEFAULT_DICTIONARY), ("part, blind", "part", True,
                                                              DEFAULT_DICTIONARY)]
+    runs = [(label, method, blind, path, None) for label, method, blind, path in runs]
     if _fpfh_available():
+        from partgrasp_drake.dictionary import PartDictionary
         from partgrasp_drake.learning import PartDictionaryLearner
         path = OUT / "library_fpfh.npz"
-        if not path.exists():
-            PartDictionaryLearner(dissimilarity="fpfh", random_state=0).fit(
-                LIB / "demos.yaml").dictionary_.save(path)
-        runs.append(("part (FPFH)", "part", False, path))
-    runs += [(m, m, False, DEFAULT_DICTIONARY)
+        if not path.exists():  # as many prototypes as the default: sizes compared alike
+            PartDictionaryLearner(dissimilarity="fpfh", random_state=0,
+                                  n_clusters=len(PartDictionary.load(DEFAULT_DICTIONARY))
+                                  ).fit(LIB / "demos.yaml").dictionary_.save(path)
+        runs.append(("part (FPFH)", "part", False, path,
+                     {"matching": {"dissimilarity": "fpfh"}}))
+    runs += [(m, m, False, DEFAULT_DICTIONARY, None)
              for m in ("whole-object", "per-example", "antipodal", "centroid", "top-down")]
     res = {}
-    for label, method, blind, dpath in runs:
+    for label, method, blind, dpath, options in runs:
         tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
             .replace(")", "")
         res[label] = evaluate(dpath, NOVEL, trials, 0, method, OUT / f"{tag}.jsonl",
                               resume=True, workers=workers,
-                              protocol=Protocol(**HARD, blind=blind))
+                              protocol=Protocol(**HARD, blind=blind), planner_options=options)
     groups = list(res["part"]["per_group"])
     ceilings = {}
     cpath = NOVEL.parent / "ceilings.json"

@@ -98,14 +98,31 @@ def random_camera(seed: int, target, protocol: Protocol = Protocol()):
     return eye, aim
 
 
-def make_planner(dictionary_path, method: str, blind: bool = False):
+def apply_options(config, options: dict | None, where: str = "planner"):
+    """Sets nested dataclass fields of ``config`` from a mapping (e.g. ``{"matching":
+    {"dissimilarity": "fpfh"}}``); an unknown field is a ``ConfigError`` naming it."""
+    from dataclasses import fields, is_dataclass
+
+    for key, value in (options or {}).items():
+        names = {f.name for f in fields(config)}
+        if key not in names:
+            raise ConfigError(f"{where}.{key}: no such field (expected one of {sorted(names)})")
+        current = getattr(config, key)
+        if is_dataclass(current) and isinstance(value, dict):
+            apply_options(current, value, f"{where}.{key}")
+        else:
+            setattr(config, key, value)
+    return config
+
+
+def make_planner(dictionary_path, method: str, blind: bool = False, options=None):
     """The planner system for evaluation trials, configured for the evaluation's scene
-    (blind: told no camera position)."""
+    (blind: told no camera position; ``options``: see ``apply_options``)."""
     from ..generators import LEARNED
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
 
-    config = planner_config_for(SceneConfig(), method)
+    config = apply_options(planner_config_for(SceneConfig(), method), options)
     if blind:
         config.view_points = ()
     return PartGraspPlanner(dictionary_path if method in LEARNED else None, config)
@@ -181,17 +198,22 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
 
 def _run_task(task) -> dict:
     """One trial in whatever process runs it; the planner is prepared once per process."""
-    obj, trial, seed, method, dictionary_path, protocol = task
-    planner = process_cache(("planner", dictionary_path, method, protocol.blind),
-                            lambda: make_planner(dictionary_path, method, protocol.blind))
+    obj, trial, seed, method, dictionary_path, protocol, options = task
+    key = ("planner", dictionary_path, method, protocol.blind, repr(options))
+    planner = process_cache(key, lambda: make_planner(dictionary_path, method, protocol.blind,
+                                                      options))
     return run_one(obj, trial, seed, method, planner, protocol=protocol)
 
 
 def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: int = 0,
              planner: str = "part", output=None, summary_json=None, resume: bool = False,
              workers: int = 1, protocol: Protocol = Protocol(), scheduler: str | None = None,
-             show_progress: bool = True) -> dict:
-    """Runs the evaluation; returns the summary (see ``stats.summarize``)."""
+             show_progress: bool = True, planner_options: dict | None = None) -> dict:
+    """Runs the evaluation; returns the summary (see ``stats.summarize``).
+
+    ``planner_options`` override fields of the planner's config (``apply_options``; e.g.
+    ``{"matching": {"dissimilarity": "fpfh"}}``); they are part of the run's parameters.
+    """
     from ..dictionary import PartDictionary
     from ..generators import LEARNED, METHODS
 
@@ -206,6 +228,10 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     run = {"command": "evaluate", "seed": seed, "planner": planner,
            "trials_per_object": trials_per_object, "objects_sha256": file_sha256(objects_path),
            "protocol": {k: v for k, v in asdict(protocol).items()}}
+    if planner_options:
+        run["planner_options"] = planner_options
+        from ..planning import PlannerConfig
+        apply_options(PlannerConfig(), planner_options).validate()  # a bad option fails now
     if planner in LEARNED:
         if dictionary_path is None:  # the shipped default
             from ..dictionary import DEFAULT_DICTIONARY
@@ -216,7 +242,7 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     keys = [(o, t) for o in objects for t in range(trials_per_object)]
     sink = ResultsFile(output, run, resume) if output else None
     done = {(r["object"], r["trial"]): r for r in (sink.records if sink else [])}
-    todo = [(o, t, seed, planner, dictionary_path, protocol) for o, t in keys
+    todo = [(o, t, seed, planner, dictionary_path, protocol, planner_options) for o, t in keys
             if (o.name, t) not in done]
     if done:
         log.info("resuming: %d trials already done, %d to run", len(done), len(todo))
