@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from partgrasp_drake._io import write_json_atomic  # noqa: E402
 
 OBJECTS = ["package://partgrasp_drake/objects/poc/cylinder_medium.sdf",
-           "package://partgrasp_drake/objects/novel/soda_bottle.sdf",
+           "package://partgrasp_drake/objects/novel/wine_bottle.sdf",
            "package://partgrasp_drake/objects/novel/table_lamp.sdf"]
 RESOLUTIONS = [(320, 240), (640, 480), (1280, 960)]
 PROTOTYPES = [4, 8, 10, 16]

@@ -182,8 +182,8 @@ def noise_section(lines, trials: int, workers: int):
               f"`partgrasp evaluate --objects examples/novel/objects.yaml --camera random "
               f"--pad-friction 0.5 --depth-noise S --dropout F --trials-per-object {trials}` "
               "(default dictionary, seed 0: the same placements and cameras for every noise "
-              "level).", "", "| depth noise σ | dropout | easy | hard | all |",
-              "|---|---|---|---|---|"]
+              "level).", "", "| depth noise σ | dropout | easy | hard | irregular | all |",
+              "|---|---|---|---|---|---|"]
     res = []
     for sigma, drop in NOISE:
         tag = f"noise_{sigma * 1000:g}mm_{drop * 100:g}pct"
@@ -193,9 +193,11 @@ def noise_section(lines, trials: int, workers: int):
                                         dropout=drop))
         res.append((sigma, drop, sm))
         g = sm["per_group"]
+        cells = [g.get(k) for k in ("easy", "hard", "irregular")] + [sm]
         lines.append(f"| {sigma * 1000:g} mm | {drop * 100:g} % | "
-                     + " | ".join(pct(x["successes"], x["trials"], *x["wilson_95"])
-                                  for x in (g["easy"], g["hard"], sm)) + " |")
+                     + " | ".join("–" if x is None else
+                                  pct(x["successes"], x["trials"], *x["wilson_95"])
+                                  for x in cells) + " |")
     base = res[0][2]["success_rate"]
     target = next(sm for sg, dr, sm in res if (sg, dr) == (0.002, 0.05))["success_rate"]
     ratio = target / base if base else float("nan")

@@ -41,7 +41,7 @@ def test_evaluate_writes_lines_resumes_and_summarizes(dict_path, tmp_path, capsy
     objects = tmp_path / "objects.yaml"
     objects.write_text(
         "objects:\n"
-        "  - {name: can, model: package://partgrasp_drake/objects/novel/tin_can.sdf, "
+        "  - {name: can, model: package://partgrasp_drake/objects/novel/thermos.sdf, "
         "group: easy}\n"
         f"  - {{name: lamp, model: {LAMP}, group: hard}}\n")
     out, summary = tmp_path / "r.jsonl", tmp_path / "s.json"

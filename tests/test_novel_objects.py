@@ -2,6 +2,7 @@
 without simulation, plus one simulated handle grasp (marked ``sim``)."""
 
 import importlib.util
+import json
 import math
 import sys
 from pathlib import Path
@@ -19,22 +20,45 @@ ROOT = Path(__file__).resolve().parents[1]
 OBJECTS_YAML = ROOT / "examples" / "novel" / "objects.yaml"
 GENERATOR = ROOT / "examples" / "novel" / "make_objects.py"
 
+CEILINGS_JSON = ROOT / "examples" / "novel" / "ceilings.json"
+
 #: name -> (group, bounding box in cm (x, y, z) of the collision surface)
 EXPECTED = {
-    "soda_bottle": ("easy", (6.8, 6.8, 20.6)),
-    "tin_can": ("easy", (7.6, 7.6, 11.0)),
-    "jam_jar": ("easy", (7.2, 7.2, 11.8)),
     "thermos": ("easy", (7.4, 7.4, 22.5)),
-    "juice_carton": ("easy", (5.5, 8.5, 16.5)),
-    "spray_can": ("easy", (6.5, 6.5, 19.5)),
+    "wine_bottle": ("easy", (7.4, 7.4, 24.0)),
+    "hex_tin": ("easy", (8.8, 7.6, 13.2)),
+    "gable_carton": ("easy", (7.5, 7.5, 21.2)),
+    "tumbler": ("easy", (8.4, 8.4, 13.0)),
+    "pepper_grinder": ("easy", (5.8, 5.8, 18.3)),
+    "spice_jar": ("easy", (4.5, 4.5, 12.0)),
+    "soap_bottle": ("easy", (8.0, 4.4, 19.0)),
+    "goblet": ("easy", (8.0, 8.0, 15.0)),
+    "traffic_cone": ("easy", (8.6, 8.6, 17.0)),
     "table_lamp": ("hard", (15.0, 15.0, 22.0)),
     "saucepan": ("hard", (30.3, 18.6, 9.5)),
     "stock_pot": ("hard", (24.0, 16.6, 14.0)),
     "jerrycan": ("hard", (19.0, 12.5, 21.8)),
     "flared_vase": ("hard", (14.0, 14.0, 21.2)),
+    "kettle": ("hard", (21.1, 16.0, 21.5)),
+    "watering_can": ("hard", (24.8, 13.0, 21.5)),
+    "pitcher": ("hard", (20.2, 13.1, 18.0)),
+    "frying_pan": ("hard", (46.5, 24.0, 4.5)),
+    "desk_lamp": ("hard", (14.0, 14.0, 22.5)),
+    "dumbbell": ("hard", (20.0, 13.0, 13.2)),
+    "teapot": ("hard", (26.7, 15.0, 13.5)),
+    "casserole": ("hard", (31.0, 14.4, 6.8)),
+    "blob_long": ("irregular", (14.4, 5.6, 4.3)),
+    "blob_tall": ("irregular", (6.3, 5.7, 11.1)),
+    "blob_slab": ("irregular", (12.1, 7.4, 4.6)),
+    "blob_facet": ("irregular", (10.4, 7.9, 6.5)),
+    "blob_lean": ("irregular", (8.8, 5.6, 11.1)),
+    "union_a": ("irregular", (9.8, 10.9, 8.7)),
+    "union_b": ("irregular", (7.2, 6.5, 7.5)),
+    "union_c": ("irregular", (8.6, 8.1, 10.2)),
+    "toy_duck": ("irregular", (15.0, 8.2, 11.3)),
+    "trigger_sprayer": ("irregular", (10.0, 5.0, 20.5)),
 }
-#: Hard objects whose body is wider than the gripper's opening in every horizontal direction.
-WIDER_THAN_OPENING = ("table_lamp", "saucepan", "stock_pot", "jerrycan", "flared_vase")
+GROUPS = ("easy", "hard", "irregular")
 
 
 @pytest.fixture(scope="module")
@@ -72,10 +96,10 @@ def surfaces(models):
 
 
 def test_yaml_lists_every_object_with_its_group(entries):
-    allowed = {"name", "model", "group", "rest_rpy_deg"}
+    allowed = {"name", "model", "group", "rest_rpy_deg", "ceiling"}
     for e in entries:
-        assert {"name", "model", "group"} <= set(e) <= allowed, e
-        assert e["group"] in ("easy", "hard")
+        assert {"name", "model", "group", "ceiling"} <= set(e) <= allowed, e
+        assert e["group"] in GROUPS
         assert e["model"] == f"package://partgrasp_drake/objects/novel/{e['name']}.sdf"
         assert resolve_uri(e["model"]).is_file()
         if "rest_rpy_deg" in e:
@@ -83,20 +107,49 @@ def test_yaml_lists_every_object_with_its_group(entries):
     names = [e["name"] for e in entries]
     assert len(set(names)) == len(names)
     assert {e["name"]: e["group"] for e in entries} == {k: v[0] for k, v in EXPECTED.items()}
-    assert sum(e["group"] == "hard" for e in entries) >= 4
-    assert sum(e["group"] == "easy" for e in entries) >= 5
+    groups = [e["group"] for e in entries]
+    assert len(entries) >= 30
+    assert groups.count("hard") >= 12 and groups.count("irregular") >= 8
+    assert groups.count("easy") >= 5
 
 
-def test_every_sdf_in_the_folder_is_listed(entries):
+def test_every_model_file_in_the_folder_is_listed(entries):
     folder = ROOT / "models" / "objects" / "novel"
-    assert {p.stem for p in folder.glob("*.sdf")} == {e["name"] for e in entries}
+    names = {e["name"] for e in entries}
+    assert {p.stem for p in folder.glob("*.sdf")} == names
+    for p in folder.glob("*.obj"):  # convex pieces: NAME__PIECE.obj
+        assert p.stem.split("__")[0] in names, p
 
 
-def test_committed_sdfs_match_the_generator(generator, specs):
+def test_committed_files_match_the_generator(generator, specs):
     folder = ROOT / "models" / "objects" / "novel"
     for name, spec in specs.items():
         assert (folder / f"{name}.sdf").read_text() == generator.sdf_text(spec), (
             f"{name}.sdf is stale: run examples/novel/make_objects.py")
+    # the OBJ pieces and objects.yaml (with the ceilings) too
+    assert generator.write_all(list(specs.values()), check=True) == []
+
+
+def test_ceilings_are_the_generators_and_were_simulated(specs):
+    """objects.yaml's ceilings are the specs' ceiling grasps, and ceilings.json holds 10/10
+    for each of them, run on the current model file with the current ceiling."""
+    from partgrasp_drake.object_sets import load_objects_file
+    from partgrasp_drake.sim.results import file_sha256
+
+    results = json.loads(CEILINGS_JSON.read_text())
+    assert results["_run"] == {"seed": 0, "trials": 10, "pad_friction": 0.5}
+    for obj in load_objects_file(OBJECTS_YAML):
+        spec = specs[obj.name]
+        g = spec.grasp_X_OG(spec.ceiling_grasp())
+        np.testing.assert_allclose(obj.ceiling.xyz, g["translation"], atol=1e-6)
+        np.testing.assert_allclose(obj.ceiling.rpy_deg, g["rpy_deg"], atol=1e-3)
+        assert obj.ceiling.width == pytest.approx(g["width"])
+        entry = results["objects"][obj.name]
+        assert entry["ceiling"] == {"xyz": list(obj.ceiling.xyz),
+                                    "rpy_deg": list(obj.ceiling.rpy_deg),
+                                    "width": obj.ceiling.width}, obj.name
+        assert entry["model_sha256"] == file_sha256(obj.model), f"{obj.name}: re-run it"
+        assert entry["successes"] == entry["trials"] == 10, (obj.name, entry["failures"])
 
 
 def test_surface_extents_and_frame(surfaces):
@@ -110,12 +163,12 @@ def test_surface_extents_and_frame(surfaces):
 
 
 def test_hard_objects_are_wider_than_the_opening(surfaces):
-    for name in WIDER_THAN_OPENING:
-        ext = np.ptp(surfaces[name][:, :2], axis=0)
-        assert ext.min() > MAX_OPENING + 0.01, f"{name}: {ext}"
     for name, (group, _) in EXPECTED.items():
-        if group == "easy":
-            assert np.ptp(surfaces[name][:, :2], axis=0).min() < 0.09, name
+        ext = np.ptp(surfaces[name][:, :2], axis=0)
+        if group == "hard":
+            assert ext.min() > MAX_OPENING + 0.01, f"{name}: {ext}"
+        elif group == "easy":
+            assert ext.min() < 0.09, name
 
 
 def _drake_plant():
@@ -142,7 +195,7 @@ def test_masses_inertias_friction_and_colours(entries, specs):
         (index,) = plant.GetBodyIndices(inst)
         body = plant.get_body(index)
         M = body.CalcSpatialInertiaInBodyFrame(context)
-        assert 0.1 <= M.get_mass() <= 0.7, name
+        assert 0.1 <= M.get_mass() <= 0.7, name  # light enough for pads of friction 0.5
         assert M.IsPhysicallyValid(), name
         # The composite inertia equals the generator's sum of solid parts.
         mass, com, I_cm = specs[name].inertia_about_com()
@@ -189,7 +242,7 @@ def test_hand_grasps_fit_around_their_part(specs, surfaces):
 def test_naive_centroid_grasp_is_blocked_or_empty_on_hard_objects(specs, surfaces):
     """Top-down at the bounding-box centre, 2 cm below the top, 110 mm open: on every hard
     object the open gripper collides with it or closes on nothing; on the easy ones it is
-    clear and has the object between its pads."""
+    clear and has the object between its pads (irregular objects: either)."""
     for name, spec in specs.items():
         cX = spec.centroid_grasp_X_OG()
         assert cX["width"] == pytest.approx(0.110)
@@ -198,7 +251,7 @@ def test_naive_centroid_grasp_is_blocked_or_empty_on_hard_objects(specs, surface
         between = int(DEFAULT_GRIPPER.closing_region(cX["width"]).contains(p_G).sum())
         if spec.group == "hard":
             assert blocked or between == 0, f"{name}: the centroid grasp looks feasible"
-        else:
+        elif spec.group == "easy":
             assert not blocked and between > 20, f"{name}: blocked={blocked}, {between}"
 
 

@@ -1,6 +1,9 @@
 """Evidence for the novel-object set: rests stably, the intended part is graspable, the naive
 centroid grasp fails on the hard objects, and the default camera sees the intended part.
 
+(The ceiling grasps, at pad friction 0.5 over the evaluation's own placements, are
+``check_ceilings.py``'s: this script uses the gripper model's pad friction and ``POSES``.)
+
 Run from the repository root (one simulation at a time; ~1.5-2 s per trial)::
 
     .venv/bin/python examples/novel/check_objects.py [--objects saucepan jerrycan ...]
@@ -12,7 +15,7 @@ What is measured, per object:
 ``stability``       the object alone on the table (gripper home, no grasp) for 4 s: how far
                     it drifted sideways and sank (cm), and the largest turn seen (deg);
                     stable = drift < 3 mm and turn < 2 deg.
-``hand``            every hand-designed grasp of ``make_objects.OBJECTS`` (X_OG in O and a
+``hand``            every hand-designed grasp of ``make_objects.build_set()`` (X_OG in O and a
                     pre-grasp opening) with ``run_trial`` at the object poses ``POSES``.
 ``centroid_model``  the naive grasp from the object's own bounding box: top-down at its
                     centre, 2 cm below the top, 110 mm open, closing across the narrower
