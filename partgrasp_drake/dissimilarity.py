@@ -16,12 +16,18 @@ a first-order correction for where each point sits inside its cell:
     n_P(c) = #points of P in c,  m_P(c) = sum over them of (x - c).
 
 With ``A`` the sparse (parts x cells) matrix of the counts and moments and ``B``
-the dense (cells x parts) matrix of field values and gradients, the whole
-matrix of d* is the product ``A @ B``, computed in column blocks. ``g_Q`` and
-its gradient are exact at the cell centres (KD-tree distance to Q's nearest
-point); only cells occupied by some part are ever evaluated. Column blocks are
-dispatched with joblib, so ``joblib.parallel_config(backend="dask")`` runs them
-on a Dask cluster unchanged.
+the (cells x parts) matrix of field values and gradients, the whole matrix of
+d* is the product ``A @ B``, computed in column blocks. ``g_Q`` and its
+gradient are exact at the cell centres (distance to Q's nearest point), and
+zero beyond T (written ``g - 1``); only cells occupied by some part are ever
+evaluated. The work is done by compiled kernels (numba,
+``_dissimilarity_kernels``): each part's field is splatted from its points
+onto the cells within T of them, and the product runs cell by cell over the
+parts that have points in the cell, for 32 columns at a time. They reproduce
+the float32 arithmetic of the earlier scipy version (KD-tree field, sparse
+product) bit for bit. Column blocks are dispatched with joblib, so
+``joblib.parallel_config(backend="dask")`` runs them on a Dask cluster
+unchanged.
 """
 
 from __future__ import annotations
@@ -33,7 +39,6 @@ from typing import Callable, Sequence
 import numpy as np
 import scipy.sparse as sp
 from joblib import Parallel, delayed
-from scipy import ndimage
 from scipy.spatial import cKDTree
 
 T_DEFAULT = 0.02  # metres, the paper's truncation threshold
@@ -136,13 +141,18 @@ def distance_matrix_exact(parts, T: float = T_DEFAULT, **kw) -> np.ndarray:
 
 @dataclass
 class _Grid:
-    """The voxel grid shared by all parts, and the sparse per-part cell statistics."""
+    """The voxel grid shared by all parts, and the per-part cell statistics by cell."""
 
     origin: np.ndarray
     h: float
     lut: np.ndarray           # dense (I, J, K): index of the occupied cell there, or -1
     cell_centres: np.ndarray  # (V, 3) centres of the cells occupied by some part
-    A: sp.csr_matrix          # (N, 4V) float32, per cell: count, then x/y/z first moments
+    # The (parts x cells) statistics, by cell: the entries of cell v are
+    # cell_ptr[v]:cell_ptr[v + 1], with their part and float32 values (count, then
+    # x/y/z first moments; count only without the first-order correction).
+    cell_ptr: np.ndarray      # (V + 1,) int64
+    ent_part: np.ndarray      # (E,) int32
+    ent_val: np.ndarray       # (E, 4 or 1) float32
 
 
 _MAX_LUT_CELLS = 64_000_000  # 256 MB of int32
@@ -158,10 +168,14 @@ def _build_grid(parts: list[np.ndarray], h: float, taylor: bool) -> _Grid:
                          f"grid would need {int(np.prod(dims))} cells; use a larger voxel_size, "
                          "or check that all parts are expressed in the gripper frame")
     keys = np.ravel_multi_index(ijk.T, tuple(dims))
-    uniq, cell = np.unique(keys, return_inverse=True)
+    # The occupied cells in increasing order of key, and each point's (np.unique without a sort).
+    lut = np.zeros(int(np.prod(dims)), dtype=np.int32)
+    lut[keys] = 1
+    uniq = np.flatnonzero(lut)
     V = len(uniq)
-    lut = np.full(int(np.prod(dims)), -1, dtype=np.int32)
+    lut.fill(-1)
     lut[uniq] = np.arange(V, dtype=np.int32)
+    cell = lut[keys].astype(np.int64)
     centres = origin + (np.column_stack(np.unravel_index(uniq, tuple(dims))) + 0.5) * h
     part_of = np.repeat(np.arange(len(parts)), [len(p) for p in parts])
     nb = 4 if taylor else 1
@@ -172,59 +186,41 @@ def _build_grid(parts: list[np.ndarray], h: float, taylor: bool) -> _Grid:
             rows.append(part_of)
             cols.append(nb * cell + ax + 1)
             vals.append(offs[:, ax])
+    # scipy sums the float32 values of the points of a part in a cell: kept, so that the
+    # sums (and the matrix) are bit for bit those of the earlier sparse-product version.
     A = sp.csr_matrix((np.concatenate(vals).astype(np.float32),
                        (np.concatenate(rows), np.concatenate(cols))),
                       shape=(len(parts), nb * V))
     A.sum_duplicates()
-    return _Grid(origin, h, lut.reshape(tuple(dims)), centres, A)
-
-
-def _field_block(grid: _Grid, cols_parts, T: float, taylor: bool) -> np.ndarray:
-    """Dense (4V or V, b) block: g_Q - 1 and grad g_Q at the occupied cells, for each Q.
-
-    Returned as the transpose of a row-major (b, 4V) array, so that each Q's
-    values are written contiguously. Both are exact at the cell centres (KD-tree nearest point of Q). Only the
-    cells that can lie within T of Q are queried: a Euclidean distance
-    transform over Q's bounding box gives each cell's distance to the nearest
-    cell holding points of Q, which is at most h*sqrt(3)/2 less than the
-    distance to Q itself. Cells farther than T have g = 1 and zero gradient:
-    they stay 0 here. Rows are interleaved per cell: (g - 1, grad_x, grad_y, grad_z).
-    """
-    V = len(grid.cell_centres)
-    nb = 4 if taylor else 1
-    Bt = np.zeros((len(cols_parts), nb * V), dtype=np.float32)  # one contiguous row per Q
-    h = grid.h
-    dims = np.array(grid.lut.shape)
-    reach = T + h * np.sqrt(3) / 2
-    for k, Q in enumerate(cols_parts):
-        a = np.maximum(np.floor((Q.min(axis=0) - reach - grid.origin) / h).astype(int), 0)
-        b = np.minimum(np.floor((Q.max(axis=0) + reach - grid.origin) / h).astype(int) + 1, dims)
-        cells = grid.lut[a[0]:b[0], a[1]:b[1], a[2]:b[2]]
-        free = np.ones(cells.shape, dtype=bool)
-        free[tuple((np.floor((Q - grid.origin) / h).astype(int) - a).T)] = False
-        edt = ndimage.distance_transform_edt(free, sampling=h)
-        col = cells[(edt <= reach) & (cells >= 0)]
-        if len(col) == 0:
-            continue
-        c = grid.cell_centres[col]
-        dist, idx = cKDTree(Q, leafsize=16).query(c, k=1, distance_upper_bound=T)
-        near = dist < T
-        col, c, dist, idx = col[near], c[near], dist[near], idx[near]
-        if taylor:
-            vals = np.empty((len(col), 4))
-            vals[:, 0] = dist / T - 1.0
-            vals[:, 1:] = (c - Q[idx]) / (np.maximum(dist, 1e-12)[:, None] * T)
-            Bt[k, (4 * col[:, None] + np.arange(4)).ravel()] = vals.ravel()
-        else:
-            Bt[k, col] = dist / T - 1.0
-    return Bt.T
+    # Every (part, cell) has its nb entries (zeros are kept), sorted: regroup them by cell.
+    j = A.indices.reshape(-1, nb)
+    ent_cell = j[:, 0] // nb
+    if not np.array_equal(j, nb * ent_cell[:, None] + np.arange(nb)):
+        raise AssertionError("distance matrix: unexpected layout of the cell statistics")
+    ent_part = np.repeat(np.arange(len(parts), dtype=np.int32), np.diff(A.indptr) // nb)
+    order = np.argsort(ent_cell, kind="stable")
+    cell_ptr = np.zeros(V + 1, dtype=np.int64)
+    np.cumsum(np.bincount(ent_cell, minlength=V), out=cell_ptr[1:])
+    return _Grid(origin, h, lut.reshape(tuple(dims)), centres, cell_ptr,
+                 np.ascontiguousarray(ent_part[order]),
+                 np.ascontiguousarray(A.data.reshape(-1, nb)[order]))
 
 
 def _fast_columns(grid: _Grid, counts: np.ndarray, cols_parts, T, taylor):
-    """Columns of S for the parts Q in ``cols_parts``: one sparse x dense product."""
-    B = _field_block(grid, cols_parts, T, taylor)
-    # sum_i g(x_i) = n_P + sum_c n_P(c) (g(c) - 1) + sum_c m_P(c) . grad g(c)
-    return counts[:, None] + (grid.A @ B).astype(np.float64)
+    """Columns of S (before clipping) for the parts Q in ``cols_parts`` (compiled kernel).
+
+    sum_i g(x_i) ~ n_P + sum_c n_P(c) (g(c) - 1) + sum_c m_P(c) . grad g(c), where g - 1
+    and grad g are exact at the occupied cell centres within T of Q, and zero elsewhere.
+    """
+    from ._dissimilarity_kernels import fast_columns
+
+    qpts = np.ascontiguousarray(np.vstack(cols_parts), dtype=np.float64)
+    qoff = np.zeros(len(cols_parts) + 1, dtype=np.int64)
+    np.cumsum([len(p) for p in cols_parts], out=qoff[1:])
+    out = np.empty((len(counts), len(cols_parts)))
+    fast_columns(grid.lut, grid.origin, float(grid.h), float(T), grid.cell_ptr, grid.ent_part,
+                 grid.ent_val, qpts, qoff, counts, out)
+    return out
 
 
 def directed_matrix_fast(parts, T: float = T_DEFAULT, voxel_size: float | None = None,

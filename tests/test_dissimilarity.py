@@ -2,6 +2,8 @@
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
+from scipy.spatial import cKDTree
 
 from partgrasp_drake import dissimilarity as dm
 from partgrasp_drake.synthetic import synthetic_parts
@@ -83,6 +85,93 @@ def test_fast_path_on_the_poc_candidates(poc_learner):
     # Identical parts are near 0 in the fast path too (each point's own cell).
     same = ~pos & ~np.eye(len(parts), dtype=bool)
     assert same.any() and np.all(Df[same] < 0.05 * np.median(De[pos]))
+
+
+def _scipy_fast_path(parts, T=0.02, h=0.004, taylor=True):
+    """The fast path as first written with scipy: field values from a KD-tree at every occupied
+    cell centre (float64, rounded to float32), and one float32 sparse x dense product."""
+    points = np.vstack(parts)
+    origin = points.min(axis=0) - h
+    ijk = np.floor((points - origin) / h).astype(np.int64)
+    dims = tuple(ijk.max(axis=0) + 1)
+    uniq, cell = np.unique(np.ravel_multi_index(ijk.T, dims), return_inverse=True)
+    centres = origin + (np.column_stack(np.unravel_index(uniq, dims)) + 0.5) * h
+    part_of = np.repeat(np.arange(len(parts)), [len(p) for p in parts])
+    nb = 4 if taylor else 1
+    rows, cols, vals = [part_of], [nb * cell], [np.ones(len(points))]
+    for ax in range(nb - 1):
+        rows.append(part_of)
+        cols.append(nb * cell + ax + 1)
+        vals.append((points - centres[cell])[:, ax])
+    A = sp.csr_matrix((np.concatenate(vals).astype(np.float32),
+                       (np.concatenate(rows), np.concatenate(cols))), shape=(len(parts), nb * len(uniq)))
+    A.sum_duplicates()
+    B = np.zeros((nb * len(uniq), len(parts)), dtype=np.float32)
+    for k, Q in enumerate(parts):
+        dist, idx = cKDTree(Q).query(centres, distance_upper_bound=T)
+        near = np.flatnonzero(dist < T)
+        B[nb * near, k] = dist[near] / T - 1.0
+        for ax in range(nb - 1):
+            B[nb * near + ax + 1, k] = ((centres[near, ax] - Q[idx[near], ax])
+                                        / (np.maximum(dist[near], 1e-12) * T))
+    counts = np.array([len(p) for p in parts], dtype=float)
+    return np.clip(counts[:, None] + (A @ B).astype(np.float64), 0.0, counts[:, None])
+
+
+@pytest.mark.parametrize("taylor", [True, False])
+def test_compiled_kernels_compute_the_scipy_formulation_bit_for_bit(taylor):
+    """The numba kernels (splatted fields, product by cell) change the speed, not the numbers:
+    the learned dictionaries stay byte-identical."""
+    rng = np.random.default_rng(5)
+    parts = (synthetic_parts(45, 150, seed=11) + [rng.normal(scale=0.02, size=(1, 3))]
+             + [rng.normal(scale=0.03, size=(7, 3)) + [0.3, 0, 0]])  # 1-point, far part
+    np.testing.assert_array_equal(dm.directed_matrix_fast(parts, taylor=taylor),
+                                  _scipy_fast_path(parts, taylor=taylor))
+
+
+def test_fast_path_is_deterministic_and_slabs_do_not_change_it():
+    from partgrasp_drake import _dissimilarity_kernels as kernels
+
+    parts = synthetic_parts(40, 120, seed=12)
+    S = dm.directed_matrix_fast(parts)
+    np.testing.assert_array_equal(dm.directed_matrix_fast(parts), S)
+    np.testing.assert_array_equal(dm.directed_matrix_fast(parts, block_size=33), S)
+    # A part's splat box is cut in slabs past a memory bound: 200 cells is one i-slice here.
+    grid = dm._build_grid(parts, 0.004, True)
+    counts = np.array([len(p) for p in parts], dtype=float)
+    qoff = np.cumsum([0] + [len(p) for p in parts])
+    out = np.empty((len(parts), len(parts)))
+    kernels.fast_columns(grid.lut, grid.origin, grid.h, 0.02, grid.cell_ptr, grid.ent_part,
+                         grid.ent_val, np.vstack(parts), qoff, counts, out, 200)
+    np.testing.assert_array_equal(np.clip(out, 0.0, counts[:, None]), S)
+
+
+def test_fast_path_on_one_point_parts():
+    rng = np.random.default_rng(3)
+    parts = [rng.uniform(-0.03, 0.03, size=(1, 3)) for _ in range(70)]
+    parts[1] = parts[0].copy()
+    De, Df = dm.distance_matrix_exact(parts), dm.distance_matrix_fast(parts)
+    np.testing.assert_array_equal(Df, Df.T)
+    assert np.all(np.diag(Df) == 0) and Df[0, 1] == 0  # the same point: 0
+    assert np.all((Df >= 0) & (Df <= 2))
+    # Within T the field of one point is a cone: the first-order estimate is good to a
+    # fraction of a point's cost. Where both cell centres are beyond T too (T + 4 mm apart
+    # is enough), the estimate is exactly 1 + 1.
+    assert np.abs(Df - De).max() < 0.25
+    apart = np.linalg.norm(np.vstack(parts)[:, None] - np.vstack(parts)[None], axis=2) > 0.024
+    np.testing.assert_array_equal(Df[apart], 2.0)
+
+
+def test_fast_path_on_parts_far_apart_is_exact():
+    rng = np.random.default_rng(4)
+    parts = [rng.normal(scale=0.01, size=(int(rng.integers(1, 60)), 3)) + [0.1 * i, 0, 0]
+             for i in range(70)]
+    n = np.array([len(p) for p in parts], dtype=float)
+    expected = n[:, None] + n[None, :]  # every point costs 1 both ways
+    np.fill_diagonal(expected, 0)
+    np.testing.assert_array_equal(dm.distance_matrix_fast(parts), expected)
+    np.testing.assert_array_equal(dm.distance_matrix_exact(parts), expected)
+    np.testing.assert_array_equal(dm.distance_matrix(parts), expected)  # auto: fast at 70
 
 
 @pytest.mark.slow  # about 6-9 s on 2 cores
