@@ -168,9 +168,9 @@ def main(argv=None):
     ap.add_argument("--points", type=int, default=300, help="points per part (default 300)")
     ap.add_argument("--exact-max", type=int, default=1000,
                     help="largest N for which the exact matrix is timed (default 1000)")
-    ap.add_argument("--exact-columns", type=int, default=250,
+    ap.add_argument("--exact-columns", type=int, default=150,
                     help="above this many parts, time the exact matrix on this many columns and "
-                         "scale (default 250; 0: always the whole matrix)")
+                         "scale (default 150; 0: always the whole matrix)")
     ap.add_argument("--voxel-size", type=float, default=None,
                     help="fast-path voxel size in metres (default T/5 = 0.004)")
     ap.add_argument("--jobs", type=int, default=1, help="fast-path joblib workers (default 1)")

@@ -17,9 +17,9 @@ a first-order correction for where each point sits inside its cell:
 
 With ``A`` the sparse (parts x cells) matrix of the counts and moments and ``B``
 the (cells x parts) matrix of field values and gradients, the whole matrix of
-d* is the product ``A @ B``, computed in column blocks. ``g_Q`` and its
-gradient are exact at the cell centres (distance to Q's nearest point), and
-zero beyond T (written ``g - 1``); only cells occupied by some part are ever
+d* is ``n_P`` plus the product ``A @ B``, computed in column blocks, where
+``B`` holds ``g_Q - 1`` and ``grad g_Q``: exact at the cell centres (distance to
+Q's nearest point), zero beyond T. Only cells occupied by some part are ever
 evaluated. The work is done by compiled kernels (numba,
 ``_dissimilarity_kernels``): each part's field is splatted from its points
 onto the cells within T of them, and the product runs cell by cell over the
