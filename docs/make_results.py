@@ -260,7 +260,7 @@ def transfer_section(lines, trials: int, workers: int):
         runs.append(("part (FPFH)", "part", False, path,
                      {"matching": {"dissimilarity": "fpfh"}}))
     runs += [(m, m, False, DEFAULT_DICTIONARY, None)
-             for m in ("whole-object", "per-example", "antipodal", "centroid", "top-down")]
+             for m in ("whole-object", "per-example", "antipodal", "centroid")]
     res = {}
     for label, method, blind, dpath, options in runs:
         tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
@@ -342,9 +342,9 @@ def transfer_section(lines, trials: int, workers: int):
     return res
 
 
-ROI_SCALES = (0.5, 0.75, 1.0, 1.5, 2.5)
-DICT_SIZES = (10, 30, 60)
-DEMO_FRACTIONS = (0.25, 0.5)
+ROI_SCALES = (0.5, 1.0, 2.5)
+DICT_SIZES = (10,)
+DEMO_FRACTIONS = (0.25,)
 
 
 def _scaled_rois(scale: float):
