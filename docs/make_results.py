@@ -229,6 +229,8 @@ def noise_section(lines, trials: int, workers: int):
 
 
 HARD = dict(camera="random", pad_friction=0.5)
+#: The baselines of the transfer table (per-example: every training candidate a template).
+BASELINES = ("whole-object", "antipodal", "centroid", "per-example")
 TARGETS = {"easy": 0.97, "hard": 0.90, "irregular": 0.90}
 
 
@@ -241,7 +243,7 @@ def _fpfh_available() -> bool:
     return "dissimilarity" in PartDictionaryLearner().get_params()
 
 
-def transfer_section(lines, trials: int, workers: int):
+def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
     """Every method under the hard protocol, pose given and blind, per group."""
     from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
@@ -260,7 +262,7 @@ def transfer_section(lines, trials: int, workers: int):
         runs.append(("part (FPFH)", "part", False, path,
                      {"matching": {"dissimilarity": "fpfh"}}))
     runs += [(m, m, False, DEFAULT_DICTIONARY, None)
-             for m in ("whole-object", "per-example", "antipodal", "centroid")]
+             for m in baselines]
     res = {}
     for label, method, blind, dpath, options in runs:
         tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
@@ -317,10 +319,11 @@ def transfer_section(lines, trials: int, workers: int):
     if "hard" in groups:
         d = 100 * (part["per_group"]["hard"]["success_rate"]
                    - res["whole-object"]["per_group"]["hard"]["success_rate"])
+        pe = (f"; `per-example` {_rate(res['per-example']['per_group']['hard'])}"
+              if "per-example" in res else "; `per-example` not run in this page's run")
         lines += ["", f"The paper's claim on the part-only group: `part` is {abs(d):.0f} points "
                   f"{'above' if d >= 0 else 'below'} `whole-object` (goal ≥ 10 above: "
-                  f"{'met' if d >= 10 else 'NOT met'}); `per-example` "
-                  f"{_rate(res['per-example']['per_group']['hard'])}."]
+                  f"{'met' if d >= 10 else 'NOT met'}){pe}."]
     lines += ["", "Failures by reason:", ""]
     for label, sm in res.items():
         lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in
@@ -504,6 +507,8 @@ def main(argv=None) -> int:
                     help="trials per novel object and planner under the hard protocol")
     ap.add_argument("--curve-trials", type=int, default=3,
                     help="trials per object and point of the Fig. 1 / size curves")
+    ap.add_argument("--baselines", nargs="*", default=list(BASELINES),
+                    help=f"baselines of the transfer table (default: {' '.join(BASELINES)})")
     ap.add_argument("--only", nargs="*", default=None,
                     help="only these sections (library learning success noise transfer "
                          "curves); the others are left out of the page")
@@ -520,7 +525,7 @@ def main(argv=None) -> int:
     if want("learning"):
         learning_section(lines, not args.no_check)
     if want("transfer"):
-        transfer_section(lines, args.transfer_trials, args.workers)
+        transfer_section(lines, args.transfer_trials, args.workers, tuple(args.baselines))
     if want("curves"):
         curves_section(lines, args.curve_trials, args.workers)
     if want("success"):
