@@ -82,6 +82,21 @@ def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
     return lo <= hi
 
 
+def _count_in_boxes(p_G, boxes, margin, direction=None, length=0.0) -> int:
+    """How many points lie in the union of ``boxes`` grown by ``margin`` (swept by
+    s * direction, s in [0, length], when a direction is given): the tests of
+    ``Box.contains`` and ``_swept_box_mask``, compiled (``_plan_kernels``)."""
+    from . import _plan_kernels as K
+
+    p = np.ascontiguousarray(p_G, float)
+    centers = np.array([b.center for b in boxes], float)
+    halves = np.array([b.half_extents + margin for b in boxes], float)
+    if direction is None:
+        return int(K.count_in_boxes(p, centers, halves))
+    return int(K.count_in_swept_boxes(p, centers, halves, np.asarray(direction, float),
+                                      float(length)))
+
+
 @dataclass
 class FilterResult:
     accepted: list
@@ -182,15 +197,11 @@ class GraspFilter:
         R, t = X_WG[:3, :3], X_WG[:3, 3]
         p_G = (np.asarray(p_W, float) - t) @ R
         boxes = g.boxes(width)
-        at_grasp = np.zeros(len(p_G), bool)
-        for b in boxes:
-            at_grasp |= b.contains(p_G, cfg.margin)
-        if at_grasp.sum() > cfg.max_points_in_gripper:
+        if _count_in_boxes(p_G, boxes, cfg.margin) > cfg.max_points_in_gripper:
             return "collision_at_grasp"
-        approach = np.zeros(len(p_G), bool)
-        for b in boxes:  # the gripper at the grasp, swept back to the pre-grasp (-z of G)
-            approach |= _swept_box_mask(p_G, b, [0, 0, -1], pregrasp, cfg.margin)
-        if approach.sum() > cfg.max_points_in_gripper:
+        # The gripper at the grasp, swept back to the pre-grasp (-z of G).
+        if _count_in_boxes(p_G, boxes, cfg.margin, [0, 0, -1], pregrasp) \
+                > cfg.max_points_in_gripper:
             return "collision_on_approach"
         pre = X_WG.copy()
         pre[:3, 3] = t - pregrasp * R[:, 2]
@@ -198,10 +209,7 @@ class GraspFilter:
         if drop > 0:
             up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
             p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
-            descent = np.zeros(len(p_G), bool)
-            for b in boxes:
-                descent |= _swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
-            if descent.sum() > cfg.max_points_in_gripper:
+            if _count_in_boxes(p_pre, boxes, cfg.margin, up_G, drop) > cfg.max_points_in_gripper:
                 return "collision_on_descent"
         if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
             return "too_few_points_between_pads"

@@ -34,8 +34,8 @@ from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from .refinement import refine_icp
 from .schedule import SequencerConfig
-from .scoring import (CoarseView, TemplateStack, collision_free, grasp_contacts, prescore,
-                      prescore_visible_all, score_pose, upright_penalty)
+from .scoring import (CoarseView, TemplateStack, _fit, collision_free, prescore,
+                      prescore_visible_all, upright_penalty)
 from .templates import Template, prepare_template
 
 T_DEFAULT = 0.02
@@ -139,6 +139,7 @@ class PartMatcher:
         self._template_index = {p.template.index: i for i, p in enumerate(self._templates)}
         # For the batched shortlist: a few points per template tell which cannot fit.
         self._stack = TemplateStack.of(self._templates, self.config.shortlist_points)
+        self._max_reach = max(p.reach for p in self._templates)
 
     @property
     def templates(self) -> list[Template]:
@@ -177,14 +178,13 @@ class PartMatcher:
         frames, seed_points = self._seed_frames(obs, seeds), obs.points[seeds]
         # Every hypothesis puts the anchor on its seed: a template's ROI lies within its
         # reach of the seed. The neighbourhoods of the widest reach, nearest first.
-        near = view.sorted_neighbourhoods(seed_points, max(p.reach for p in self._templates))
+        near = view.sorted_neighbourhoods(seed_points, self._max_reach)
         scored = []  # (cost, template, R, t)
         for ti in self._shortlist(view, frames, seed_points, obs.view_points):
             pt = self._templates[ti]
             Rs, ts = self._hypotheses(frames, seed_points, pt)
             nb = near.within(pt.reach)
-            costs = prescore(pt, view, Rs, ts, cfg, obs.view_points, np.tile(nb, (4, 1)),
-                             self.gripper)
+            costs = prescore(pt, view, Rs, ts, cfg, obs.view_points, nb, self.gripper)
             order = np.argsort(costs, kind="stable")[:max(cfg.n_refine, cfg.n_alternatives)]
             # A hypothesis whose gripper would sit in the observed surface or in the table
             # is not worth refining: the filter would reject it. Those stay as a last resort.
@@ -256,13 +256,11 @@ class PartMatcher:
                                   float(prescored), float(key), distance_to_centroid=dist,
                                   method=self.method)
         up = float(upright_penalty(pt.template, R[None], cfg)[0])
-        clearance, width, alignment = grasp_contacts(pt, obs, R, t, cfg, g)
-        fit = score_pose(pt, obs, R, t, cfg, g, width=width)
+        # grasp_contacts, then score_pose at the width it opens to, in one pass.
+        fit, clearance, width, alignment = _fit(pt, obs, R, t, cfg, g)
         deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
         # Fingers in space no camera saw may meet hidden parts of the object there.
-        hidden = 0.0
-        if obs.buffers:
-            hidden = float(obs.occluded(g.finger_samples(width) @ R.T + t).mean())
+        hidden = obs.hidden_fraction(g.finger_samples(width), R, t) if obs.buffers else 0.0
         key = (fit.cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
                + cfg.occlusion_weight * hidden + cfg.alignment_weight * (1.0 - alignment) + up)
         return GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),

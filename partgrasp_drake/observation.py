@@ -4,7 +4,9 @@ normals on demand, what each camera could see, seeds to start fits from, and
 tabulated distance fields.
 
 ``observe`` builds one ``ObservedCloud`` per plan; matching, the baselines
-and the collision filter all read that one. Pure numpy/scipy.
+and the collision filter all read that one. Its loops over points are
+compiled (``_plan_kernels``): the raw cloud is cropped and voxel-averaged in
+one pass, so that the rest costs the same whatever the camera's resolution.
 """
 
 from __future__ import annotations
@@ -12,8 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy import ndimage
 from scipy.spatial import cKDTree
+
+from . import _plan_kernels as K
 
 
 @dataclass
@@ -63,7 +66,8 @@ class ObservedCloud:
 
     points: np.ndarray
     centroid: np.ndarray
-    tree: cKDTree = field(repr=False)
+    #: A KD-tree of the points, or None: built when first asked for (``tree``).
+    _tree: cKDTree | None = field(repr=False, default=None)
     view_points: np.ndarray = field(repr=False, default_factory=lambda: np.zeros((0, 3)))
     buffers: list = field(repr=False, default_factory=list)  # a DepthBuffer per view point
     #: World height of the table top (None: no table known).
@@ -71,7 +75,8 @@ class ObservedCloud:
     #: Object points before voxel averaging (after cropping and removing the table).
     n_raw: int = 0
     normal_neighbours: int = 12
-    _normals: dict = field(repr=False, default_factory=dict)  # point index -> normal
+    _normals: dict = field(repr=False, default_factory=dict)  # "n", "known": the memo
+    _grids: dict = field(repr=False, default_factory=dict)    # radius -> PointGrid, ...
 
     @classmethod
     def from_points(cls, points, view_points=(), table_z=None, occlusion=True,
@@ -82,8 +87,15 @@ class ObservedCloud:
         views = np.asarray(view_points, float).reshape(-1, 3)
         buffers = ([DepthBuffer(p, v, config.occlusion_bin_rad, config.occlusion_margin)
                     for v in views] if occlusion and len(p) else [])
-        return cls(p, p.mean(axis=0), cKDTree(p), views, buffers, table_z,
+        return cls(p, p.mean(axis=0), None, views, buffers, table_z,
                    len(p) if n_raw is None else int(n_raw), config.normal_neighbours)
+
+    @property
+    def tree(self) -> cKDTree:
+        """A KD-tree of the points (built on first use: the compiled kernels use grids)."""
+        if self._tree is None:
+            self._tree = cKDTree(self.points)
+        return self._tree
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -92,12 +104,33 @@ class ObservedCloud:
 
     def normals_at(self, idx) -> np.ndarray:
         """Normals at points ``idx``, each estimated once per observation (memoized)."""
-        idx = np.asarray(idx, dtype=np.int64)
-        new = np.array([i for i in np.unique(idx) if i not in self._normals], dtype=np.int64)
+        idx = np.asarray(idx, dtype=np.int64).reshape(-1)
+        n, known = self._normal_memo()
+        new = np.unique(idx[~known[idx]])
         if len(new):
-            n, _ = self.local_frames(new)
-            self._normals.update(zip(new.tolist(), n))
-        return np.array([self._normals[i] for i in idx.tolist()]).reshape(-1, 3)
+            n[new], _ = self.local_frames(new)
+            known[new] = True
+        return n[idx]
+
+    def _any_grid(self) -> "PointGrid":
+        """A point grid of the points (any radius: for k nearest neighbours)."""
+        return next((g for g in self._grids.values() if isinstance(g, PointGrid)), None) \
+            or self.point_grid(0.02)
+
+    def _normal_memo(self):
+        """(normals (N, 3), known (N,)): the memo of ``normals_at`` (the kernels fill it too)."""
+        memo = self._normals
+        if "n" not in memo:
+            memo["n"] = np.zeros((len(self.points), 3))
+            memo["known"] = np.zeros(len(self.points), bool)
+        return memo["n"], memo["known"]
+
+    def point_grid(self, radius: float) -> "PointGrid":
+        """The points in a ``PointGrid`` for exact neighbours within ``radius`` (memoized)."""
+        g = self._grids.get(radius)
+        if g is None:
+            g = self._grids[radius] = PointGrid(self.points, radius)
+        return g
 
     def occluded(self, q) -> np.ndarray:
         """Mask of points hidden from every camera (unknown space); none without cameras."""
@@ -108,14 +141,35 @@ class ObservedCloud:
             m &= b.occluded(q)
         return m
 
+    def hidden_fraction(self, samples, R, t) -> float:
+        """``occluded(samples @ R.T + t).mean()`` (0 without cameras), compiled."""
+        if not self.buffers or not len(samples):
+            return 0.0
+        s = np.ascontiguousarray(samples, float)
+        R, t = np.ascontiguousarray(R, float), np.ascontiguousarray(t, float)
+        m = None
+        for b in self.buffers:
+            o = K.occluded(s, R, t, *b.kernel_args())
+            m = o if m is None else m & o
+        return float(m.mean())
+
     def local_frames(self, idx=None, k: int | None = None):
         """Unit normals (facing the camera) and tangents (largest spread) at points ``idx``.
 
         Computed on demand: matching needs them only at its seed points.
         """
+        k = min(k or self.normal_neighbours, len(self.points))
+        if idx is not None and len(np.atleast_1d(idx)) <= 256:
+            # A few points (seeds, contacts): compiled, the same numbers (tests check).
+            g = self._any_grid()
+            sp, lo, cell, dims, starts, _, _, _ = g.args()
+            return K.knn_frames(g.points, np.asarray(idx, np.int64).reshape(-1), k, sp, lo,
+                                cell, dims, starts,
+                                np.ascontiguousarray(self.view_points, float).reshape(-1, 3),
+                                np.asarray(self.centroid, float))
         idx = np.arange(len(self.points)) if idx is None else np.asarray(idx)
         p = self.points[idx]
-        _, nn = self.tree.query(p, k=min(k or self.normal_neighbours, len(self.points)))
+        _, nn = self.tree.query(p, k=k)
         nn = nn.reshape(len(p), -1)
         nb = self.points[nn] - self.points[nn].mean(axis=1, keepdims=True)
         _, v = np.linalg.eigh(np.einsum("nki,nkj->nij", nb, nb))  # ascending
@@ -160,6 +214,15 @@ def voxel_downsample(p, h):
     ``floor(p / h)``: a point far away does not move the others' cells); ordered by cell."""
     if len(p) == 0:
         return p
+    a = _as_kernel_points(p)
+    v, n_finite, _, _, ok = K.crop_voxelize(a, _NO_BOX, _NO_BOX, False, False, False, 0.0,
+                                            float(h))
+    if ok and n_finite == len(a):
+        return v
+    return _voxel_downsample_numpy(p, h)
+
+
+def _voxel_downsample_numpy(p, h):
     ijk = np.floor(np.asarray(p) / h).astype(np.int64)
     ijk -= ijk.min(axis=0)  # for the key only: the cells stay those of the world grid
     key = (ijk[:, 0] * (ijk[:, 1].max() + 1) + ijk[:, 1]) * (ijk[:, 2].max() + 1) + ijk[:, 2]
@@ -168,6 +231,36 @@ def voxel_downsample(p, h):
     out = np.column_stack([np.bincount(inv, weights=p[:, a], minlength=len(cnt))
                            for a in range(3)])
     return out / cnt[:, None]
+
+
+_NO_BOX = np.zeros(3)
+
+
+def _as_kernel_points(p) -> np.ndarray:
+    """(N, 3) C-ordered float32 or float64 points (no copy when they are already)."""
+    a = np.asarray(p)
+    if a.dtype not in (np.float32, np.float64):
+        a = a.astype(float)
+    return np.ascontiguousarray(a.reshape(-1, 3))
+
+
+def crop_and_voxelize(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0, h=0.005):
+    """``voxel_downsample(crop_points(...)[0], h)`` in one pass over the raw points:
+    ``(voxels, counts, n_object_points)`` with ``counts`` as ``crop_points`` gives them.
+
+    The raw cloud may be float32 (a Drake ``PointCloud``'s ``xyzs().T``): it is read as
+    it is, never copied to float64.
+    """
+    a = _as_kernel_points(p_WQ)
+    use_lo, use_hi, use_table = lo is not None, hi is not None, table_z is not None
+    v, n_fin, n_box, n_obj, ok = K.crop_voxelize(
+        a, np.asarray(lo, float).reshape(3) if use_lo else _NO_BOX,
+        np.asarray(hi, float).reshape(3) if use_hi else _NO_BOX, use_lo, use_hi, use_table,
+        float(table_z) + float(table_margin) if use_table else 0.0, float(h))
+    if not ok:  # a cell index beyond int64 (no workspace given): the numpy code
+        p, counts = crop_points(p_WQ, lo, hi, table_z, table_margin)
+        return _voxel_downsample_numpy(p, h) if len(p) else p, counts, counts["object"]
+    return v, {"finite": int(n_fin), "in_workspace": int(n_box), "object": int(n_obj)}, int(n_obj)
 
 
 def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, seed: int = 0):
@@ -187,15 +280,16 @@ def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, s
             break
         # Inlier counts of every hypothesis on a subsample, the best one on all points.
         sub = p[rng.choice(len(p), min(len(p), 2000), replace=False)]
-        counts = (np.abs((sub[None] - tri[:, None, 0]) @ n[..., None])[..., 0]
-                  <= config.plane_tolerance).sum(axis=1)
+        counts = K.plane_inlier_counts(np.ascontiguousarray(sub), np.ascontiguousarray(tri[:, 0]),
+                                       np.ascontiguousarray(n), float(config.plane_tolerance))
         b = int(np.argmax(counts))
         inl = np.abs((p - tri[b, 0]) @ n[b]) <= config.plane_tolerance
         q = p[inl] - p[inl].mean(axis=0)
         if len(q) < config.min_points:
             break
         _, _, vt = np.linalg.svd(q[:: max(1, len(q) // 2000)], full_matrices=False)
-        span = np.percentile(q @ vt[:2].T, 98, axis=0) - np.percentile(q @ vt[:2].T, 2, axis=0)
+        lo_q, hi_q = np.percentile(q @ vt[:2].T, [2, 98], axis=0)
+        span = hi_q - lo_q
         if span.max() <= config.max_plane_extent:
             break  # the largest plane left is small enough to be (part of) an object
         p, dropped = p[~inl], dropped + int(inl.sum())
@@ -213,13 +307,14 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
     """
     config = config or ObservationConfig()
     lo, hi = (None, None) if workspace is None else workspace
-    p, counts = crop_points(p_WQ, lo, hi, table_z, config.table_margin)
+    # Crop and voxel-average in one pass: nothing else reads the raw points.
+    v, counts, n_object = crop_and_voxelize(p_WQ, lo, hi, table_z, config.table_margin,
+                                            config.voxel_size)
     counts["input"] = int(np.asarray(p_WQ).size // 3)
-    if len(p) < config.min_points:
+    if n_object < config.min_points:
         return None, counts
-    v = voxel_downsample(p, config.voxel_size)
     if config.outlier_min_points > 1 and len(v):
-        n_near = cKDTree(v).query_ball_point(v, config.outlier_radius, return_length=True)
+        n_near = K.count_within(v, float(config.outlier_radius))
         keep = n_near >= config.outlier_min_points
         counts["outliers"] = int((~keep).sum())
         v = v[keep]
@@ -227,7 +322,7 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
         v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:
         return None, counts
-    return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, len(p)), counts
+    return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, n_object), counts
 
 
 def surface_seeds(obs: ObservedCloud, n: int, shift_radius: float, start: int = 0):
@@ -241,22 +336,41 @@ def surface_seeds(obs: ObservedCloud, n: int, shift_radius: float, start: int = 
     seeds = farthest_point_seeds(obs.points, n, start)
     if shift_radius <= 0:
         return seeds
-    out = []
-    for i, nb in zip(seeds, obs.tree.query_ball_point(obs.points[seeds], shift_radius)):
-        _, j = obs.tree.query(obs.points[nb].mean(axis=0))
-        out.append(int(j))
-    return np.array(list(dict.fromkeys(out)))
+    out = K.shift_seeds(np.ascontiguousarray(obs.points, float), seeds, float(shift_radius))
+    return np.array(list(dict.fromkeys(out.tolist())))
 
 
 def farthest_point_seeds(p, n, start=0):
+    """Greedy farthest-point sampling of ``n`` of the points, from point ``start``."""
     n = min(n, len(p))
-    chosen = [start % len(p)]
-    d = np.linalg.norm(p - p[chosen[0]], axis=1)
-    for _ in range(n - 1):
-        i = int(np.argmax(d))
-        chosen.append(i)
-        d = np.minimum(d, np.linalg.norm(p - p[i], axis=1))
-    return np.array(chosen)
+    return K.farthest_points(np.ascontiguousarray(p, float), n, start % len(p))
+
+
+class PointGrid:
+    """Points sorted into cubic cells: exact nearest neighbours within ``radius`` for the
+    compiled kernels (their KD-tree), built in one pass. ``bounds``: also a lower bound
+    per cell on the distance to the points, which answers far queries at once (worth its
+    cost for grids queried often: the templates')."""
+
+    def __init__(self, points, radius: float, bounds: bool = False,
+                 cells_per_point: float = 1.0):
+        self.points = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
+        self.radius = float(radius)
+        # About this many cells per point in the points' box (the fastest queries on
+        # clouds and templates).
+        cell = K.grid_cell(self.points, self.radius, float(cells_per_point))
+        # Shells a query within radius looks at: ceil(radius / cell) + 1 (see _nearest).
+        cap = int(np.ceil(self.radius / cell)) + 2
+        sp, lo, cell, dims, starts, order, emin = K.build_grid(self.points, cell, K._MAX_CELLS,
+                                                               cap)
+        dlow = (K.cell_lower_bounds(sp, lo, cell, dims, starts, emin, self.radius) if bounds
+                else np.zeros(0))
+        self._args = (sp, lo, cell, dims, starts, order, emin, dlow)
+        self.cell = cell
+
+    def args(self) -> tuple:
+        """(sorted points, lo, cell, dims, starts, order, emin, dlow): what kernels take."""
+        return self._args
 
 
 # --- distance grids -------------------------------------------------------------------------------
@@ -310,12 +424,19 @@ class DistanceGrid:
         g.T, g.h = float(T), h
         g.lo = points.min(axis=0) - T - h  # one more cell, so the border is surely f = 1
         g.dims = np.ceil((points.max(axis=0) + T + h - g.lo) / h).astype(int) + 1
-        occ = np.ones(tuple(g.dims), bool)
-        ijk = np.rint((points - g.lo) / h).astype(int)
-        occ[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = False
-        d = ndimage.distance_transform_edt(occ, sampling=h)
-        g.values = np.minimum(d / T, 1.0).astype(np.float32)
+        ijk = np.rint((points - g.lo) / h).astype(np.int64)
+        # scipy's EDT of the empty cells, truncated at T: only cells within T of a point
+        # are visited (the same distances, between cell centres).
+        g.values = K.truncated_edt(ijk, g.dims.astype(np.int64), h, g.T)
         return g
+
+    def kernel_args(self) -> tuple:
+        """(values (flat), lo, h, dims) as the compiled lookups take them (float32)."""
+        k = getattr(self, "_kernel_args", None)
+        if k is None:
+            k = self._kernel_args = (self.values.ravel(), self.lo.astype(np.float32),
+                                     np.float32(self.h), np.asarray(self.dims, np.int64))
+        return k
 
 
 class DepthBuffer:
@@ -329,13 +450,20 @@ class DepthBuffer:
 
     def __init__(self, points, view, bin_rad: float = 0.01, margin: float = 0.01):
         self.view, self.bin, self.margin = np.asarray(view, float), float(bin_rad), float(margin)
-        az, el, r = self._polar(points)
-        self.lo = np.array([az.min(), el.min()]) - 2 * self.bin
-        ij = np.floor((np.column_stack([az, el]) - self.lo) / self.bin).astype(int)
-        self.shape = tuple(ij.max(axis=0) + 3)
-        buf = np.full(self.shape, np.inf)
-        np.minimum.at(buf, (ij[:, 0], ij[:, 1]), r)
-        self.buffer = ndimage.minimum_filter(buf, size=3, mode="constant", cval=np.inf)
+        # Compiled: the bins and ranges of the numpy code (_polar, np.minimum.at, a 3x3
+        # ndimage.minimum_filter), the same numbers.
+        lo, shape, self.buffer = K.depth_buffer(np.ascontiguousarray(points, float),
+                                                np.ascontiguousarray(self.view), self.bin)
+        self.lo, self.shape = lo, (int(shape[0]), int(shape[1]))
+
+    def kernel_args(self) -> tuple:
+        """(view, lo, bin, shape, buffer, margin) as ``_plan_kernels.occluded`` takes them."""
+        k = self.__dict__.get("_kernel_args")
+        if k is None:
+            k = self._kernel_args = (self.view, np.asarray(self.lo, float), self.bin,
+                                     np.asarray(self.shape, np.int64),
+                                     np.ascontiguousarray(self.buffer, float), self.margin)
+        return k
 
     def _polar(self, q):
         d = np.asarray(q, float) - self.view

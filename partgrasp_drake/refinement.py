@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
+from . import _plan_kernels as K
 from .observation import ObservedCloud
-from .scoring import visible
+from .scoring import _observation_args
 from .templates import PreparedTemplate
 
 
@@ -25,33 +25,14 @@ def refine_icp(pt: PreparedTemplate, obs: ObservedCloud, R, t, config):
     Correspondences closer than T both ways (observed points in the ROI to the
     template; visible template points to the cloud). Stops after
     ``config.icp_iterations`` or when a step moves less than ``icp_tolerance``.
+    Only observed points that can come near the ROI during refinement are seen:
+    those within the ROI's reach (grown by ``icp_reach_margin``) of its centre.
+    Compiled (``_plan_kernels.refine_icp``; tests/plan_reference.py keeps the numpy code).
     """
-    T = config.T
-    c, he = np.asarray(pt.roi.center), np.asarray(pt.roi.half_extents) + T
-    # Only observed points that can come near the ROI during refinement matter.
-    near = obs.tree.query_ball_point(R @ c + t, np.linalg.norm(he) + config.icp_reach_margin)
-    O = obs.points[near]
-    if len(O) < 6:
-        return R, t
-    o_tree = cKDTree(O)
-    P, N = pt.icp_points, pt.icp_normals
-    for _ in range(config.icp_iterations):
-        p_G = (O - t) @ R
-        o_idx = np.flatnonzero(np.all(np.abs(p_G - c) <= he, axis=1))
-        d1, j1 = pt.tree.query(p_G[o_idx], k=1, distance_upper_bound=T)
-        ok1 = np.isfinite(d1)
-        p_W = P @ R.T + t
-        vis = np.flatnonzero(visible(N @ R.T, p_W, obs.view_points))
-        d2, j2 = o_tree.query(p_W[vis], k=1, distance_upper_bound=T)
-        ok2 = np.isfinite(d2)
-        A = np.vstack([pt.template.points[j1[ok1]], P[vis[ok2]]])  # template points, in G
-        B = np.vstack([O[o_idx[ok1]], O[j2[ok2]]])                 # their matches, in W
-        if len(A) < 6:
-            break
-        R_new, t_new = kabsch(A, B)
-        done = (np.linalg.norm(t_new - t) < config.icp_tolerance
-                and np.abs(R_new - R).max() < config.icp_tolerance)
-        R, t = R_new, t_new
-        if done:
-            break
-    return R, t
+    T = float(config.T)
+    c, he = np.asarray(pt.roi.center, float), np.asarray(pt.roi.half_extents, float) + T
+    reach = float(np.linalg.norm(he) + config.icp_reach_margin)
+    _, views, grid, _ = _observation_args(obs, T)
+    return K.refine_icp(np.ascontiguousarray(R, float), np.ascontiguousarray(t, float),
+                        c, he, reach, *pt.point_grid(T).args(), pt.icp_points, pt.icp_normals,
+                        views, *grid, T, int(config.icp_iterations), float(config.icp_tolerance))

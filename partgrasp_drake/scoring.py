@@ -10,16 +10,19 @@ the pose; a template point ``p`` counts only if its normal faces one of the
 view points (all count when none is known: the paper's symmetric d).
 ``prescore`` estimates it for many poses at once on tabulated fields;
 ``score_pose`` computes it for one. ``grasp_contacts`` looks at where the
-pads would close. Pure numpy/scipy.
+pads would close. The loops over points and poses are compiled
+(``_plan_kernels``; tests/plan_reference.py keeps the numpy code they replaced).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property, lru_cache
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+from . import _plan_kernels as K
 from .gripper import GripperModel
 from .observation import DistanceGrid, ObservedCloud, voxel_downsample
 from .templates import PreparedTemplate, Template
@@ -53,27 +56,55 @@ def in_gripper(p_G, width, gripper: GripperModel) -> np.ndarray:
     return in_palm | in_finger
 
 
+def _views(obs: ObservedCloud) -> np.ndarray:
+    return np.ascontiguousarray(obs.view_points, float).reshape(-1, 3)
+
+
+@lru_cache(maxsize=4096)
+def _gripper_boxes(gripper: GripperModel, width: float) -> np.ndarray:
+    """``in_gripper``'s boxes at ``width`` packed for the kernels: palm half extents, palm
+    centre z, finger centre |x|, finger half extents, finger centre z."""
+    palm, finger, _ = gripper.boxes(gripper.clip_width(width))
+    out = np.array([*palm.half_extents, palm.center[2], abs(finger.center[0]),
+                    *finger.half_extents, finger.center[2]], float)
+    out.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=4096)
+def _gripper_corners(gripper: GripperModel, width: float) -> np.ndarray:
+    """The corners (24, 3) of the palm and finger boxes at ``width`` (clipped)."""
+    out = np.vstack([b.corners() for b in gripper.boxes(gripper.clip_width(width))])
+    out.setflags(write=False)
+    return out
+
+
+@lru_cache(maxsize=64)
+def _gripper_scalars(gripper: GripperModel) -> np.ndarray:
+    out = np.array([gripper.pad_width_y, gripper.finger_base_z, gripper.tip_z, gripper.stroke,
+                    gripper.pad_length_z, gripper.pad_inset, gripper.finger_thickness_x], float)
+    out.setflags(write=False)
+    return out
+
+
 class CoarseView:
     """The observation for the pre-score: a coarse point subset and f to the fine cloud."""
 
     def __init__(self, obs: ObservedCloud, config):
         self.points = voxel_downsample(obs.points, config.coarse_voxel_size)
         self.points32 = np.vstack([self.points, [[_FAR] * 3]]).astype(np.float32)
-        self.tree = cKDTree(self.points)
         # Each coarse point stands for this many fine ones (keeps the score's balance).
         self.weight = len(obs.points) / len(self.points)
         self.grid = DistanceGrid.from_edt(obs.points, config.T, config.observed_grid_size)
 
+    @cached_property
+    def tree(self) -> cKDTree:
+        return cKDTree(self.points)
+
     def sorted_neighbourhoods(self, centres, radius) -> "Neighbourhoods":
         """The coarse points within ``radius`` of each centre, nearest first."""
-        lists = self.tree.query_ball_point(centres, radius)
-        k = max(1, max(len(x) for x in lists))
-        idx = np.full((len(lists), k), len(self.points), dtype=np.int64)
-        dist = np.full((len(lists), k), np.inf)
-        for i, x in enumerate(lists):
-            d = np.linalg.norm(self.points[x] - centres[i], axis=1)
-            o = np.argsort(d, kind="stable")
-            idx[i, :len(x)], dist[i, :len(x)] = np.asarray(x, np.int64)[o], d[o]
+        idx, dist = K.sorted_neighbourhoods(self.points, np.ascontiguousarray(centres, float),
+                                            float(radius))
         return Neighbourhoods(idx, dist, len(self.points))
 
 
@@ -155,23 +186,13 @@ def prescore_visible_all(stack: TemplateStack, view: CoarseView, frames, seed_po
     ``seed_points`` (H/4, 3) the seeds; a template's hypothesis h has rotation
     ``frames[h] @ anchor_frame.T`` and puts its anchor on the seed.
     """
-    F = frames.astype(np.float32)
-    A = stack.frames.astype(np.float32)
-    Rs = np.matmul(F[None], np.swapaxes(A, 1, 2)[:, None])                  # (T, H, 3, 3)
-    seeds = np.tile(seed_points, (4, 1)).astype(np.float32)                   # (H, 3)
-    ts = seeds[None] - np.matmul(Rs, stack.anchors.astype(np.float32)[:, None, :, None])[..., 0]
-    Rt = np.swapaxes(Rs, 2, 3)
-    p_W = np.matmul(stack.points[:, None], Rt) + ts[:, :, None, :]           # (T, H, P, 3)
-    n_W = np.matmul(stack.normals[:, None], Rt)
-    vis = visible(n_W, p_W, views) & (stack.weight[:, None, :] > 0)
-    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=2)
-    n = vis.sum(axis=2)
-    cost = np.where(n > 0, f / np.maximum(n, 1), 1.0)
-    if config.upright_weight:
-        up_z = (Rs[:, :, 2, :] * stack.up.astype(np.float32)[:, None, :]).sum(axis=2)
-        has_up = np.any(stack.up != 0, axis=1)[:, None]
-        cost = cost + np.where(has_up, config.upright_weight * (1 - np.abs(up_z)), 0.0)
-    return cost
+    f32 = np.float32
+    return K.prescore_visible_all(
+        np.ascontiguousarray(frames, f32), np.ascontiguousarray(stack.frames, f32),
+        np.ascontiguousarray(seed_points, f32), np.ascontiguousarray(stack.anchors, f32),
+        stack.points, stack.normals, stack.weight, np.ascontiguousarray(views, float).reshape(-1, 3),
+        *view.grid.kernel_args(), float(config.upright_weight),
+        np.ascontiguousarray(stack.up, f32), np.any(stack.up != 0, axis=1))
 
 
 def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neighbours,
@@ -179,27 +200,21 @@ def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neig
     """Approximate fit cost of template ``pt`` for H poses at once (Rs (H,3,3), ts (H,3)).
 
     ``neighbours`` (H, K) are the coarse observed points that can fall in the
-    ROI (or the gripper) of each pose; the others cannot change its score.
+    ROI (or the gripper) of each pose (index ``len(view.points)``: none); the others
+    cannot change its score. ``neighbours`` may also have one row per seed (S, K), used
+    by hypotheses h, h + S, ... (the four turns of ``PartMatcher._seed_frames``).
     """
-    Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
-    p_G = np.matmul(view.points32[neighbours] - ts32[:, None, :], Rs32)
+    f32 = np.float32
     c, he = pt.roi.center, pt.roi.half_extents
-    in_roi = ((np.abs(p_G[..., 0] - np.float32(c[0])) <= np.float32(he[0]))
-              & (np.abs(p_G[..., 1] - np.float32(c[1])) <= np.float32(he[1]))
-              & (np.abs(p_G[..., 2] - np.float32(c[2])) <= np.float32(he[2])))
-    f_o = np.where(in_roi, pt.grid.lookup(p_G), 0.0).sum(axis=1) * view.weight
-    n_o = in_roi.sum(axis=1) * view.weight
-    hit = in_gripper(p_G, pt.template.width, gripper).sum(axis=1) * view.weight
-    Rt = np.transpose(Rs32, (0, 2, 1))
-    p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
-    n_W = np.matmul(pt.sub_normals32[None], Rt)
-    vis = visible(n_W, p_W, views)
     scale = len(pt.template.points) / len(pt.sub_points)
-    f_p = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1) * scale
-    n_v = vis.sum(axis=1) * scale
-    denom = n_o + n_v
-    cost = (f_o + f_p + config.collision_weight * hit) / np.maximum(denom, 1e-9)
-    return np.where(denom > 0, cost, 1.0) + upright_penalty(pt.template, Rs, config)
+    return K.prescore(
+        view.points32, np.ascontiguousarray(neighbours, np.int64),
+        np.ascontiguousarray(Rs, f32), np.ascontiguousarray(ts, f32),
+        np.array([f32(c[0]), f32(c[1]), f32(c[2])]), np.array([f32(he[0]), f32(he[1]), f32(he[2])]),
+        *pt.grid.kernel_args(), _gripper_boxes(gripper, pt.template.width), float(view.weight),
+        pt.sub_points32, pt.sub_normals32, np.ascontiguousarray(views, float).reshape(-1, 3),
+        *view.grid.kernel_args(), float(scale), float(config.collision_weight),
+        np.ascontiguousarray(upright_penalty(pt.template, Rs, config), float))
 
 
 @dataclass
@@ -212,39 +227,67 @@ class Fit:
 def score_pose(pt: PreparedTemplate, obs: ObservedCloud, R, t, config, gripper: GripperModel,
                width=None) -> Fit:
     """The exact fit cost of template ``pt`` with G at (R, t) in W (see the module doc)."""
-    T = config.T
     width = pt.template.width if width is None else width
-    p_G = (obs.points - t) @ R
-    o = p_G[pt.roi.contains(p_G)]
-    d_o, _ = pt.tree.query(o, k=1, distance_upper_bound=T)
-    cost = np.minimum(d_o / T, 1.0).sum()
-    # The template side is estimated on its ICP subsample, scaled to all its points.
-    P, N = pt.icp_points, pt.icp_normals
-    scale = len(pt.template.points) / len(P)
-    p_W, n_W = P @ R.T + t, N @ R.T
-    vis = visible(n_W, p_W, obs.view_points)
-    d_p, _ = obs.tree.query(p_W[vis], k=1, distance_upper_bound=T)
-    cost += np.minimum(d_p / T, 1.0).sum() * scale
-    cost += config.collision_weight * in_gripper(p_G, width, gripper).sum()
-    n_vis = vis.sum() * scale
-    denom = len(o) + n_vis
-    return Fit(float(cost / denom) if denom > 0 else 1.0, int(len(o)), int(round(n_vis)))
+    return _fit(pt, obs, R, t, config, gripper, float(width))[0]
+
+
+def _fit(pt: PreparedTemplate, obs: ObservedCloud, R, t, config, gripper: GripperModel,
+         score_width: float = -1.0):
+    """``(Fit, clearance, width, alignment)``: ``grasp_contacts`` and then ``score_pose`` at
+    ``score_width`` (< 0: at the width ``grasp_contacts`` opens to), in one compiled pass."""
+    T = float(config.T)
+    tpre, tpost = _template_args(pt, T, gripper)
+    points, views, grid, memo = _observation_args(obs, T)
+    fit, n_o, n_vis, clearance, width, alignment = K.fit_pose(
+        points, np.ascontiguousarray(R, float), np.ascontiguousarray(t, float), *tpre, views,
+        *grid, T, float(config.collision_weight), *tpost, float(config.clearance),
+        float(config.contact_tolerance), bool(config.adapt_width), float(score_width), *memo)
+    return (Fit(float(fit), int(n_o), int(round(n_vis))), float(clearance), float(width),
+            float(alignment))
+
+
+def _template_args(pt: PreparedTemplate, T: float, gripper: GripperModel):
+    """What ``fit_pose`` and ``refine_icp`` take of a template, computed once per template
+    (and gripper): ROI, point grid, ICP subsample, scale; the gripper's boxes."""
+    memo = pt.__dict__.setdefault("_kernel_args", {})
+    key = (T, id(gripper))
+    hit = memo.get(key)
+    if hit is None or hit[0] is not gripper:
+        # The template side is estimated on its ICP subsample, scaled to all its points.
+        scale = len(pt.template.points) / len(pt.icp_points)
+        tpre = (np.asarray(pt.roi.center, float), np.asarray(pt.roi.half_extents, float),
+                *pt.point_grid(T).args(), pt.icp_points, pt.icp_normals, float(scale))
+        tpost = (_gripper_boxes(gripper, pt.template.width), _gripper_scalars(gripper),
+                 gripper.clip_width(pt.template.width))
+        hit = memo[key] = (gripper, tpre, tpost)
+    return hit[1], hit[2]
+
+
+def _observation_args(obs: ObservedCloud, T: float):
+    """What the kernels take of an observation: points, view points, the point grid and the
+    normals' memo (normals, known, neighbours, centroid); once per observation."""
+    key = ("kernel_args", T)
+    hit = obs._grids.get(key)
+    if hit is None:
+        g = obs.point_grid(T)
+        n, known = obs._normal_memo()
+        hit = obs._grids[key] = (
+            g.points, _views(obs), g.args(),
+            (n, known, int(min(obs.normal_neighbours, len(obs.points))),
+             np.asarray(obs.centroid, float)))
+    return hit
 
 
 def collision_free(points, Rs, ts, width, config, gripper: GripperModel, table_z,
                    pregrasp_distance: float) -> np.ndarray:
     """Mask of poses whose gripper holds (almost) no observed point and clears the table,
     at the grasp and at the pre-grasp (a cheap version of the filter's main checks)."""
-    p_G = np.matmul((points[None] - ts[:, None, :]).astype(np.float32),
-                    Rs.astype(np.float32))
-    ok = in_gripper(p_G, width, gripper).sum(axis=1) <= config.max_points_in_gripper
-    if table_z is not None:
-        pts = np.vstack([b.corners() for b in gripper.boxes(gripper.clip_width(width))])
-        pre = pts - [0.0, 0.0, pregrasp_distance]
-        for q in (pts, pre):  # world z of the box corners: q . (row z of R) + t_z
-            lowest = (np.einsum("nj,hj->hn", q, Rs[:, 2, :]) + ts[:, 2:3]).min(axis=1)
-            ok &= lowest > table_z
-    return ok
+    # World z of the box corners at the grasp and the pre-grasp: q . (row z of R) + t_z.
+    return K.collision_free(np.ascontiguousarray(points, float), np.ascontiguousarray(Rs, float),
+                            np.ascontiguousarray(ts, float), _gripper_boxes(gripper, width),
+                            int(config.max_points_in_gripper), table_z is not None,
+                            float(table_z) if table_z is not None else 0.0,
+                            _gripper_corners(gripper, width), float(pregrasp_distance))
 
 
 def grasp_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
@@ -258,29 +301,5 @@ def grasp_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
     the pads close square onto the surface, small when they would squeeze an
     edge or a corner.
     """
-    tol = config.contact_tolerance
-    p_G = (obs.points - t) @ R
-    between = np.flatnonzero((np.abs(p_G[:, 1]) <= gripper.pad_width_y / 2 + tol)
-                             & (p_G[:, 2] >= gripper.finger_base_z)
-                             & (p_G[:, 2] <= gripper.tip_z)
-                             & (np.abs(p_G[:, 0]) <= gripper.stroke / 2))
-    width = gripper.clip_width(pt.template.width)
-    if len(between) == 0:
-        return width / 2, width, 0.0
-    x = p_G[between, 0]
-    half_span = float(np.max(np.abs(x)))
-    if config.adapt_width and half_span + config.clearance > width / 2:
-        width = min(gripper.stroke, 2 * (half_span + config.clearance))
-    at_pads = np.abs(p_G[between, 2]) <= gripper.pad_length_z / 2 + tol
-    sides = []
-    for side in (x < 0, x > 0):
-        m = side & at_pads
-        if m.any():
-            xs = x[m]
-            extreme = np.abs(xs) >= np.abs(xs).max() - tol  # the first surface each pad meets
-            sides.append(between[np.flatnonzero(m)[extreme]])
-    if not sides:
-        return width / 2 - half_span, width, 0.0
-    # The better side counts: a single view often shows only the rim of the far face.
-    alignment = [float(np.mean(np.abs(obs.normals_at(idx) @ R[:, 0]))) for idx in sides]
-    return width / 2 - half_span, width, float(np.max(alignment))
+    _, clearance, width, alignment = _fit(pt, obs, R, t, config, gripper)
+    return clearance, width, alignment

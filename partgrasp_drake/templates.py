@@ -5,8 +5,8 @@ grasp it predicts. The part planner's templates are the dictionary's
 prototypes; the template baselines use every training candidate
 (``per-example``) or each demonstrated grasp's whole object
 (``whole-object``). ``prepare_template`` builds what matching needs of a
-template (KD-tree, distance field, subsamples, anchor): once per planner,
-never per plan.
+template (KD-tree, point grid, distance field, subsamples, anchor): once per
+planner, never per plan.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .observation import DistanceGrid
+from .observation import DistanceGrid, PointGrid
 from .parts import ROI
 
 
@@ -89,13 +89,25 @@ class PreparedTemplate:
     anchor_frame: np.ndarray      # columns: tangent, normal x tangent, normal (normal faces palm)
 
     def __post_init__(self):
-        self.sub_points32 = self.sub_points.astype(np.float32)
-        self.sub_normals32 = self.sub_normals.astype(np.float32)
+        self.sub_points32 = np.ascontiguousarray(self.sub_points, np.float32)
+        self.sub_normals32 = np.ascontiguousarray(self.sub_normals, np.float32)
+        self.icp_points = np.ascontiguousarray(self.icp_points, float)
+        self.icp_normals = np.ascontiguousarray(self.icp_normals, float)
+        self._grids = {}
         # Farthest ROI corner from the anchor. (The pre-score sees collisions with the
         # gripper only inside this reach; the exact score and the filter see all.)
         signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
         pts = np.asarray(self.roi.center) + signs * np.asarray(self.roi.half_extents)
         self.reach = float(np.max(np.linalg.norm(pts - self.anchor, axis=1)))
+
+    def point_grid(self, radius: float) -> PointGrid:
+        """All template points in a ``PointGrid`` (exact neighbours within ``radius``), built
+        once: ``prepare_template`` builds the one for its config's T."""
+        g = self._grids.get(radius)
+        if g is None:
+            g = self._grids[radius] = PointGrid(self.template.points, radius, bounds=True,
+                                                cells_per_point=0.5)
+        return g
 
 
 def template_anchor(points, normals, axis_tolerance: float = 0.01, radius: float = 0.025):
@@ -132,5 +144,7 @@ def prepare_template(t: Template, config, rng) -> PreparedTemplate:
                            config.anchor_radius)
     tree = cKDTree(t.points)
     grid = DistanceGrid(t.points, config.T, config.grid_size, tree)
-    return PreparedTemplate(t, roi, tree, grid, t.points[sub], t.normals[sub],
-                            t.points[icp], t.normals[icp], a, F)
+    pt = PreparedTemplate(t, roi, tree, grid, t.points[sub], t.normals[sub],
+                          t.points[icp], t.normals[icp], a, F)
+    pt.point_grid(config.T)  # exact nearest template points for ICP and the exact score
+    return pt

@@ -1,0 +1,547 @@
+"""The planning code as it was before the compiled kernels (commit d6ef519), kept as
+the reference that tests/test_plan_kernels.py checks the fast paths against.
+
+Functions are verbatim copies (only ``DistanceGrid.from_edt`` became
+``distance_grid_from_edt``, ``CoarseView`` the reference view below, and
+normals are computed without the memo); ``ReferenceMatcher`` is ``PartMatcher``
+with its old ``match``, ``_shortlist``, ``_polish`` and ``_candidate``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+from scipy.spatial import cKDTree
+
+from partgrasp_drake.candidates import GraspCandidate
+from partgrasp_drake.gripper import GripperModel
+from partgrasp_drake.matching import PartMatcher, _rot_z
+from partgrasp_drake.observation import DistanceGrid, ObservationConfig, ObservedCloud
+from partgrasp_drake.scoring import Fit, Neighbourhoods, TemplateStack, upright_penalty
+from partgrasp_drake.templates import PreparedTemplate
+
+
+def normals_at(obs, idx):
+    """``ObservedCloud.normals_at`` without the memo (the same values)."""
+    n, _ = obs.local_frames(np.asarray(idx, dtype=np.int64))
+    return n.reshape(-1, 3)
+
+
+# --- partgrasp_drake/observation.py: crop_points (as at d6ef519)
+def crop_points(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0):
+    """Finite points inside the box [lo, hi] and above the table: ``(points, counts)``.
+
+    ``counts`` has ``finite`` (finite points), ``in_workspace`` (of those, inside the
+    box) and ``object`` (of those, above the table). Comparisons are False for NaN,
+    so the box test drops most invalid pixels in the same pass.
+    """
+    p = np.asarray(p_WQ, dtype=float).reshape(-1, 3)
+    finite = np.all(np.isfinite(p), axis=1)
+    keep = finite.copy()
+    if lo is not None:
+        keep &= np.all(p >= np.asarray(lo, float), axis=1)
+    if hi is not None:
+        keep &= np.all(p <= np.asarray(hi, float), axis=1)
+    n_ws = int(keep.sum())
+    if table_z is not None:
+        keep &= p[:, 2] > table_z + table_margin
+    return p[keep], {"finite": int(finite.sum()), "in_workspace": n_ws, "object": int(keep.sum())}
+
+
+# --- partgrasp_drake/observation.py: voxel_downsample (as at d6ef519)
+def voxel_downsample(p, h):
+    """Centroid of the points in each occupied cell of the world-aligned h grid (cells
+    ``floor(p / h)``: a point far away does not move the others' cells); ordered by cell."""
+    if len(p) == 0:
+        return p
+    ijk = np.floor(np.asarray(p) / h).astype(np.int64)
+    ijk -= ijk.min(axis=0)  # for the key only: the cells stay those of the world grid
+    key = (ijk[:, 0] * (ijk[:, 1].max() + 1) + ijk[:, 1]) * (ijk[:, 2].max() + 1) + ijk[:, 2]
+    _, inv, cnt = np.unique(key, return_inverse=True, return_counts=True)
+    # bincount sums per cell ~20x faster than np.add.at on millions of points.
+    out = np.column_stack([np.bincount(inv, weights=p[:, a], minlength=len(cnt))
+                           for a in range(3)])
+    return out / cnt[:, None]
+
+
+# --- partgrasp_drake/observation.py: remove_large_planes (as at d6ef519)
+def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, seed: int = 0):
+    """``p`` without the inliers of planes wider than ``config.max_plane_extent``: the
+    points left and how many were dropped. RANSAC, seeded: the same cloud, the same result."""
+    rng = np.random.default_rng(seed)
+    dropped = 0
+    for _ in range(config.max_planes):
+        if len(p) < 3 * config.min_points:
+            break
+        tri = p[rng.integers(0, len(p), (n_hypotheses, 3))]
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        norm = np.linalg.norm(n, axis=1)
+        ok = norm > 1e-9
+        n, tri = n[ok] / norm[ok, None], tri[ok]
+        if not len(n):
+            break
+        # Inlier counts of every hypothesis on a subsample, the best one on all points.
+        sub = p[rng.choice(len(p), min(len(p), 2000), replace=False)]
+        counts = (np.abs((sub[None] - tri[:, None, 0]) @ n[..., None])[..., 0]
+                  <= config.plane_tolerance).sum(axis=1)
+        b = int(np.argmax(counts))
+        inl = np.abs((p - tri[b, 0]) @ n[b]) <= config.plane_tolerance
+        q = p[inl] - p[inl].mean(axis=0)
+        if len(q) < config.min_points:
+            break
+        _, _, vt = np.linalg.svd(q[:: max(1, len(q) // 2000)], full_matrices=False)
+        span = np.percentile(q @ vt[:2].T, 98, axis=0) - np.percentile(q @ vt[:2].T, 2, axis=0)
+        if span.max() <= config.max_plane_extent:
+            break  # the largest plane left is small enough to be (part of) an object
+        p, dropped = p[~inl], dropped + int(inl.sum())
+    return p, dropped
+
+
+# --- partgrasp_drake/observation.py: observe (as at d6ef519)
+def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, workspace=None,
+            view_points=(), occlusion: bool = True):
+    """The object points of a raw cloud as an ``ObservedCloud``: ``(obs, counts)``.
+
+    ``workspace`` is a (lo, hi) box in W (None: everything); points outside it,
+    non-finite points and points at or below the table are dropped, the rest
+    voxel-averaged. ``obs`` is None when fewer than ``config.min_points`` remain;
+    ``counts`` (see ``crop_points``, plus ``input``) says where the points went.
+    """
+    config = config or ObservationConfig()
+    lo, hi = (None, None) if workspace is None else workspace
+    p, counts = crop_points(p_WQ, lo, hi, table_z, config.table_margin)
+    counts["input"] = int(np.asarray(p_WQ).size // 3)
+    if len(p) < config.min_points:
+        return None, counts
+    v = voxel_downsample(p, config.voxel_size)
+    if config.outlier_min_points > 1 and len(v):
+        n_near = cKDTree(v).query_ball_point(v, config.outlier_radius, return_length=True)
+        keep = n_near >= config.outlier_min_points
+        counts["outliers"] = int((~keep).sum())
+        v = v[keep]
+    if config.max_plane_extent > 0 and len(v) >= config.min_points:
+        v, counts["background"] = remove_large_planes(v, config)
+    if len(v) < config.min_points:
+        return None, counts
+    return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, len(p)), counts
+
+
+# --- partgrasp_drake/observation.py: surface_seeds (as at d6ef519)
+def surface_seeds(obs: ObservedCloud, n: int, shift_radius: float, start: int = 0):
+    """Seed points spread over the cloud and moved off its rims.
+
+    Farthest-point sampling spreads the seeds but favours extremities (a
+    handle's far corner); templates are anchored at face centres, so each seed
+    is moved to the observed point nearest the centroid of its neighbourhood
+    (one mean-shift step of radius ``shift_radius``).
+    """
+    seeds = farthest_point_seeds(obs.points, n, start)
+    if shift_radius <= 0:
+        return seeds
+    out = []
+    for i, nb in zip(seeds, obs.tree.query_ball_point(obs.points[seeds], shift_radius)):
+        _, j = obs.tree.query(obs.points[nb].mean(axis=0))
+        out.append(int(j))
+    return np.array(list(dict.fromkeys(out)))
+
+
+# --- partgrasp_drake/observation.py: farthest_point_seeds (as at d6ef519)
+def farthest_point_seeds(p, n, start=0):
+    n = min(n, len(p))
+    chosen = [start % len(p)]
+    d = np.linalg.norm(p - p[chosen[0]], axis=1)
+    for _ in range(n - 1):
+        i = int(np.argmax(d))
+        chosen.append(i)
+        d = np.minimum(d, np.linalg.norm(p - p[i], axis=1))
+    return np.array(chosen)
+
+
+# --- partgrasp_drake/observation.py: DistanceGrid.from_edt
+def distance_grid_from_edt(points, T, h, max_cells: int = 2_000_000) -> "DistanceGrid":
+    cls = DistanceGrid
+    """The same table from a Euclidean distance transform of the points' cells:
+    faster to build, distances measured between cell centres (for pre-scores).
+
+    The grid spans the points' box: when that would exceed ``max_cells`` (points
+    spread over much of the workspace), the cells grow instead, so that time and
+    memory stay bounded whatever the cloud (the pre-score gets coarser; the exact
+    score does not use this grid).
+    """
+    g = object.__new__(cls)
+    extent = points.max(axis=0) - points.min(axis=0) + 2 * (T + h)
+    h = max(float(h), float(np.prod(extent) / max_cells) ** (1 / 3))
+    g.T, g.h = float(T), h
+    g.lo = points.min(axis=0) - T - h  # one more cell, so the border is surely f = 1
+    g.dims = np.ceil((points.max(axis=0) + T + h - g.lo) / h).astype(int) + 1
+    occ = np.ones(tuple(g.dims), bool)
+    ijk = np.rint((points - g.lo) / h).astype(int)
+    occ[ijk[:, 0], ijk[:, 1], ijk[:, 2]] = False
+    d = ndimage.distance_transform_edt(occ, sampling=h)
+    g.values = np.minimum(d / T, 1.0).astype(np.float32)
+    return g
+
+
+# --- partgrasp_drake/scoring.py: visible (as at d6ef519)
+def visible(n_W, p_W, views) -> np.ndarray:
+    """Mask of points whose normal faces at least one view point (all, if none are known)."""
+    if len(views) == 0:
+        return np.ones(p_W.shape[:-1], bool)
+    vis = np.zeros(p_W.shape[:-1], bool)
+    for v in views:
+        vis |= np.einsum("...j,...j->...", n_W, v - p_W) > 0
+    return vis
+
+
+# --- partgrasp_drake/scoring.py: in_gripper (as at d6ef519)
+def in_gripper(p_G, width, gripper: GripperModel) -> np.ndarray:
+    """Mask of points (..., 3) inside the solid gripper (palm, fingers) opened to ``width``.
+
+    Uses that the boxes are axis-aligned in G and the fingers mirror each other in x.
+    """
+    palm, finger, _ = gripper.boxes(gripper.clip_width(width))
+    ax, ay, z = np.abs(p_G[..., 0]), np.abs(p_G[..., 1]), p_G[..., 2]
+    in_palm = ((ax <= palm.half_extents[0]) & (ay <= palm.half_extents[1])
+               & (np.abs(z - palm.center[2]) <= palm.half_extents[2]))
+    in_finger = ((np.abs(ax - abs(finger.center[0])) <= finger.half_extents[0])
+                 & (ay <= finger.half_extents[1])
+                 & (np.abs(z - finger.center[2]) <= finger.half_extents[2]))
+    return in_palm | in_finger
+
+
+# --- partgrasp_drake/scoring.py: prescore_visible (as at d6ef519)
+def prescore_visible(pt: PreparedTemplate, view: CoarseView, Rs, ts, config,
+                     views) -> np.ndarray:
+    """The template-to-cloud half of ``prescore`` alone, per pose: the mean truncated cost
+    of the template's visible pre-score points to the observed cloud, plus the upright
+    penalty (a cheap ranking of which templates can fit at all)."""
+    Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
+    Rt = np.transpose(Rs32, (0, 2, 1))
+    p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
+    vis = visible(np.matmul(pt.sub_normals32[None], Rt), p_W, views)
+    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1)
+    n = vis.sum(axis=1)
+    return np.where(n > 0, f / np.maximum(n, 1), 1.0) + upright_penalty(pt.template, Rs, config)
+
+
+# --- partgrasp_drake/scoring.py: prescore_visible_all (as at d6ef519)
+def prescore_visible_all(stack: TemplateStack, view: CoarseView, frames, seed_points, config,
+                         views) -> np.ndarray:
+    """``prescore_visible`` of every template at every seed hypothesis at once: (T, H).
+
+    ``frames`` (H, 3, 3) are the seed frames (``PartMatcher._seed_frames``) and
+    ``seed_points`` (H/4, 3) the seeds; a template's hypothesis h has rotation
+    ``frames[h] @ anchor_frame.T`` and puts its anchor on the seed.
+    """
+    F = frames.astype(np.float32)
+    A = stack.frames.astype(np.float32)
+    Rs = np.matmul(F[None], np.swapaxes(A, 1, 2)[:, None])                  # (T, H, 3, 3)
+    seeds = np.tile(seed_points, (4, 1)).astype(np.float32)                   # (H, 3)
+    ts = seeds[None] - np.matmul(Rs, stack.anchors.astype(np.float32)[:, None, :, None])[..., 0]
+    Rt = np.swapaxes(Rs, 2, 3)
+    p_W = np.matmul(stack.points[:, None], Rt) + ts[:, :, None, :]           # (T, H, P, 3)
+    n_W = np.matmul(stack.normals[:, None], Rt)
+    vis = visible(n_W, p_W, views) & (stack.weight[:, None, :] > 0)
+    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=2)
+    n = vis.sum(axis=2)
+    cost = np.where(n > 0, f / np.maximum(n, 1), 1.0)
+    if config.upright_weight:
+        up_z = (Rs[:, :, 2, :] * stack.up.astype(np.float32)[:, None, :]).sum(axis=2)
+        has_up = np.any(stack.up != 0, axis=1)[:, None]
+        cost = cost + np.where(has_up, config.upright_weight * (1 - np.abs(up_z)), 0.0)
+    return cost
+
+
+# --- partgrasp_drake/scoring.py: prescore (as at d6ef519)
+def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neighbours,
+             gripper: GripperModel) -> np.ndarray:
+    """Approximate fit cost of template ``pt`` for H poses at once (Rs (H,3,3), ts (H,3)).
+
+    ``neighbours`` (H, K) are the coarse observed points that can fall in the
+    ROI (or the gripper) of each pose; the others cannot change its score.
+    """
+    Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
+    p_G = np.matmul(view.points32[neighbours] - ts32[:, None, :], Rs32)
+    c, he = pt.roi.center, pt.roi.half_extents
+    in_roi = ((np.abs(p_G[..., 0] - np.float32(c[0])) <= np.float32(he[0]))
+              & (np.abs(p_G[..., 1] - np.float32(c[1])) <= np.float32(he[1]))
+              & (np.abs(p_G[..., 2] - np.float32(c[2])) <= np.float32(he[2])))
+    f_o = np.where(in_roi, pt.grid.lookup(p_G), 0.0).sum(axis=1) * view.weight
+    n_o = in_roi.sum(axis=1) * view.weight
+    hit = in_gripper(p_G, pt.template.width, gripper).sum(axis=1) * view.weight
+    Rt = np.transpose(Rs32, (0, 2, 1))
+    p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
+    n_W = np.matmul(pt.sub_normals32[None], Rt)
+    vis = visible(n_W, p_W, views)
+    scale = len(pt.template.points) / len(pt.sub_points)
+    f_p = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1) * scale
+    n_v = vis.sum(axis=1) * scale
+    denom = n_o + n_v
+    cost = (f_o + f_p + config.collision_weight * hit) / np.maximum(denom, 1e-9)
+    return np.where(denom > 0, cost, 1.0) + upright_penalty(pt.template, Rs, config)
+
+
+# --- partgrasp_drake/scoring.py: score_pose (as at d6ef519)
+def score_pose(pt: PreparedTemplate, obs: ObservedCloud, R, t, config, gripper: GripperModel,
+               width=None) -> Fit:
+    """The exact fit cost of template ``pt`` with G at (R, t) in W (see the module doc)."""
+    T = config.T
+    width = pt.template.width if width is None else width
+    p_G = (obs.points - t) @ R
+    o = p_G[pt.roi.contains(p_G)]
+    d_o, _ = pt.tree.query(o, k=1, distance_upper_bound=T)
+    cost = np.minimum(d_o / T, 1.0).sum()
+    # The template side is estimated on its ICP subsample, scaled to all its points.
+    P, N = pt.icp_points, pt.icp_normals
+    scale = len(pt.template.points) / len(P)
+    p_W, n_W = P @ R.T + t, N @ R.T
+    vis = visible(n_W, p_W, obs.view_points)
+    d_p, _ = obs.tree.query(p_W[vis], k=1, distance_upper_bound=T)
+    cost += np.minimum(d_p / T, 1.0).sum() * scale
+    cost += config.collision_weight * in_gripper(p_G, width, gripper).sum()
+    n_vis = vis.sum() * scale
+    denom = len(o) + n_vis
+    return Fit(float(cost / denom) if denom > 0 else 1.0, int(len(o)), int(round(n_vis)))
+
+
+# --- partgrasp_drake/scoring.py: collision_free (as at d6ef519)
+def collision_free(points, Rs, ts, width, config, gripper: GripperModel, table_z,
+                   pregrasp_distance: float) -> np.ndarray:
+    """Mask of poses whose gripper holds (almost) no observed point and clears the table,
+    at the grasp and at the pre-grasp (a cheap version of the filter's main checks)."""
+    p_G = np.matmul((points[None] - ts[:, None, :]).astype(np.float32),
+                    Rs.astype(np.float32))
+    ok = in_gripper(p_G, width, gripper).sum(axis=1) <= config.max_points_in_gripper
+    if table_z is not None:
+        pts = np.vstack([b.corners() for b in gripper.boxes(gripper.clip_width(width))])
+        pre = pts - [0.0, 0.0, pregrasp_distance]
+        for q in (pts, pre):  # world z of the box corners: q . (row z of R) + t_z
+            lowest = (np.einsum("nj,hj->hn", q, Rs[:, 2, :]) + ts[:, 2:3]).min(axis=1)
+            ok &= lowest > table_z
+    return ok
+
+
+# --- partgrasp_drake/scoring.py: grasp_contacts (as at d6ef519)
+def grasp_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
+                   gripper: GripperModel):
+    """Where the pads would close: (clearance per side, opening to use, contact alignment).
+
+    Clearance is the free space beside the observed part between the open
+    fingers; with ``adapt_width`` the opening grows (up to the stroke) to keep
+    ``config.clearance``. Alignment is the mean |n . x_G| of the observed
+    surface where a pad would first touch it, on the better-seen side: 1 when
+    the pads close square onto the surface, small when they would squeeze an
+    edge or a corner.
+    """
+    tol = config.contact_tolerance
+    p_G = (obs.points - t) @ R
+    between = np.flatnonzero((np.abs(p_G[:, 1]) <= gripper.pad_width_y / 2 + tol)
+                             & (p_G[:, 2] >= gripper.finger_base_z)
+                             & (p_G[:, 2] <= gripper.tip_z)
+                             & (np.abs(p_G[:, 0]) <= gripper.stroke / 2))
+    width = gripper.clip_width(pt.template.width)
+    if len(between) == 0:
+        return width / 2, width, 0.0
+    x = p_G[between, 0]
+    half_span = float(np.max(np.abs(x)))
+    if config.adapt_width and half_span + config.clearance > width / 2:
+        width = min(gripper.stroke, 2 * (half_span + config.clearance))
+    at_pads = np.abs(p_G[between, 2]) <= gripper.pad_length_z / 2 + tol
+    sides = []
+    for side in (x < 0, x > 0):
+        m = side & at_pads
+        if m.any():
+            xs = x[m]
+            extreme = np.abs(xs) >= np.abs(xs).max() - tol  # the first surface each pad meets
+            sides.append(between[np.flatnonzero(m)[extreme]])
+    if not sides:
+        return width / 2 - half_span, width, 0.0
+    # The better side counts: a single view often shows only the rim of the far face.
+    alignment = [float(np.mean(np.abs(normals_at(obs, idx) @ R[:, 0]))) for idx in sides]
+    return width / 2 - half_span, width, float(np.max(alignment))
+
+
+# --- partgrasp_drake/scoring.py: CoarseView.sorted_neighbourhoods
+def sorted_neighbourhoods(self, centres, radius) -> "Neighbourhoods":
+    """The coarse points within ``radius`` of each centre, nearest first."""
+    lists = self.tree.query_ball_point(centres, radius)
+    k = max(1, max(len(x) for x in lists))
+    idx = np.full((len(lists), k), len(self.points), dtype=np.int64)
+    dist = np.full((len(lists), k), np.inf)
+    for i, x in enumerate(lists):
+        d = np.linalg.norm(self.points[x] - centres[i], axis=1)
+        o = np.argsort(d, kind="stable")
+        idx[i, :len(x)], dist[i, :len(x)] = np.asarray(x, np.int64)[o], d[o]
+    return Neighbourhoods(idx, dist, len(self.points))
+
+
+# --- partgrasp_drake/refinement.py: kabsch (as at d6ef519)
+def kabsch(A, B):
+    """R, t minimizing sum |R a + t - b|^2."""
+    ca, cb = A.mean(axis=0), B.mean(axis=0)
+    U, _, Vt = np.linalg.svd((A - ca).T @ (B - cb))
+    D = np.diag([1.0, 1.0, np.sign(np.linalg.det(Vt.T @ U.T))])
+    R = Vt.T @ D @ U.T
+    return R, cb - R @ ca
+
+
+# --- partgrasp_drake/refinement.py: refine_icp (as at d6ef519)
+def refine_icp(pt: PreparedTemplate, obs: ObservedCloud, R, t, config):
+    """Truncated symmetric point-to-point ICP from (R, t), on the ICP subsample of the template.
+
+    Correspondences closer than T both ways (observed points in the ROI to the
+    template; visible template points to the cloud). Stops after
+    ``config.icp_iterations`` or when a step moves less than ``icp_tolerance``.
+    """
+    T = config.T
+    c, he = np.asarray(pt.roi.center), np.asarray(pt.roi.half_extents) + T
+    # Only observed points that can come near the ROI during refinement matter.
+    near = obs.tree.query_ball_point(R @ c + t, np.linalg.norm(he) + config.icp_reach_margin)
+    O = obs.points[near]
+    if len(O) < 6:
+        return R, t
+    o_tree = cKDTree(O)
+    P, N = pt.icp_points, pt.icp_normals
+    for _ in range(config.icp_iterations):
+        p_G = (O - t) @ R
+        o_idx = np.flatnonzero(np.all(np.abs(p_G - c) <= he, axis=1))
+        d1, j1 = pt.tree.query(p_G[o_idx], k=1, distance_upper_bound=T)
+        ok1 = np.isfinite(d1)
+        p_W = P @ R.T + t
+        vis = np.flatnonzero(visible(N @ R.T, p_W, obs.view_points))
+        d2, j2 = o_tree.query(p_W[vis], k=1, distance_upper_bound=T)
+        ok2 = np.isfinite(d2)
+        A = np.vstack([pt.template.points[j1[ok1]], P[vis[ok2]]])  # template points, in G
+        B = np.vstack([O[o_idx[ok1]], O[j2[ok2]]])                 # their matches, in W
+        if len(A) < 6:
+            break
+        R_new, t_new = kabsch(A, B)
+        done = (np.linalg.norm(t_new - t) < config.icp_tolerance
+                and np.abs(R_new - R).max() < config.icp_tolerance)
+        R, t = R_new, t_new
+        if done:
+            break
+    return R, t
+
+
+class CoarseView:
+    """``scoring.CoarseView`` as it was."""
+
+    def __init__(self, obs: ObservedCloud, config):
+        self.points = voxel_downsample(obs.points, config.coarse_voxel_size)
+        self.points32 = np.vstack([self.points, [[1e3] * 3]]).astype(np.float32)
+        self.tree = cKDTree(self.points)
+        self.weight = len(obs.points) / len(self.points)
+        self.grid = distance_grid_from_edt(obs.points, config.T, config.observed_grid_size)
+
+    sorted_neighbourhoods = sorted_neighbourhoods
+
+
+class ReferenceMatcher(PartMatcher):
+    """``PartMatcher`` with the old per-candidate code and the reference functions."""
+
+    def _shortlist(self, view, frames, seed_points, views) -> list[int]:
+        cfg = self.config
+        if len(self._templates) <= cfg.shortlist:
+            return list(range(len(self._templates)))
+        best = prescore_visible_all(self._stack, view, frames, seed_points, cfg, views).min(axis=1)
+        return sorted(np.argsort(best, kind="stable")[:cfg.shortlist].tolist())
+
+    def match(self, obs: ObservedCloud) -> list[GraspCandidate]:
+        """Ranked grasp candidates on an observation (``observation.observe``)."""
+        cfg = self.config
+        seeds = surface_seeds(obs, cfg.n_seeds, cfg.seed_shift_radius, cfg.seed)
+        view = CoarseView(obs, cfg)
+        frames, seed_points = self._seed_frames(obs, seeds), obs.points[seeds]
+        # Every hypothesis puts the anchor on its seed: a template's ROI lies within its
+        # reach of the seed. The neighbourhoods of the widest reach, nearest first.
+        near = view.sorted_neighbourhoods(seed_points, max(p.reach for p in self._templates))
+        scored = []  # (cost, template, R, t)
+        for ti in self._shortlist(view, frames, seed_points, obs.view_points):
+            pt = self._templates[ti]
+            Rs, ts = self._hypotheses(frames, seed_points, pt)
+            nb = near.within(pt.reach)
+            costs = prescore(pt, view, Rs, ts, cfg, obs.view_points, np.tile(nb, (4, 1)),
+                             self.gripper)
+            order = np.argsort(costs, kind="stable")[:max(cfg.n_refine, cfg.n_alternatives)]
+            # A hypothesis whose gripper would sit in the observed surface or in the table
+            # is not worth refining: the filter would reject it. Those stay as a last resort.
+            free = collision_free(view.points, Rs[order], ts[order], pt.template.width, cfg,
+                                  self.gripper, obs.table_z, self.pregrasp_distance)
+            scored.extend((float(costs[i]) + (0.0 if f else 1.0), ti, Rs[i], ts[i])
+                          for i, f in zip(order, free))
+        scored.sort(key=lambda x: x[0])
+        chosen, per = [], {}
+        for item in scored:
+            if per.get(item[1], 0) < cfg.max_refine_per_template:
+                per[item[1]] = per.get(item[1], 0) + 1
+                chosen.append(item)
+                if len(chosen) == cfg.n_refine:
+                    break
+        out = [self._candidate(obs, ti, *refine_icp(self._templates[ti], obs, R, t, cfg))
+               for _, ti, R, t in chosen]
+        out.sort(key=lambda c: c.rank_key)
+        out = [self._polish(obs, c) if i < cfg.n_polish else c for i, c in enumerate(out)]
+        # Behind the refined fits, the next best hypotheses as they are: alternatives for
+        # when the filter rejects the best ones (a finger would hit the pot beside a handle).
+        taken = {id(c) for c in chosen}
+        rest = [x for x in scored if id(x) not in taken][:cfg.n_alternatives]
+        out += [self._candidate(obs, ti, R, t, prescored=cost) for cost, ti, R, t in rest]
+        out.sort(key=lambda c: c.rank_key)
+        return out
+
+    def _polish(self, obs, cand: GraspCandidate) -> GraspCandidate:
+        """Local search on the ranking key around a refined fit.
+
+        ICP aligns a part but cannot tell where along a symmetric part (a handle,
+        a long body) to grasp, nor fix a rotation about the approach axis that the
+        tolerant T hides; the preferences can. Try small turns about z of G, then
+        slides toward the centroid (across the approach), keeping what ranks better.
+        """
+        ti = self._template_index[cand.prototype]
+        best = cand
+        R0, t0 = cand.X_WG[:3, :3], cand.X_WG[:3, 3]
+        for deg in self.config.polish_turns_deg:
+            c = self._candidate(obs, ti, R0 @ _rot_z(np.radians(deg)), t0)
+            if c.rank_key < best.rank_key:
+                best = c
+        R, t = best.X_WG[:3, :3], best.X_WG[:3, 3]
+        off = obs.centroid - t
+        off -= np.dot(off, R[:, 2]) * R[:, 2]
+        dist = np.linalg.norm(off)
+        for step in self.config.polish_slides:
+            if step >= dist:
+                break
+            c = self._candidate(obs, ti, R, t + off / dist * step)
+            if c.rank_key < best.rank_key:
+                best = c
+        return best
+
+    def _candidate(self, obs, ti, R, t, prescored=None) -> GraspCandidate:
+        cfg, pt, g = self.config, self._templates[ti], self.gripper
+        # Offset from the centroid, not counting the part along the approach axis: a
+        # top grasp sits above the centroid, a side grasp in front of it.
+        off = obs.centroid - t
+        dist = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+        X = np.eye(4)
+        X[:3, :3], X[:3, 3] = R, t
+        if prescored is not None:
+            # An unrefined fallback (its pre-score holds the upright term already), ranked
+            # after refined fits of the same cost; contacts and visibility are left to the
+            # filter.
+            key = prescored + cfg.unrefined_penalty + cfg.centroid_weight * dist / 0.1
+            return GraspCandidate(X, g.clip_width(pt.template.width), pt.template.index,
+                                  float(prescored), float(key), distance_to_centroid=dist,
+                                  method=self.method)
+        up = float(upright_penalty(pt.template, R[None], cfg)[0])
+        clearance, width, alignment = grasp_contacts(pt, obs, R, t, cfg, g)
+        fit = score_pose(pt, obs, R, t, cfg, g, width=width)
+        deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
+        # Fingers in space no camera saw may meet hidden parts of the object there.
+        hidden = 0.0
+        if obs.buffers:
+            hidden = float(obs.occluded(g.finger_samples(width) @ R.T + t).mean())
+        key = (fit.cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
+               + cfg.occlusion_weight * hidden + cfg.alignment_weight * (1.0 - alignment) + up)
+        return GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),
+                              fit.n_obs, fit.n_vis, float(clearance), dist, self.method)
