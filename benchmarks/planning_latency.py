@@ -11,11 +11,19 @@ printed). Each plan is repeated and timed with ``PartGraspPlanner.plan`` (no
 memo: plans live in a context): everything from the Drake PointCloud to the
 filtered list, Drake collision queries included.
 
+One more row plans on a 2-million-point cloud: the table lamp's 640x480 snapshot
+upsampled (``upsampled``: each point repeated to 2,000,000, plus 0.5 mm Gaussian
+noise, seed 0), also as a Drake PointCloud.
+
     python benchmarks/planning_latency.py [--json PATH] [--repeats N]
 
 Prints a table; with --json writes {"rows": [...]} with median_ms, p95_ms,
 n_prototypes and n_points per row (plus object, resolution, n_object_points).
-Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal) and ``planner``.
+Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal) and ``planner``;
+``peak_traced_mb`` (tracemalloc's peak during one more plan: Python and numpy
+allocations) and ``peak_rss_mb`` (the process's resident-memory high-water mark during
+that plan over its size before, Linux; null elsewhere), and on the 1280x960 rows
+``over_640x480`` (their median over the 640x480 one's).
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +45,7 @@ OBJECTS = ["package://partgrasp_drake/objects/poc/cylinder_medium.sdf",
            "package://partgrasp_drake/objects/novel/table_lamp.sdf"]
 RESOLUTIONS = [(320, 240), (640, 480), (1280, 960)]
 PROTOTYPES = [4, 8, 10, 16]
+UPSAMPLED_POINTS = 2_000_000
 
 
 def snapshot(model, width, height):
@@ -50,6 +60,53 @@ def snapshot(model, width, height):
     scene = build_scene(cfg, X_OG=np.eye(4), grasp_width=0.1)
     root = scene.diagram.CreateDefaultContext()
     return scene.point_cloud(root), [tuple(X.translation()) for X in camera_poses(cfg)]
+
+
+def upsampled(cloud, n=UPSAMPLED_POINTS, noise=5e-4, seed=0):
+    """``cloud`` (a Drake PointCloud) with each point repeated up to n points, plus noise."""
+    from pydrake.perception import PointCloud
+
+    p = np.asarray(cloud.xyzs()).T
+    p = np.repeat(p, n // len(p) + 1, axis=0)[:n] + np.random.default_rng(seed).normal(
+        0, noise, (n, 3))
+    out = PointCloud(n)
+    out.mutable_xyzs()[:] = p.T.astype(np.float32)
+    return out
+
+
+def _rss_mb(field):
+    try:
+        with open("/proc/self/status") as f:
+            return next(int(line.split()[1]) / 1024 for line in f if line.startswith(field))
+    except (OSError, StopIteration):
+        return None
+
+
+def peak_memory(plan):
+    """(tracemalloc's peak, the resident-memory high-water mark over the start) of a call, MB.
+
+    Freed heap is first given back to the system (glibc's malloc_trim), so that what the
+    call allocates shows in the resident size even if Python and numba reuse it."""
+    import ctypes
+    import gc
+
+    gc.collect()
+    try:
+        ctypes.CDLL("libc.so.6").malloc_trim(0)
+    except (OSError, AttributeError):
+        pass
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")  # resets VmHWM (the high-water mark) to the current RSS
+        rss0 = _rss_mb("VmRSS")
+    except OSError:
+        rss0 = None
+    tracemalloc.start()
+    plan()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    hwm = _rss_mb("VmHWM") if rss0 is not None else None
+    return round(peak / 1e6, 1), (round(hwm - rss0, 1) if hwm is not None else None)
 
 
 def main(argv=None):
@@ -74,20 +131,23 @@ def main(argv=None):
     print(header)
     print("-" * len(header))
 
-    def measure(model, res, cloud, views, method, name, d):
+    def measure(model, res, cloud, views, method, name, d, repeats=None):
         planner = PartGraspPlanner(d, PlannerConfig(method=method, view_points=tuple(views)))
         planner.plan(cloud)  # warm-up (first KD-trees, Drake query)
         times = []
-        for _ in range(args.repeats):
+        for _ in range(repeats or args.repeats):
             t0 = time.perf_counter()
             _, status = planner.plan(cloud)
             times.append((time.perf_counter() - t0) * 1e3)
-        row = {"object": Path(model).stem, "resolution": f"{res[0]}x{res[1]}",
+        traced, rss = peak_memory(lambda: planner.plan(cloud))
+        row = {"object": Path(model).stem,
+               "resolution": res if isinstance(res, str) else f"{res[0]}x{res[1]}",
                "planner": method, "dictionary": name,
                "n_prototypes": len(d) if d is not None else 0,
                "n_points": int(cloud.size()), "n_object_points": status.n_points,
                "median_ms": round(float(np.median(times)), 2),
-               "p95_ms": round(float(np.percentile(times, 95)), 2), "status": status.code}
+               "p95_ms": round(float(np.percentile(times, 95)), 2), "status": status.code,
+               "peak_traced_mb": traced, "peak_rss_mb": rss}
         rows.append(row)
         print(f"{row['object']:<16} {row['resolution']:>9} {row['n_points']:>7} "
               f"{row['n_object_points']:>10} {method:>9} {name:>10} {row['n_prototypes']:>6} "
@@ -98,13 +158,25 @@ def main(argv=None):
         for name, d in dictionaries.items():
             if res != (640, 480) and name != "poc-10":
                 continue  # resolution sweep at 10 prototypes only
-            measure(model, res, cloud, views, "part", name, d)
+            row = measure(model, res, cloud, views, "part", name, d)
+            if res == (1280, 960):
+                base = next(r for r in rows if r["object"] == row["object"]
+                            and r["resolution"] == "640x480" and r["dictionary"] == name)
+                row["over_640x480"] = round(row["median_ms"] / base["median_ms"], 2)
+                print(f"  1280x960 / 640x480: {row['over_640x480']:.2f}x")
         if res == (640, 480):
             a = measure(model, res, cloud, views, "antipodal", "-", None)
             part = next(r for r in rows if r["object"] == a["object"]
                         and r["resolution"] == a["resolution"] and r["dictionary"] == "default")
             a["part_over_antipodal"] = round(part["median_ms"] / a["median_ms"], 2)
             print(f"  part (default dictionary) / antipodal: {a['part_over_antipodal']:.1f}x")
+    # Two million points: the lamp's 640x480 snapshot, upsampled.
+    model, res, cloud, views = next(c for c in clouds if c[0] == OBJECTS[-1]
+                                    and c[1] == (640, 480))
+    row = measure(model, "upsampled", upsampled(cloud), views, "part", "poc-10",
+                  dictionaries["poc-10"], repeats=min(args.repeats, 7))
+    print(f"  peak memory of that plan: traced {row['peak_traced_mb']} MB, "
+          f"resident {row['peak_rss_mb']} MB")
     if args.json:
         write_json_atomic(args.json, {"benchmark": "planning_latency", "rows": rows})
         print(f"wrote {args.json}")

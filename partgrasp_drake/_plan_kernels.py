@@ -29,33 +29,34 @@ _MAX_CELLS = 1 << 20
 # --- voxel averaging of the raw cloud ----------------------------------------------------------
 
 @njit(**_JIT)
-def _hash3(i, j, k, mask):
-    h = (np.uint64(i) * np.uint64(0x9E3779B97F4A7C15)
-         ^ np.uint64(j) * np.uint64(0xC2B2AE3D27D4EB4F)
-         ^ np.uint64(k) * np.uint64(0x165667B19E3779F9))
-    h ^= h >> np.uint64(31)
-    return np.int64(h & np.uint64(mask))
-
-
-@njit(**_JIT)
 def crop_voxelize(p, lo, hi, use_lo, use_hi, use_table, z_min, h):
     """One pass over a raw cloud (N, 3): finite points in [lo, hi] with z > z_min, averaged
-    per cell ``floor(p / h)``; cells ordered as ``observation.voxel_downsample`` orders them.
+    per cell ``floor(p / h)``; cells ordered as ``observation.voxel_downsample`` orders them
+    (by i, then j, then k), each centroid the same sums in the same order.
 
-    Returns (centroids (M, 3), n_finite, n_in_box, n_kept, ok); ok is False when a cell
-    index does not fit an int64 (the caller then uses the numpy code).
+    Returns (centroids (M, 3), keys (M,), n_finite, n_in_box, n_kept, ok): the centroids
+    in the order of their cells' first points, ``np.argsort(keys)`` the order of
+    ``voxel_downsample`` (by i, then j, then k). ok is False when a cell index is 2**20 or
+    more (points kilometres away: the caller then uses the numpy code).
+    Cells are found in a hash table of their packed (i, j, k); consecutive points (pixels
+    of a row) mostly share a cell, which is checked first.
     """
-    cap = 1 << 12                       # hash slots (a power of two), at most half full
-    slots = np.full(cap, -1, np.int64)
-    cells = np.empty((cap // 2, 3), np.int64)
+    OFF = np.int64(1) << 20
+    LIM = 1048575.0                  # |index| < 2**20: 21 bits per axis, packed in an int64
+    EMPTY = np.int64(-1)
+    cap = 1 << 12                    # hash slots (a power of two), at most half full
+    shift = np.uint64(64 - 12)
+    skeys = np.full(cap, EMPTY, np.int64)
+    scell = np.empty(cap, np.int64)
+    keys = np.empty(cap // 2, np.int64)
     sums = np.zeros((cap // 2, 3))
     cnt = np.zeros(cap // 2, np.int64)
     m = 0
     n_fin = 0
     n_box = 0
     n_obj = 0
-    big = 4.0e18
-    li, lj, lk, lc = 0, 0, 0, 0
+    lastkey = EMPTY
+    lc = 0
     for q in range(p.shape[0]):
         x = np.float64(p[q, 0])
         y = np.float64(p[q, 1])
@@ -72,71 +73,56 @@ def crop_voxelize(p, lo, hi, use_lo, use_hi, use_table, z_min, h):
             continue
         n_obj += 1
         fx, fy, fz = np.floor(x / h), np.floor(y / h), np.floor(z / h)
-        if not (abs(fx) < big and abs(fy) < big and abs(fz) < big):
-            return np.zeros((0, 3)), n_fin, n_box, n_obj, False
-        i, j, k = np.int64(fx), np.int64(fy), np.int64(fz)
-        if m and i == li and j == lj and k == lk:   # neighbouring pixels: often one cell
-            sums[lc, 0] += x
-            sums[lc, 1] += y
-            sums[lc, 2] += z
-            cnt[lc] += 1
-            continue
-        if 2 * (m + 1) > cap:           # grow: twice the slots, rehash
-            cap *= 2
-            slots = np.full(cap, -1, np.int64)
-            cells2 = np.empty((cap // 2, 3), np.int64)
-            sums2 = np.zeros((cap // 2, 3))
-            cnt2 = np.zeros(cap // 2, np.int64)
-            cells2[:m] = cells[:m]
-            sums2[:m] = sums[:m]
-            cnt2[:m] = cnt[:m]
-            cells, sums, cnt = cells2, sums2, cnt2
-            for c in range(m):
-                s = _hash3(cells[c, 0], cells[c, 1], cells[c, 2], cap - 1)
-                while slots[s] >= 0:
-                    s = (s + 1) & (cap - 1)
-                slots[s] = c
-        s = _hash3(i, j, k, cap - 1)
-        while True:
-            c = slots[s]
-            if c < 0:
-                c = m
-                slots[s] = c
-                cells[c, 0], cells[c, 1], cells[c, 2] = i, j, k
-                m += 1
-                break
-            if cells[c, 0] == i and cells[c, 1] == j and cells[c, 2] == k:
-                break
-            s = (s + 1) & (cap - 1)
+        if not (abs(fx) <= LIM and abs(fy) <= LIM and abs(fz) <= LIM):
+            return np.zeros((0, 3)), np.zeros(0, np.int64), n_fin, n_box, n_obj, False
+        key = (((np.int64(fx) + OFF) << 42) | ((np.int64(fy) + OFF) << 21)
+               | (np.int64(fz) + OFF))
+        if key == lastkey:
+            c = lc
+        else:
+            if 2 * (m + 1) > cap:    # grow: twice the slots, rehash
+                cap *= 2
+                shift -= np.uint64(1)
+                skeys = np.full(cap, EMPTY, np.int64)
+                scell = np.empty(cap, np.int64)
+                keys2 = np.empty(cap // 2, np.int64)
+                sums2 = np.zeros((cap // 2, 3))
+                cnt2 = np.zeros(cap // 2, np.int64)
+                keys2[:m] = keys[:m]
+                sums2[:m] = sums[:m]
+                cnt2[:m] = cnt[:m]
+                keys, sums, cnt = keys2, sums2, cnt2
+                for cc in range(m):
+                    s = np.int64((np.uint64(keys[cc]) * np.uint64(0x9E3779B97F4A7C15)) >> shift)
+                    while skeys[s] != EMPTY:
+                        s = (s + 1) & (cap - 1)
+                    skeys[s] = keys[cc]
+                    scell[s] = cc
+            s = np.int64((np.uint64(key) * np.uint64(0x9E3779B97F4A7C15)) >> shift)
+            while True:
+                kk = skeys[s]
+                if kk == key:
+                    c = scell[s]
+                    break
+                if kk == EMPTY:
+                    c = m
+                    skeys[s] = key
+                    scell[s] = c
+                    keys[c] = key
+                    m += 1
+                    break
+                s = (s + 1) & (cap - 1)
+            lastkey = key
+            lc = c
         sums[c, 0] += x
         sums[c, 1] += y
         sums[c, 2] += z
         cnt[c] += 1
-        li, lj, lk, lc = i, j, k, c
-    if m == 0:
-        return np.zeros((0, 3)), n_fin, n_box, n_obj, True
-    # The order of voxel_downsample: its key ((i * nj) + j) * nk + k over the cells' ranges.
-    mn = cells[0].copy()
-    mx = cells[0].copy()
-    for c in range(m):
-        for a in range(3):
-            mn[a] = min(mn[a], cells[c, a])
-            mx[a] = max(mx[a], cells[c, a])
-    nj = np.float64(mx[1] - mn[1] + 1)
-    nk = np.float64(mx[2] - mn[2] + 1)
-    if np.float64(mx[0] - mn[0] + 1) * nj * nk >= 9.0e18:
-        return np.zeros((0, 3)), n_fin, n_box, n_obj, False
-    key = np.empty(m, np.int64)
-    nj_, nk_ = mx[1] - mn[1] + 1, mx[2] - mn[2] + 1
-    for c in range(m):
-        key[c] = ((cells[c, 0] - mn[0]) * nj_ + (cells[c, 1] - mn[1])) * nk_ + (cells[c, 2] - mn[2])
-    order = np.argsort(key)
     out = np.empty((m, 3))
-    for r in range(m):
-        c = order[r]
+    for c in range(m):
         for a in range(3):
-            out[r, a] = sums[c, a] / cnt[c]
-    return out, n_fin, n_box, n_obj, True
+            out[c, a] = sums[c, a] / cnt[c]
+    return out, keys[:m].copy(), n_fin, n_box, n_obj, True
 
 
 # --- point grids: exact neighbours within a radius ------------------------------------------------
@@ -246,7 +232,7 @@ def build_grid(p, cell, max_cells, cap):
     return sp, lo, cell, dims, starts, order, emin
 
 
-@njit(inline="always")
+@njit(**_JIT)
 def _cell_range(x, lo, cell, n):
     """Cells [a, b] (of n) that hold every point within ``cell`` of coordinate x."""
     f = np.floor((x - lo) / cell)
@@ -303,7 +289,7 @@ def cell_lower_bounds(sp, lo, cell, dims, starts, emin, r):
     return out
 
 
-@njit(inline="always")
+@njit(**_JIT)
 def _nearest(sp, lo, cell, dims, starts, emin, dlow, x, y, z, r, mask, use_mask):
     """Nearest grid point closer than r to (x, y, z): (d2, sorted index) or (inf, -1).
     With ``use_mask`` only sorted points s with mask[s] count.
@@ -332,6 +318,26 @@ def _nearest(sp, lo, cell, dims, starts, emin, dlow, x, y, z, r, mask, use_mask)
     else:                                          # outside: as far as the grid's box
         s0 = max(max(max(-ci, ci - nx + 1), max(-cj, cj - ny + 1)), max(-ck, ck - nz + 1))
     r2 = r * r
+    if s0 <= 1:
+        # Shells 0 and 1 at once: the 3 x 3 x 3 cells are 9 runs of consecutive points.
+        k0, k1 = max(ck - 1, 0), min(ck + 1, nz - 1)
+        if k0 <= k1:
+            for i in range(max(ci - 1, 0), min(ci + 2, nx)):
+                for j in range(max(cj - 1, 0), min(cj + 2, ny)):
+                    base = (i * ny + j) * nz
+                    for s in range(starts[base + k0], starts[base + k1 + 1]):
+                        if use_mask and not mask[s]:
+                            continue
+                        dx = x - sp[s, 0]
+                        dy = y - sp[s, 1]
+                        dz = z - sp[s, 2]
+                        d2 = dx * dx + dy * dy + dz * dz
+                        if d2 < best:
+                            best = d2
+                            arg = s
+        if best <= cell * cell or cell >= r:
+            return (best, arg) if best < r2 else (np.inf, -1)
+        s0 = 2
     for sh in range(s0, R + 1):
         for di in range(-sh, sh + 1):
             i = ci + di
@@ -558,14 +564,17 @@ def count_within(p, r):
 def plane_inlier_counts(sub, origins, normals, tol):
     """Per plane hypothesis h: #points of sub with |(s - origins[h]) . normals[h]| <= tol."""
     out = np.zeros(origins.shape[0], np.int64)
+    m = sub.shape[0]
+    xs, ys, zs = np.empty(m), np.empty(m), np.empty(m)   # contiguous: the loop vectorizes
+    for q in range(m):
+        xs[q], ys[q], zs[q] = sub[q, 0], sub[q, 1], sub[q, 2]
     for h in range(origins.shape[0]):
         ox, oy, oz = origins[h, 0], origins[h, 1], origins[h, 2]
         nx, ny, nz = normals[h, 0], normals[h, 1], normals[h, 2]
         c = 0
-        for q in range(sub.shape[0]):
-            d = (sub[q, 0] - ox) * nx + (sub[q, 1] - oy) * ny + (sub[q, 2] - oz) * nz
-            if abs(d) <= tol:
-                c += 1
+        for q in range(m):
+            d = (xs[q] - ox) * nx + (ys[q] - oy) * ny + (zs[q] - oz) * nz
+            c += np.int64(abs(d) <= tol)
         out[h] = c
     return out
 
@@ -689,40 +698,25 @@ def shift_seeds(p, seeds, radius):
 
 
 @njit(**_JIT)
-def sorted_neighbourhoods(p, centres, radius):
-    """Per centre the points within radius, nearest first (ties by index): (idx, dist)
-    padded with len(p) and inf to the longest list."""
+def centre_distances(p, centres, radius):
+    """(S, N) distances from each centre to each point (as ``np.linalg.norm``), inf for the
+    points not within radius (the ball test of a KD-tree: squared distance <= radius**2)."""
     r2 = radius * radius
     S, N = centres.shape[0], p.shape[0]
     d = np.empty((S, N))
-    inside = np.zeros((S, N), np.bool_)
-    k = 1
     for s in range(S):
-        c = 0
         for q in range(N):
             dx = p[q, 0] - centres[s, 0]
             dy = p[q, 1] - centres[s, 1]
             dz = p[q, 2] - centres[s, 2]
             d2 = dx * dx + dy * dy + dz * dz
-            d[s, q] = np.sqrt(d2)
-            if d2 <= r2:
-                inside[s, q] = True
-                c += 1
-        k = max(k, c)
-    idx = np.full((S, k), N, np.int64)
-    dist = np.full((S, k), np.inf)
-    for s in range(S):
-        members = np.flatnonzero(inside[s])
-        o = np.argsort(d[s, members], kind="mergesort")
-        for r in range(len(members)):
-            idx[s, r] = members[o[r]]
-            dist[s, r] = d[s, members[o[r]]]
-    return idx, dist
+            d[s, q] = np.sqrt(d2) if d2 <= r2 else np.inf
+    return d
 
 
 # --- scoring ------------------------------------------------------------------------------------
 
-@njit(inline="always")
+@njit(**_JIT)
 def _lookup32(values, lo, h, dims, x, y, z):
     """``DistanceGrid.lookup`` of one float32 point: the value at the nearest cell centre."""
     fi = np.rint((x - lo[0]) / h)
@@ -734,7 +728,7 @@ def _lookup32(values, lo, h, dims, x, y, z):
     return values[(i * dims[1] + j) * dims[2] + k]
 
 
-@njit(inline="always")
+@njit(**_JIT)
 def _in_gripper(x, y, z, g):
     """``scoring.in_gripper`` of one point (float64) for the packed boxes g (see
     scoring._gripper_boxes): palm half extents, palm centre z, finger centre |x|, finger
@@ -745,7 +739,7 @@ def _in_gripper(x, y, z, g):
     return abs(ax - g[4]) <= g[5] and ay <= g[6] and abs(z - g[8]) <= g[7]
 
 
-@njit(inline="always")
+@njit(**_JIT)
 def _visible(nx, ny, nz, px, py, pz, views):
     if views.shape[0] == 0:
         return True
@@ -1196,3 +1190,22 @@ def count_in_swept_boxes(p, centers, halves, d, length):
                 n += 1
                 break
     return n
+
+
+# --- for tests ----------------------------------------------------------------------------------
+
+@njit(**_JIT)
+def nearest_within(sp, lo, cell, dims, starts, order, emin, dlow, queries, r):
+    """(distances, indices) of each query's nearest grid point closer than r (inf, -1:
+    none), as ``cKDTree.query(queries, distance_upper_bound=r)`` gives them; for tests."""
+    n = queries.shape[0]
+    d = np.full(n, np.inf)
+    idx = np.full(n, -1, np.int64)
+    nomask = np.zeros(1, np.bool_)
+    for q in range(n):
+        d2, s = _nearest(sp, lo, cell, dims, starts, emin, dlow, queries[q, 0], queries[q, 1],
+                         queries[q, 2], r, nomask, False)
+        if s >= 0:
+            d[q] = np.sqrt(d2)
+            idx[q] = order[s]
+    return d, idx

@@ -215,10 +215,10 @@ def voxel_downsample(p, h):
     if len(p) == 0:
         return p
     a = _as_kernel_points(p)
-    v, n_finite, _, _, ok = K.crop_voxelize(a, _NO_BOX, _NO_BOX, False, False, False, 0.0,
-                                            float(h))
+    v, keys, n_finite, _, _, ok = K.crop_voxelize(a, _NO_BOX, _NO_BOX, False, False, False,
+                                                  0.0, float(h))
     if ok and n_finite == len(a):
-        return v
+        return v[np.argsort(keys)]
     return _voxel_downsample_numpy(p, h)
 
 
@@ -253,14 +253,15 @@ def crop_and_voxelize(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0, h=
     """
     a = _as_kernel_points(p_WQ)
     use_lo, use_hi, use_table = lo is not None, hi is not None, table_z is not None
-    v, n_fin, n_box, n_obj, ok = K.crop_voxelize(
+    v, keys, n_fin, n_box, n_obj, ok = K.crop_voxelize(
         a, np.asarray(lo, float).reshape(3) if use_lo else _NO_BOX,
         np.asarray(hi, float).reshape(3) if use_hi else _NO_BOX, use_lo, use_hi, use_table,
         float(table_z) + float(table_margin) if use_table else 0.0, float(h))
-    if not ok:  # a cell index beyond int64 (no workspace given): the numpy code
+    if not ok:  # a cell index of 2**20 or more (no workspace given): the numpy code
         p, counts = crop_points(p_WQ, lo, hi, table_z, table_margin)
         return _voxel_downsample_numpy(p, h) if len(p) else p, counts, counts["object"]
-    return v, {"finite": int(n_fin), "in_workspace": int(n_box), "object": int(n_obj)}, int(n_obj)
+    counts = {"finite": int(n_fin), "in_workspace": int(n_box), "object": int(n_obj)}
+    return v[np.argsort(keys)], counts, int(n_obj)
 
 
 def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, seed: int = 0):

@@ -29,6 +29,7 @@ from .filtering import FilterConfig, GraspFilter, StaticScene
 from .generators import LEARNED, METHODS, make_generator
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig
+from ._plan_warmup import warm_up
 from .observation import ObservationConfig, observe
 from .schedule import SequencerConfig
 from .transforms import make_pose
@@ -170,9 +171,13 @@ class PlannerStatus:
 
 
 def points_array(cloud) -> np.ndarray:
-    """(N, 3) points of a Drake ``PointCloud`` (anything with ``xyzs()``) or an array-like."""
+    """(N, 3) points of a Drake ``PointCloud`` (anything with ``xyzs()``) or an array-like.
+
+    A Drake cloud's points are a view of its float32 storage, not a float64 copy:
+    ``observe`` reads them once, as they are (2 million points: 24 MB, not 48 more).
+    """
     if hasattr(cloud, "xyzs"):
-        return np.asarray(cloud.xyzs(), dtype=float).T
+        return np.asarray(cloud.xyzs()).T
     a = np.asarray(cloud, dtype=float)
     if a.ndim != 2 or a.shape[1] != 3:
         raise ValueError(f"expected an (N, 3) array of points, got shape {a.shape}")
@@ -223,6 +228,7 @@ class GraspPlanner:
                                 [(m.model, m.X_WM()) for m in c.static_models],
                                 margin=c.filtering.margin)
         self.filter = GraspFilter(c.filtering, scene, c.gripper, c.motion)
+        warm_up()  # compile the planning kernels now (once per process), not in a plan
 
     def observe(self, cloud, camera_poses=None):
         """``(obs, status)``: the observation of ``cloud``, or None and the status saying why."""

@@ -1,10 +1,12 @@
 """The planning code as it was before the compiled kernels (commit d6ef519), kept as
 the reference that tests/test_plan_kernels.py checks the fast paths against.
 
-Functions are verbatim copies (only ``DistanceGrid.from_edt`` became
-``distance_grid_from_edt``, ``CoarseView`` the reference view below, and
-normals are computed without the memo); ``ReferenceMatcher`` is ``PartMatcher``
-with its old ``match``, ``_shortlist``, ``_polish`` and ``_candidate``.
+Functions are verbatim copies; methods became functions of their object
+(``local_frames(obs, ...)``, ``check(filter, ...)``, ``distance_grid_from_edt``
+for ``DistanceGrid.from_edt``), normals are computed without the memo, and
+``from_points`` (which ``observe`` uses) builds the old ``DepthBuffer``.
+``ReferenceMatcher`` is ``PartMatcher`` with its old ``match``,
+``_shortlist``, ``_seed_frames``, ``_polish`` and ``_candidate`` on these.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from partgrasp_drake.candidates import GraspCandidate
+from partgrasp_drake.filtering import _swept_box_mask
 from partgrasp_drake.gripper import GripperModel
 from partgrasp_drake.matching import PartMatcher, _rot_z
 from partgrasp_drake.observation import DistanceGrid, ObservationConfig, ObservedCloud
@@ -23,8 +26,130 @@ from partgrasp_drake.templates import PreparedTemplate
 
 def normals_at(obs, idx):
     """``ObservedCloud.normals_at`` without the memo (the same values)."""
-    n, _ = obs.local_frames(np.asarray(idx, dtype=np.int64))
+    n, _ = local_frames(obs, np.asarray(idx, dtype=np.int64))
     return n.reshape(-1, 3)
+
+
+# --- partgrasp_drake/observation.py: ObservedCloud.local_frames (as at d6ef519)
+def local_frames(self, idx=None, k: int | None = None):
+    """Unit normals (facing the camera) and tangents (largest spread) at points ``idx``.
+
+    Computed on demand: matching needs them only at its seed points.
+    """
+    idx = np.arange(len(self.points)) if idx is None else np.asarray(idx)
+    p = self.points[idx]
+    _, nn = self.tree.query(p, k=min(k or self.normal_neighbours, len(self.points)))
+    nn = nn.reshape(len(p), -1)
+    nb = self.points[nn] - self.points[nn].mean(axis=1, keepdims=True)
+    _, v = np.linalg.eigh(np.einsum("nki,nkj->nij", nb, nb))  # ascending
+    n, t = v[:, :, 0], v[:, :, 2]
+    if len(self.view_points):
+        # Orient normals toward the nearest view point: the side the camera saw.
+        d = np.linalg.norm(p[:, None] - self.view_points[None], axis=2)
+        toward = self.view_points[np.argmin(d, axis=1)] - p
+    else:
+        toward = p - self.centroid  # no camera known: outward from the centroid
+    n = np.where(np.einsum("ij,ij->i", n, toward)[:, None] < 0, -n, n)
+    return n, t
+
+
+# --- partgrasp_drake/observation.py: DepthBuffer (as at d6ef519)
+class DepthBuffer:
+    def __init__(self, points, view, bin_rad: float = 0.01, margin: float = 0.01):
+        self.view, self.bin, self.margin = np.asarray(view, float), float(bin_rad), float(margin)
+        az, el, r = self._polar(points)
+        self.lo = np.array([az.min(), el.min()]) - 2 * self.bin
+        ij = np.floor((np.column_stack([az, el]) - self.lo) / self.bin).astype(int)
+        self.shape = tuple(ij.max(axis=0) + 3)
+        buf = np.full(self.shape, np.inf)
+        np.minimum.at(buf, (ij[:, 0], ij[:, 1]), r)
+        self.buffer = ndimage.minimum_filter(buf, size=3, mode="constant", cval=np.inf)
+
+    def _polar(self, q):
+        d = np.asarray(q, float) - self.view
+        r = np.linalg.norm(d, axis=-1)
+        return (np.arctan2(d[..., 1], d[..., 0]), np.arcsin(np.clip(d[..., 2] / r, -1, 1)), r)
+
+    def occluded(self, q) -> np.ndarray:
+        az, el, r = self._polar(q)
+        ij = np.floor((np.stack([az, el], axis=-1) - self.lo) / self.bin).astype(int)
+        inside = np.all((ij >= 0) & (ij < self.shape), axis=-1)
+        ij = np.clip(ij, 0, np.array(self.shape) - 1)
+        seen = self.buffer[ij[..., 0], ij[..., 1]]
+        return inside & (r > seen + self.margin)
+
+
+def occluded(obs, q):
+    """``ObservedCloud.occluded`` as it was (on the observation's reference buffers)."""
+    if not obs.buffers:
+        return np.zeros(np.shape(q)[:-1], bool)
+    m = obs.buffers[0].occluded(q)
+    for b in obs.buffers[1:]:
+        m &= b.occluded(q)
+    return m
+
+
+# --- partgrasp_drake/observation.py: ObservedCloud.from_points (as at d6ef519)
+def from_points(points, view_points=(), table_z=None, occlusion=True,
+                config: ObservationConfig | None = None, n_raw=None) -> "ObservedCloud":
+    """An observation of already cleaned, voxel-averaged object points (with the reference
+    depth buffers)."""
+    config = config or ObservationConfig()
+    p = np.asarray(points, float).reshape(-1, 3)
+    views = np.asarray(view_points, float).reshape(-1, 3)
+    buffers = ([DepthBuffer(p, v, config.occlusion_bin_rad, config.occlusion_margin)
+                for v in views] if occlusion and len(p) else [])
+    return ObservedCloud(p, p.mean(axis=0), cKDTree(p), views, buffers, table_z,
+                         len(p) if n_raw is None else int(n_raw), config.normal_neighbours)
+
+
+# --- partgrasp_drake/filtering.py: GraspFilter.check (as at d6ef519)
+def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
+    """The reason to reject the grasp, or None if it passes."""
+    cfg, g = self.config, self.gripper
+    pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
+    X_WG = np.asarray(X_WG, float)
+    if not 0 < width <= g.stroke + 1e-9:
+        return "width_out_of_range"
+    R, t = X_WG[:3, :3], X_WG[:3, 3]
+    p_G = (np.asarray(p_W, float) - t) @ R
+    boxes = g.boxes(width)
+    at_grasp = np.zeros(len(p_G), bool)
+    for b in boxes:
+        at_grasp |= b.contains(p_G, cfg.margin)
+    if at_grasp.sum() > cfg.max_points_in_gripper:
+        return "collision_at_grasp"
+    approach = np.zeros(len(p_G), bool)
+    for b in boxes:  # the gripper at the grasp, swept back to the pre-grasp (-z of G)
+        approach |= _swept_box_mask(p_G, b, [0, 0, -1], pregrasp, cfg.margin)
+    if approach.sum() > cfg.max_points_in_gripper:
+        return "collision_on_approach"
+    pre = X_WG.copy()
+    pre[:3, 3] = t - pregrasp * R[:, 2]
+    drop = safe_height - pre[2, 3]
+    if drop > 0:
+        up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
+        p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
+        descent = np.zeros(len(p_G), bool)
+        for b in boxes:
+            descent |= _swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
+        if descent.sum() > cfg.max_points_in_gripper:
+            return "collision_on_descent"
+    if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
+        return "too_few_points_between_pads"
+    if self.scene is not None:
+        n = max(2, cfg.approach_samples)
+        for s in np.linspace(0.0, 1.0, n):
+            X = X_WG.copy()
+            X[:3, 3] = t - s * pregrasp * R[:, 2]
+            if self.scene.collides(X, width):
+                return "collision_with_scene"
+        if drop > 0:
+            top = pre.copy()
+            top[2, 3] = safe_height
+            if self.scene.collides(top, width):
+                return "collision_with_scene"
+    return None
 
 
 # --- partgrasp_drake/observation.py: crop_points (as at d6ef519)
@@ -123,7 +248,7 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
         v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:
         return None, counts
-    return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, len(p)), counts
+    return from_points(v, view_points, table_z, occlusion, config, len(p)), counts
 
 
 # --- partgrasp_drake/observation.py: surface_seeds (as at d6ef519)
@@ -440,6 +565,14 @@ class CoarseView:
 class ReferenceMatcher(PartMatcher):
     """``PartMatcher`` with the old per-candidate code and the reference functions."""
 
+    @staticmethod
+    def _seed_frames(obs: ObservedCloud, seeds) -> np.ndarray:
+        n, tng = local_frames(obs, seeds)
+        tng = tng - np.einsum("ij,ij->i", tng, n)[:, None] * n
+        tng /= np.linalg.norm(tng, axis=1, keepdims=True)
+        Fs = np.stack([tng, np.cross(n, tng), n], axis=2)            # (S, 3, 3)
+        return np.concatenate([Fs @ _rot_z(a) for a in np.arange(4) * np.pi / 2])
+
     def _shortlist(self, view, frames, seed_points, views) -> list[int]:
         cfg = self.config
         if len(self._templates) <= cfg.shortlist:
@@ -540,7 +673,7 @@ class ReferenceMatcher(PartMatcher):
         # Fingers in space no camera saw may meet hidden parts of the object there.
         hidden = 0.0
         if obs.buffers:
-            hidden = float(obs.occluded(g.finger_samples(width) @ R.T + t).mean())
+            hidden = float(occluded(obs, g.finger_samples(width) @ R.T + t).mean())
         key = (fit.cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
                + cfg.occlusion_weight * hidden + cfg.alignment_weight * (1.0 - alignment) + up)
         return GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),
