@@ -335,9 +335,9 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
         c = ceilings.get(name)
         cs = f"{c['successes']}/{c.get('trials', 10)}" if isinstance(c, dict) and \
             "successes" in c else "–"
+        anti = _rate(res["antipodal"]["per_object"][name]) if "antipodal" in res else "–"
         lines.append(f"| {name} | {part['_object_groups'][name]} | {_rate(s)} | "
-                     f"{_rate(res['part, blind']['per_object'][name])} | "
-                     f"{_rate(res['antipodal']['per_object'][name])} | {cs} |")
+                     f"{_rate(res['part, blind']['per_object'][name])} | {anti} | {cs} |")
     lines.append("")
     (OUT / "transfer_summary.json").write_text(json.dumps(
         {k: {kk: vv for kk, vv in v.items() if not kk.startswith("_")}
