@@ -99,7 +99,7 @@ def _count_in_boxes(p_G, boxes, margin, direction=None, length=0.0) -> int:
     """How many points lie in the union of ``boxes`` grown by ``margin`` (swept by
     s * direction, s in [0, length], when a direction is given): the tests of
     ``Box.contains`` and ``_swept_box_mask``, compiled (``_plan_kernels``)."""
-    from . import _plan_kernels as K
+    import partgrasp_drake._plan_kernels as K
 
     p = np.ascontiguousarray(p_G, float)
     centers = np.array([b.center for b in boxes], float)

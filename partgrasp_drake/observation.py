@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.spatial import cKDTree
 
-from . import _plan_kernels as K
+import partgrasp_drake._plan_kernels as K
 
 
 @dataclass

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _plan_kernels as K
+import partgrasp_drake._plan_kernels as K
 from .observation import ObservedCloud
 from .scoring import _observation_args
 from .templates import PreparedTemplate

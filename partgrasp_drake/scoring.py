@@ -22,7 +22,7 @@ from functools import cached_property, lru_cache
 import numpy as np
 from scipy.spatial import cKDTree
 
-from . import _plan_kernels as K
+import partgrasp_drake._plan_kernels as K
 from .gripper import GripperModel
 from .observation import DistanceGrid, ObservedCloud, voxel_downsample
 from .templates import PreparedTemplate, Template
