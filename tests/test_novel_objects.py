@@ -39,13 +39,13 @@ EXPECTED = {
     "stock_pot": ("hard", (24.0, 16.6, 14.0)),
     "jerrycan": ("hard", (19.0, 12.5, 21.8)),
     "flared_vase": ("hard", (14.0, 14.0, 21.2)),
-    "kettle": ("hard", (21.1, 16.0, 21.5)),
-    "watering_can": ("hard", (24.8, 13.0, 21.5)),
-    "pitcher": ("hard", (20.2, 13.1, 18.0)),
+    "kettle": ("hard", (22.1, 16.9, 21.5)),
+    "watering_can": ("hard", (25.3, 14.0, 21.5)),
+    "pitcher": ("hard", (21.8, 14.8, 18.0)),
     "frying_pan": ("hard", (46.5, 24.0, 4.5)),
-    "desk_lamp": ("hard", (14.0, 14.0, 22.5)),
+    "desk_lamp": ("hard", (14.4, 14.4, 22.5)),
     "dumbbell": ("hard", (20.0, 13.0, 13.2)),
-    "teapot": ("hard", (26.7, 15.0, 13.5)),
+    "teapot": ("hard", (26.7, 15.0, 16.0)),
     "casserole": ("hard", (31.0, 14.4, 6.8)),
     "blob_long": ("irregular", (14.4, 5.6, 4.3)),
     "blob_tall": ("irregular", (6.3, 5.7, 11.1)),
@@ -253,6 +253,26 @@ def test_naive_centroid_grasp_is_blocked_or_empty_on_hard_objects(specs, surface
             assert blocked or between == 0, f"{name}: the centroid grasp looks feasible"
         elif spec.group == "easy":
             assert not blocked and between > 20, f"{name}: blocked={blocked}, {between}"
+
+
+def test_simulated_evidence_covers_the_set():
+    """examples/novel/evidence.json (check_objects.py): every object rests still and each of
+    its hand-designed grasps lifted it 5/5; the naive centroid grasp, from the model's box
+    and from the camera cloud's, lifted every easy object and no hard one. (Geometry alone
+    is not enough: fingers that catch a lid's rim by a few mm can jam on it and lift the
+    object without closing, as a first, 13 cm wide pitcher did.)"""
+    evidence = json.loads((ROOT / "examples" / "novel" / "evidence.json").read_text())
+    assert {k for k in evidence if not k.startswith("_")} == set(EXPECTED)
+    for name, (group, _) in EXPECTED.items():
+        rec = evidence[name]
+        assert rec["group"] == group and rec["stability"]["stable"], name
+        for gname, hand in rec["hand"].items():
+            assert all(t["success"] for t in hand["trials"]), (name, gname)
+        naive = rec["centroid_model"]["trials"] + rec["centroid_cloud"]["trials"]
+        if group == "hard":
+            assert not any(t["success"] for t in naive), name
+        elif group == "easy":
+            assert all(t["success"] for t in naive), name
 
 
 @pytest.mark.sim

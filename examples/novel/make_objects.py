@@ -535,6 +535,13 @@ def _dome_blob(rng, a, b, c, n=48):
     return np.round(pts, 5)
 
 
+def _blob_body(points, rgba) -> Part:
+    """The hull of ``points`` as one convex piece of density ``BLOB_DENSITY``."""
+    body = _convex("hull", np.round(points, 5), 0.0, rgba)
+    vol = polyhedron_mass_properties(*hull_mesh(np.array(body.dims)))[0]
+    return Part(body.name, body.kind, body.dims, body.center, round(BLOB_DENSITY * vol, 4), rgba)
+
+
 def _cut_blob(rng, a, b, c, n=48, cut=0.6):
     """Points of a blob with upright sides: n random points on a whole ellipsoid of
     semi-axes (a, b, c) (radii x 0.85-1.0), those below ``-cut * c`` pressed onto that
@@ -841,55 +848,57 @@ def build_set() -> list[ObjectSpec]:
 
     add(ObjectSpec(
         "kettle", "hard",
-        "stovetop kettle: body frustum r 8 -> 6.5 cm x 13 cm, lid r 5 cm, spout on -x, "
-        "fixed arch handle across the top (bar along y, 2 x 2.5 cm in section, 3 cm behind "
-        "the axis), 21.1 x 16 x 21.5 cm",
+        "stovetop kettle: body frustum r 8.5 -> 7.2 cm x 13 cm, low lid r 6 cm (3 mm proud), "
+        "spout on -x, "
+        "fixed arch handle across the top (bar along y, 2 x 2.5 cm in section, 4.5 cm behind "
+        "the axis), 22.1 x 17 x 21.5 cm",
         "the handle bar from above, closing across its 2 cm (toward the centre of mass)",
-        [_convex("body", _profile([(0.080, LIFT), (0.065, 0.13)], 32), 0.30, STEEL),
-         _cyl("lid", 0.05, 0.13, 0.14, 0.03, STEEL),
-         _convex("spout", _tube((-0.070, 0.0, 0.05), (-0.125, 0.0, 0.12), 0.014, 0.008),
+        [_convex("body", _profile([(0.085, LIFT), (0.072, 0.13)], 32), 0.30, STEEL),
+         _cyl("lid", 0.06, 0.128, 0.133, 0.03, STEEL),
+         _convex("spout", _tube((-0.075, 0.0, 0.05), (-0.13, 0.0, 0.12), 0.014, 0.008),
                  0.03, STEEL),
-         _box("post_pos", 0.02, 0.04, 0.035, 0.047, 0.125, 0.20, 0.01, BLACK),
-         _box("post_neg", 0.02, 0.04, -0.047, -0.035, 0.125, 0.20, 0.01, BLACK),
-         _box("bar", 0.02, 0.04, -0.047, 0.047, 0.19, 0.215, 0.02, BLACK),
-         *_ring_feet(0.055)],
-        [_top(0.03, 0.0, 0.2025, 0.0, 0.05, "top_bar")],
+         _box("post_pos", 0.035, 0.055, 0.030, 0.042, 0.125, 0.20, 0.01, BLACK),
+         _box("post_neg", 0.035, 0.055, -0.042, -0.030, 0.125, 0.20, 0.01, BLACK),
+         _box("bar", 0.035, 0.055, -0.042, 0.042, 0.19, 0.215, 0.02, BLACK),
+         *_ring_feet(0.06)],
+        [_top(0.045, 0.0, 0.2025, 0.0, 0.05, "top_bar")],
         disjoint="no kettles in the library (README)",
         ceiling="top_bar"))
 
     add(ObjectSpec(
         "watering_can", "hard",
-        "watering can: body r 6.5 cm x 16 cm, long slanted spout with a rose on -x, handle "
-        "bar over the top along x (2 x 2.5 cm in section), 24.8 x 13 x 21.5 cm",
+        "watering can: body r 7 cm x 16 cm, long slanted spout with a rose on -x, handle "
+        "bar over the top along x (2 x 2.5 cm in section), 25.3 x 14 x 21.5 cm",
         "the top handle bar from above over the centre of mass, closing across its 2 cm",
-        [_cyl("body", 0.065, LIFT, 0.16, 0.25, GREEN),
-         _convex("spout", _tube((-0.055, 0.0, 0.035), (-0.165, 0.0, 0.150), 0.012, 0.008),
+        [_cyl("body", 0.070, LIFT, 0.16, 0.25, GREEN),
+         _convex("spout", _tube((-0.060, 0.0, 0.035), (-0.165, 0.0, 0.150), 0.012, 0.008),
                  0.03, GREEN),
          Part("rose", "sphere", (0.015,), (-0.168, 0.0, 0.153), 0.01, GREEN),
          _box("post_front", -0.030, -0.018, -0.01, 0.01, 0.155, 0.20, 0.01, GREEN),
          _box("post_back", 0.048, 0.060, -0.01, 0.01, 0.155, 0.20, 0.01, GREEN),
          _box("bar", -0.030, 0.060, -0.01, 0.01, 0.19, 0.215, 0.02, GREEN),
-         *_ring_feet(0.045)],
+         *_ring_feet(0.05)],
         [_top(-0.012, 0.0, 0.2025, 90.0, 0.05, "top_bar")],
-        disjoint="no watering cans in the library (README); its body r 6.5 cm is wider than "
+        disjoint="no watering cans in the library (README); its body r 7 cm is wider than "
                  "any can (r <= 5 cm)",
         ceiling="top_bar"))
 
     add(ObjectSpec(
         "pitcher", "hard",
-        "lidded pitcher: body frustum r 6.6 -> 6 cm x 17 cm, flat lid r 6.2 cm, spout block "
-        "on -x, C handle on +x (bar 1.4 x 2 cm, 4.7 cm off the bottom radius), 20.2 x 13.2 x 18 cm",
+        "lidded pitcher: body frustum r 7.4 -> 7 cm x 17 cm, flat lid r 7.2 cm, spout block "
+        "on -x, C handle on +x (bar 1.4 x 2 cm, 4.7 cm off the bottom radius), 21.8 x 14.8 x "
+        "18 cm",
         "the handle bar from the side, the gripper coming in level along the tangent and "
         "closing radially across the bar (G at 10 cm height)",
-        [_convex("body", _profile([(0.066, LIFT), (0.060, 0.17)], 32), 0.22, CREAM),
-         _cyl("lid", 0.062, 0.17, 0.18, 0.03, CREAM),
-         _box("spout", -0.075, -0.05, -0.015, 0.015, 0.15, 0.175, 0.01, CREAM),
-         _box("handle_bar", 0.113, 0.127, -0.01, 0.01, 0.045, 0.162, 0.025, BLUE),
-         _box("handle_top", 0.055, 0.127, -0.01, 0.01, 0.148, 0.162, 0.008, BLUE),
-         _box("handle_bottom", 0.060, 0.127, -0.01, 0.01, 0.045, 0.059, 0.008, BLUE),
-         *_ring_feet(0.045)],
-        [_grasp("level_handle_bar", (0.12, 0.0, 0.10), (1, 0, 0), (0, -1, 0), 0.045)],
-        disjoint="a lidded jug (README: no jugs with a lid) whose body r 6.6 cm is wider "
+        [_convex("body", _profile([(0.074, LIFT), (0.070, 0.17)], 32), 0.22, CREAM),
+         _cyl("lid", 0.072, 0.17, 0.18, 0.03, CREAM),
+         _box("spout", -0.083, -0.06, -0.015, 0.015, 0.15, 0.175, 0.01, CREAM),
+         _box("handle_bar", 0.121, 0.135, -0.01, 0.01, 0.045, 0.162, 0.025, BLUE),
+         _box("handle_top", 0.065, 0.135, -0.01, 0.01, 0.148, 0.162, 0.008, BLUE),
+         _box("handle_bottom", 0.068, 0.135, -0.01, 0.01, 0.045, 0.059, 0.008, BLUE),
+         *_ring_feet(0.05)],
+        [_grasp("level_handle_bar", (0.128, 0.0, 0.10), (1, 0, 0), (0, -1, 0), 0.045)],
+        disjoint="a lidded jug (README: no jugs with a lid) whose body r 7.4 cm is wider "
                  "than the library jugs' (<= 5.5 cm) and whose handle stands 4.7 cm off the "
                  "bottom radius (library: 3.5-4.2 cm)",
         ceiling="level_handle_bar"))
@@ -909,12 +918,12 @@ def build_set() -> list[ObjectSpec]:
 
     add(ObjectSpec(
         "desk_lamp", "hard",
-        "desk lamp: base r 7 cm x 2 cm, thin post r 1.1 cm, wide shade r 6.6 -> 6.2 cm x "
-        "6 cm on top (14 x 14 x 22.5 cm)",
+        "desk lamp: base r 7.2 cm x 2 cm, thin post r 1.1 cm, wide shade r 7.2 -> 7 cm x "
+        "6 cm on top (14.4 x 14.4 x 22.5 cm)",
         "the thin post from the side, G at 9.5 cm height",
-        [_cyl("base", 0.07, LIFT, 0.022, 0.30, BLACK),
+        [_cyl("base", 0.072, LIFT, 0.022, 0.30, BLACK),
          _cyl("post", 0.011, 0.022, 0.175, 0.03, SILVER),
-         _convex("shade", _profile([(0.066, 0.165), (0.062, 0.225)], 32), 0.07, CREAM),
+         _convex("shade", _profile([(0.072, 0.165), (0.070, 0.225)], 32), 0.07, CREAM),
          *_ring_feet(0.05)],
         [_side(0.095, 0.0, 0.05, "side_post")],
         disjoint="no lamps in the library (README)",
@@ -942,21 +951,26 @@ def build_set() -> list[ObjectSpec]:
 
     add(ObjectSpec(
         "teapot", "hard",
-        "teapot: squat round body (ellipsoid 15 x 15 x 12 cm) on a foot ring, lid r 4.5 cm "
-        "(no knob), slanted spout on -x, C handle on +x (bar 1.4 x 2 cm, 4.5 cm off the wall), 26.9 x 15 x 13.5 cm",
+        "drum teapot: squat round body r 7.5 cm x 11 cm with a rounded shoulder, on a foot "
+        "ring, low lid r 5 cm (3 mm proud, no knob), slanted spout on -x, loop handle on +x "
+        "rising 4.5 cm above the lid (outer bar 1.4 x 2 cm, 4.5 cm off the wall), 26.9 x 15 x "
+        "16 cm",
         "the handle bar from the side, the gripper coming in level along the tangent and "
-        "closing radially across the bar (G at 8.5 cm height)",
-        [_cyl("foot", 0.05, LIFT, 0.012, 0.03, WHITE),
-         Part("belly", "ellipsoid", (0.075, 0.075, 0.06), (0.0, 0.0, 0.07), 0.17, WHITE),
-         _cyl("lid", 0.045, 0.12, 0.135, 0.02, WHITE),
-         _convex("spout", _tube((-0.060, 0.0, 0.06), (-0.13, 0.0, 0.12), 0.015, 0.007),
+        "closing radially across the bar (G at 7 cm height)",
+        [_cyl("foot", 0.055, LIFT, 0.014, 0.03, WHITE),
+         _convex("belly", _profile([(0.065, 0.012), (0.075, 0.03), (0.075, 0.09),
+                                    (0.066, 0.112)], 32), 0.17, WHITE),
+         _cyl("lid", 0.05, 0.11, 0.115, 0.02, WHITE),
+         _convex("spout", _tube((-0.065, 0.0, 0.05), (-0.13, 0.0, 0.11), 0.015, 0.007),
                  0.02, WHITE),
-         _box("handle_bar", 0.120, 0.134, -0.01, 0.01, 0.04, 0.115, 0.02, BLUE),
-         _box("handle_top", 0.055, 0.134, -0.01, 0.01, 0.103, 0.115, 0.006, BLUE),
-         _box("handle_bottom", 0.065, 0.134, -0.01, 0.01, 0.04, 0.052, 0.006, BLUE),
-         *_ring_feet(0.04)],
-        [_grasp("level_handle_bar", (0.127, 0.0, 0.085), (1, 0, 0), (0, -1, 0), 0.035)],
-        disjoint="no teapots in the library: a squat ellipsoid body 15 cm wide (mugs r <= "
+         # a loop handle rising above the lid: outer bar, top bar, a post down to the shoulder
+         _box("handle_bar", 0.120, 0.134, -0.01, 0.01, 0.035, 0.160, 0.02, BLUE),
+         _box("handle_top", 0.062, 0.134, -0.01, 0.01, 0.148, 0.160, 0.008, BLUE),
+         _box("handle_post", 0.062, 0.074, -0.01, 0.01, 0.100, 0.160, 0.006, BLUE),
+         _box("handle_bottom", 0.065, 0.134, -0.01, 0.01, 0.035, 0.047, 0.006, BLUE),
+         *_ring_feet(0.045)],
+        [_grasp("level_handle_bar", (0.127, 0.0, 0.07), (1, 0, 0), (0, -1, 0), 0.035)],
+        disjoint="no teapots in the library: a squat round body 15 cm wide (mugs r <= "
                  "4.5 cm, jugs tapered frusta r <= 5.5 cm)",
         ceiling="level_handle_bar"))
 
@@ -997,10 +1011,7 @@ def build_set() -> list[ObjectSpec]:
     for k, (name, (a, b, c), n, why) in enumerate(blobs):
         cut = name == "blob_slab"
         pts = (_cut_blob if cut else _dome_blob)(irregular_rng[k], a, b, c, n)
-        body = _convex("hull", pts, 0.0, PALETTE[k + 1])
-        vol = polyhedron_mass_properties(*hull_mesh(np.array(body.dims)))[0]
-        body = Part(body.name, body.kind, body.dims, body.center, round(BLOB_DENSITY * vol, 4),
-                    body.rgba)
+        body = _blob_body(pts, PALETTE[k + 1])
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         add(ObjectSpec(
             name, "irregular",
@@ -1027,9 +1038,7 @@ def build_set() -> list[ObjectSpec]:
     pts = np.column_stack([0.034 * rad * np.cos(ang) + shear * t, 0.028 * rad * np.sin(ang),
                            LIFT + h * t])
     pts = np.vstack([pts, _ring(0.034, LIFT, 12, ry=0.028)])
-    body = _convex("hull", np.round(pts, 5), 0.0, PURPLE)
-    vol = polyhedron_mass_properties(*hull_mesh(np.array(body.dims)))[0]
-    body = Part(body.name, body.kind, body.dims, body.center, round(BLOB_DENSITY * vol, 4), body.rgba)
+    body = _blob_body(pts, PURPLE)
     add(ObjectSpec(
         "blob_lean", "irregular",
         f"random leaning blob: hull of {n} random points in an elliptic cylinder "

@@ -120,25 +120,25 @@
 #     part: the neck (a ~7 cm vertical cylinder) seen from the side, G at 16.5 cm height; the
 #       14 cm lip does not fit the 11 cm opening
 #     disjoint: kept from the first set: no vases in the library
-# kettle           21.1 x  16.0 x  21.5  0.408 kg
-#     what: stovetop kettle: body frustum r 8 -> 6.5 cm x 13 cm, lid r 5 cm, spout on -x, fixed
-#       arch handle across the top (bar along y, 2 x 2.5 cm in section, 3 cm behind the axis),
-#       21.1 x 16 x 21.5 cm
+# kettle           22.1 x  17.0 x  21.5  0.408 kg
+#     what: stovetop kettle: body frustum r 8.5 -> 7.2 cm x 13 cm, low lid r 6 cm (3 mm proud),
+#       spout on -x, fixed arch handle across the top (bar along y, 2 x 2.5 cm in section, 4.5
+#       cm behind the axis), 22.1 x 17 x 21.5 cm
 #     part: the handle bar from above, closing across its 2 cm (toward the centre of mass)
 #     disjoint: no kettles in the library (README)
-# watering_can     24.8 x  13.0 x  21.5  0.338 kg
-#     what: watering can: body r 6.5 cm x 16 cm, long slanted spout with a rose on -x, handle
-#       bar over the top along x (2 x 2.5 cm in section), 24.8 x 13 x 21.5 cm
+# watering_can     25.3 x  14.0 x  21.5  0.338 kg
+#     what: watering can: body r 7 cm x 16 cm, long slanted spout with a rose on -x, handle bar
+#       over the top along x (2 x 2.5 cm in section), 25.3 x 14 x 21.5 cm
 #     part: the top handle bar from above over the centre of mass, closing across its 2 cm
-#     disjoint: no watering cans in the library (README); its body r 6.5 cm is wider than any
-#       can (r <= 5 cm)
-# pitcher          20.2 x  13.2 x  18.0  0.309 kg
-#     what: lidded pitcher: body frustum r 6.6 -> 6 cm x 17 cm, flat lid r 6.2 cm, spout block
-#       on -x, C handle on +x (bar 1.4 x 2 cm, 4.7 cm off the bottom radius), 20.2 x 13.2 x 18
+#     disjoint: no watering cans in the library (README); its body r 7 cm is wider than any can
+#       (r <= 5 cm)
+# pitcher          21.8 x  14.8 x  18.0  0.309 kg
+#     what: lidded pitcher: body frustum r 7.4 -> 7 cm x 17 cm, flat lid r 7.2 cm, spout block
+#       on -x, C handle on +x (bar 1.4 x 2 cm, 4.7 cm off the bottom radius), 21.8 x 14.8 x 18
 #       cm
 #     part: the handle bar from the side, the gripper coming in level along the tangent and
 #       closing radially across the bar (G at 10 cm height)
-#     disjoint: a lidded jug (README: no jugs with a lid) whose body r 6.6 cm is wider than the
+#     disjoint: a lidded jug (README: no jugs with a lid) whose body r 7.4 cm is wider than the
 #       library jugs' (<= 5.5 cm) and whose handle stands 4.7 cm off the bottom radius
 #       (library: 3.5-4.2 cm)
 # frying_pan       46.5 x  24.0 x   4.5  0.202 kg
@@ -147,9 +147,9 @@
 #     part: the handle's root from above, 2.5 cm out from the rim, closing across the handle
 #     disjoint: a pan wider (r 12 cm) than the library's (r <= 11 cm) with a longer handle
 #       (22.5 cm; README: none longer than 18 cm)
-# desk_lamp        14.0 x  14.0 x  22.5  0.408 kg
-#     what: desk lamp: base r 7 cm x 2 cm, thin post r 1.1 cm, wide shade r 6.6 -> 6.2 cm x 6
-#       cm on top (14 x 14 x 22.5 cm)
+# desk_lamp        14.4 x  14.4 x  22.5  0.408 kg
+#     what: desk lamp: base r 7.2 cm x 2 cm, thin post r 1.1 cm, wide shade r 7.2 -> 7 cm x 6
+#       cm on top (14.4 x 14.4 x 22.5 cm)
 #     part: the thin post from the side, G at 9.5 cm height
 #     disjoint: no lamps in the library (README)
 # dumbbell         20.0 x  13.0 x  13.2  0.488 kg
@@ -158,13 +158,14 @@
 #     part: the bar between the plates from above, closing across it
 #     disjoint: no dumbbells in the library; it lies on its side (library: only tools and
 #       mallets lie down)
-# teapot           26.9 x  15.0 x  13.5  0.280 kg
-#     what: teapot: squat round body (ellipsoid 15 x 15 x 12 cm) on a foot ring, lid r 4.5 cm
-#       (no knob), slanted spout on -x, C handle on +x (bar 1.4 x 2 cm, 4.5 cm off the wall),
-#       26.9 x 15 x 13.5 cm
+# teapot           26.9 x  15.0 x  16.0  0.288 kg
+#     what: drum teapot: squat round body r 7.5 cm x 11 cm with a rounded shoulder, on a foot
+#       ring, low lid r 5 cm (3 mm proud, no knob), slanted spout on -x, loop handle on +x
+#       rising 4.5 cm above the lid (outer bar 1.4 x 2 cm, 4.5 cm off the wall), 26.9 x 15 x 16
+#       cm
 #     part: the handle bar from the side, the gripper coming in level along the tangent and
-#       closing radially across the bar (G at 8.5 cm height)
-#     disjoint: no teapots in the library: a squat ellipsoid body 15 cm wide (mugs r <= 4.5 cm,
+#       closing radially across the bar (G at 7 cm height)
+#     disjoint: no teapots in the library: a squat round body 15 cm wide (mugs r <= 4.5 cm,
 #       jugs tapered frusta r <= 5.5 cm)
 # casserole        31.0 x  14.4 x   6.8  0.246 kg
 #     what: lidded casserole dish: rectangular body 22 x 14 x 5.8 cm, lid, two end loop handles
@@ -298,15 +299,15 @@ objects:
   - name: kettle
     model: package://partgrasp_drake/objects/novel/kettle.sdf
     group: hard
-    ceiling: {xyz: [0.055646, 0.0, 0.095], rpy_deg: [180.0, 0.0, 0.0], width: 0.05}
+    ceiling: {xyz: [0.070646, 0.0, 0.095], rpy_deg: [180.0, 0.0, 0.0], width: 0.05}
   - name: watering_can
     model: package://partgrasp_drake/objects/novel/watering_can.sdf
     group: hard
-    ceiling: {xyz: [0.047, 0.0, 0.095], rpy_deg: [180.0, 0.0, 90.0], width: 0.05}
+    ceiling: {xyz: [0.0445, 0.0, 0.095], rpy_deg: [180.0, 0.0, 90.0], width: 0.05}
   - name: pitcher
     model: package://partgrasp_drake/objects/novel/pitcher.sdf
     group: hard
-    ceiling: {xyz: [0.094, 0.0, 0.01], rpy_deg: [90.0, 0.0, 0.0], width: 0.045}
+    ceiling: {xyz: [0.102, 0.0, 0.01], rpy_deg: [90.0, 0.0, 0.0], width: 0.045}
   - name: frying_pan
     model: package://partgrasp_drake/objects/novel/frying_pan.sdf
     group: hard
@@ -322,7 +323,7 @@ objects:
   - name: teapot
     model: package://partgrasp_drake/objects/novel/teapot.sdf
     group: hard
-    ceiling: {xyz: [0.127278, 0.0, 0.0175], rpy_deg: [90.0, 0.0, 0.0], width: 0.035}
+    ceiling: {xyz: [0.127374, 0.0, -0.01], rpy_deg: [90.0, 0.0, 0.0], width: 0.035}
   - name: casserole
     model: package://partgrasp_drake/objects/novel/casserole.sdf
     group: hard
