@@ -11,6 +11,9 @@ filter and the executor with the part planner:
 - ``top-down``: top-down grasps across the cloud's horizontal minor axis at
   several places along its major axis, each a little below the local top,
   opened to the local width plus clearance (the planner's fallback).
+- ``edge-pinch``: thin horizontal parts (handles, rims, flat lips) pinched from
+  the side with a vertical closing line: gravity then has no lever arm about the
+  closing line, which is what pads at low friction need on a long handle.
 
 The template baselines (``per-example``, ``whole-object``) are the matcher
 with other templates (``templates``); ``generators`` maps method names to all.
@@ -55,6 +58,20 @@ class BaselineConfig:
     topdown_positions: int = 7
     #: ... each taking the points within this half-length along the major axis.
     topdown_slice: float = 0.015
+    #: Edge pinch: observed points tried ...
+    edge_samples: int = 200
+    #: ... each with the observed and unseen points within this horizontal radius as its
+    #: column; a
+    #: column at most ``edge_max_thickness`` tall whose lowest point stands at least
+    #: ``edge_min_bottom_gap`` above the table is a thin part with room for a finger below.
+    edge_radius: float = 0.01
+    edge_max_thickness: float = 0.045
+    edge_min_bottom_gap: float = 0.02
+    #: ... opened this much wider than the column, per side (a finger goes under a handle).
+    edge_finger_clearance: float = 0.01
+    #: The space where the lower finger goes must have been seen free: at most this
+    #: fraction of it hidden from every camera (under a body's far rim it all is).
+    edge_max_hidden_below: float = 0.5
     seed: int = 0
 
 
@@ -155,10 +172,14 @@ def antipodal_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
         cost = float(1 - (c1[j] + c2[j]) / 2)
         down = np.array([0.0, 0.0, -1.0])
         side = np.cross(x_axis, [0.0, 0.0, 1.0])
-        side = side if np.dot(side, toward) >= 0 else -side
-        for z in (down - np.dot(down, x_axis) * x_axis, side):
+        if np.linalg.norm(side) >= config.min_approach_sin:
+            side = side if np.dot(side, toward) >= 0 else -side
+            approaches = (down - np.dot(down, x_axis) * x_axis, side)
+        else:  # closing line (near) vertical: horizontal approaches only
+            approaches = _horizontal_approaches(x_axis, (p + q) / 2, obs.centroid, toward)
+        for z in approaches:
             if np.linalg.norm(z) < config.min_approach_sin:
-                continue  # closing axis (near) vertical: no such approach
+                continue  # approach (near) along the closing axis: not a grasp
             R = look_at_rotation(z, x_axis)
             X = np.eye(4)
             X[:3, :3], X[:3, 3] = R, (p + q) / 2
@@ -168,9 +189,89 @@ def antipodal_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
                                       cost + config.centroid_weight * dc / 0.1,
                                       distance_to_centroid=dc, method="antipodal"))
     out.sort(key=lambda c: c.rank_key)
-    # Drop near-duplicates so the list offers real alternatives.
+    return _dedupe(out, config)  # so the list offers real alternatives
+
+
+def _horizontal_approaches(x_axis, p, centroid, toward) -> list[np.ndarray]:
+    """Approaches across a (near) vertical closing line ``x_axis`` at ``p``: from the
+    camera's side, toward the centroid, and both ways along the tangent (the ways a
+    hand takes a handle sticking out of a body)."""
+    out = []
+    radial = np.asarray(centroid, float) - p
+    radial[2] = 0.0
+    for h in (np.asarray(toward, float), radial):
+        h = h - np.dot(h, x_axis) * x_axis
+        if np.linalg.norm(h) > 1e-6:
+            out.append(h / np.linalg.norm(h))
+    if len(out) == 2:
+        t = np.cross(x_axis, out[1])
+        out += [t, -t]
+    return out
+
+
+#: Where the lower finger of an edge pinch goes, in units of (edge_radius, edge_radius,
+#: edge_finger_clearance) from the column's foot: a 3 x 3 x 2 grid.
+_BELOW_OFFSETS = np.array([[a, b, -c] for a in (-1, 0, 1) for b in (-1, 0, 1) for c in (0.5, 1.0)])
+
+
+def edge_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
+                      gripper: GripperModel = DEFAULT_GRIPPER) -> list[GraspCandidate]:
+    """Side pinches of thin horizontal parts, closing vertically (see the module doc).
+
+    A part's column at an observed point is what lies within ``edge_radius`` of
+    it horizontally: the observed points and the guessed unseen space behind them
+    (``obs.unseen``, else ``unseen_points``). A point at the top of a thin column
+    (``edge_max_thickness``) that stands clear of the table (``edge_min_bottom_gap``)
+    is the top of a thin part, a handle or a lip whose camera-facing side shows
+    its thickness; a lid or a body's wall is not thin (the space under a lid is
+    unseen, a wall runs down to the table). The gripper closes on the column's
+    middle along the vertical, opened to its thickness plus clearance,
+    approaching horizontally (``_horizontal_approaches``). Ranked by the
+    distance to the centroid (``centroid_weight``); near-duplicates dropped.
+    """
+    from .observation import unseen_points  # noqa: PLC0415 (only when asked for)
+
+    config = config or BaselineConfig()
+    rng = np.random.default_rng(config.seed)
+    pts = obs.points
+    hidden = obs.unseen if obs.unseen is not None else unseen_points(obs)
+    solid = np.concatenate([pts, hidden]) if len(hidden) else pts
+    table = obs.table_z if obs.table_z is not None else -np.inf
+    pad = 2 * config.edge_finger_clearance
+    views = obs.view_points
+    toward = (obs.centroid - views.mean(axis=0)) if len(views) else np.array([1.0, 0, 0])
+    x_axis = np.array([0.0, 0.0, 1.0])
+    idx = rng.choice(len(pts), min(config.edge_samples, len(pts)), replace=False)
+    out = []
+    for i in idx:
+        p = pts[i]
+        z = solid[np.sum((solid[:, :2] - p[:2]) ** 2, axis=1) <= config.edge_radius ** 2, 2]
+        top, bottom = z.max(), z.min()
+        if (p[2] < top - config.edge_radius or top - bottom > config.edge_max_thickness
+                or bottom - table < config.edge_min_bottom_gap):
+            continue
+        width = min(gripper.stroke, top - bottom + pad)
+        below = p + _BELOW_OFFSETS * [config.edge_radius, config.edge_radius,
+                                      config.edge_finger_clearance]
+        below[:, 2] += bottom - p[2]
+        if obs.occluded(below).mean() > config.edge_max_hidden_below:
+            continue
+        centre = np.array([p[0], p[1], (top + bottom) / 2])
+        dc = float(np.linalg.norm((obs.centroid - centre)[:2]))
+        for zdir in _horizontal_approaches(x_axis, centre, obs.centroid, toward):
+            X = np.eye(4)
+            X[:3, :3], X[:3, 3] = look_at_rotation(zdir, x_axis), centre
+            out.append(GraspCandidate(X, width, -1, 0.0, config.centroid_weight * dc / 0.1,
+                                      distance_to_centroid=dc, method="edge-pinch"))
+    out.sort(key=lambda c: c.rank_key)
+    return _dedupe(out, config)
+
+
+def _dedupe(ranked, config: BaselineConfig) -> list[GraspCandidate]:
+    """The first ``antipodal_n_best`` of ``ranked`` that are not near-duplicates of a kept
+    one (nearer than ``dedupe_distance`` with an approach within ``dedupe_cos``)."""
     kept = []
-    for c in out:
+    for c in ranked:
         if all(np.linalg.norm(c.X_WG[:3, 3] - k.X_WG[:3, 3]) > config.dedupe_distance
                or abs(np.dot(c.X_WG[:3, 2], k.X_WG[:3, 2])) < config.dedupe_cos for k in kept):
             kept.append(c)

@@ -10,6 +10,7 @@ Every generator is a callable ``ObservedCloud -> list[GraspCandidate]``
 ``antipodal``      ``baselines.antipodal_grasps``: opposing normals, no learning
 ``centroid``       ``baselines.centroid_grasps``: top-down at the bounding box's centre
 ``top-down``       ``baselines.topdown_grasps``: top-down across the minor axis, along the major
+``edge-pinch``     ``baselines.edge_pinch_grasps``: thin horizontal parts pinched vertically
 =================  ======================================================================
 """
 
@@ -17,7 +18,8 @@ from __future__ import annotations
 
 from functools import partial
 
-from .baselines import BaselineConfig, antipodal_grasps, centroid_grasps, topdown_grasps
+from .baselines import (BaselineConfig, antipodal_grasps, centroid_grasps, edge_pinch_grasps,
+                        topdown_grasps)
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig, PartMatcher
 from .schedule import SequencerConfig
@@ -26,8 +28,9 @@ from .templates import per_example_templates, prototype_templates, whole_object_
 _TEMPLATES = {"part": prototype_templates, "per-example": per_example_templates,
               "whole-object": whole_object_templates}
 _GEOMETRIC = {"antipodal": antipodal_grasps, "centroid": centroid_grasps,
-              "top-down": topdown_grasps}
-METHODS = ("part", "antipodal", "whole-object", "per-example", "centroid", "top-down")
+              "top-down": topdown_grasps, "edge-pinch": edge_pinch_grasps}
+METHODS = ("part", "antipodal", "whole-object", "per-example", "centroid", "top-down",
+           "edge-pinch")
 #: The methods that need a dictionary.
 LEARNED = tuple(_TEMPLATES)
 

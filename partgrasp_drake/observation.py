@@ -77,6 +77,9 @@ class ObservedCloud:
     normal_neighbours: int = 12
     _normals: dict = field(repr=False, default_factory=dict)  # "n", "known": the memo
     _grids: dict = field(repr=False, default_factory=dict)    # radius -> PointGrid, ...
+    #: The guess of the space behind the seen surface (``unseen_points``), once a planner
+    #: made it (None: not made); generators that reason about thickness read it.
+    unseen: np.ndarray | None = field(repr=False, default=None)
 
     @classmethod
     def from_points(cls, points, view_points=(), table_z=None, occlusion=True,

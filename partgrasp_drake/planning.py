@@ -71,18 +71,25 @@ class StaticModel:
 class FallbackConfig:
     """Geometric grasps for when the parts do not fit: never worse than a naive planner."""
 
-    #: Generators added when the best accepted part grasp fits worse than ``max_score``
-    #: (or none is accepted). On the novel set no grasp of fit cost above 0.3 succeeded.
-    methods: tuple[str, ...] = ("antipodal", "top-down")
+    #: Generators added when the best accepted part grasp fits worse than ``max_score``,
+    #: or has gravity's lever arm about its closing line longer than ``max_lever_arm``,
+    #: or none is accepted. On the novel set no grasp of fit cost above 0.3 succeeded,
+    #: and handle grasps closing across a lever of 7-12 cm slipped at pad friction 0.5.
+    methods: tuple[str, ...] = ("antipodal", "top-down", "edge-pinch")
     max_score: float = 0.3
-    #: Their own ranking keys are scaled by this behind ``max_score``.
+    max_lever_arm: float = 0.05
+    #: Their own ranking keys are scaled by this behind ``max_score``; any grasp (part or
+    #: geometric) that fits worse than ``max_score`` or levers longer than
+    #: ``max_lever_arm`` is ranked behind all those that do not.
     weight: float = 0.5
 
     def validate(self, where: str = "fallback") -> None:
         bad = [m for m in self.methods if m in LEARNED or m not in METHODS]
         if bad:
             raise ValueError(f"{where}.methods: expected geometric methods (antipodal, "
-                             f"centroid, top-down), got {bad}")
+                             f"centroid, top-down, edge-pinch), got {bad}")
+        if not self.max_lever_arm > 0:
+            raise ValueError(f"{where}.max_lever_arm: expected > 0 m, got {self.max_lever_arm}")
 
 
 @dataclass
@@ -329,18 +336,23 @@ class GraspPlanner:
         # (with what was seen) the estimate of where the mass is.
         unseen = unseen_points(obs, config=c.unseen) if c.filtering.check_unseen \
             else np.zeros((0, 3))
+        obs.unseen = unseen
         com = np.concatenate([obs.points, unseen]).mean(axis=0)
         candidates = self._rank(self.generator(obs), com)
         result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
         fb = c.fallback
-        if self.fallbacks and (not result.accepted or result.accepted[0].score > fb.max_score):
-            # No part fits well, or every part grasp collides: geometric grasps join in,
-            # ranked behind the good part fits, all through the same filter.
+
+        def poor(k):
+            return k.score > fb.max_score or k.lever_arm > fb.max_lever_arm
+
+        if self.fallbacks and (not result.accepted or poor(result.accepted[0])):
+            # No part fits well, the best one levers the object about the pads, or every
+            # part grasp collides: geometric grasps join in, ranked behind the good part
+            # fits, all through the same filter.
             extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
             extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
-            parts = [k if k.score <= fb.max_score else replace(k, rank_key=k.rank_key + 1.0)
-                     for k in candidates]
-            candidates = sorted(parts + extra, key=lambda k: k.rank_key)
+            candidates = sorted([replace(k, rank_key=k.rank_key + 1.0) if poor(k) else k
+                                 for k in candidates + extra], key=lambda k: k.rank_key)
             result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
         if not candidates:
             return [], replace(status, code=NO_GRASP,

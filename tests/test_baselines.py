@@ -63,6 +63,9 @@ def test_every_method_generates_ranked_candidates_of_its_own(poc_learner):
     obs = observed(cloud)
     for m in METHODS:
         cands = make_generator(m, d)(obs)
+        if m == "edge-pinch":  # a cylinder has no thin part
+            assert cands == []
+            continue
         assert cands, m
         assert {c.method for c in cands} == {m}
         keys = [c.rank_key for c in cands]
@@ -73,3 +76,39 @@ def test_every_method_generates_ranked_candidates_of_its_own(poc_learner):
         make_generator("part", None)
     with pytest.raises(ValueError, match="planner must be one of"):
         make_generator("random", d)
+
+
+@pytest.mark.parametrize("camera", [(0.45, 0.0, 0.45), (0.0, 0.5, 0.4), (-0.35, -0.35, 0.4)])
+def test_edge_pinch_takes_a_pots_handles_not_its_body(camera):
+    """The stock pot (novel set): a body wider than the opening with two side handles.
+    Edge pinches close vertically on the handles (outside the body's 9 cm radius),
+    never on the rim or the lid; a plain bottle or a tumbler offers no thin part."""
+    from partgrasp_drake.baselines import edge_pinch_grasps
+
+    camera = np.array(camera)
+    pot, X_WO = single_view("package://partgrasp_drake/objects/novel/stock_pot.sdf",
+                            camera=camera)
+    cands = edge_pinch_grasps(observed(pot, views=(camera,)))
+    assert cands
+    for c in cands:
+        assert c.method == "edge-pinch"
+        np.testing.assert_allclose(c.X_WG[:3, 0], [0, 0, 1], atol=1e-9)   # closing vertically
+        assert abs(c.X_WG[2, 2]) < 1e-9                                   # approaching level
+        assert np.linalg.norm(c.X_WG[:2, 3] - X_WO[:2, 3]) > 0.095
+        assert c.width < 0.08
+    for name in ("thermos", "tumbler"):
+        cloud, _ = single_view(f"package://partgrasp_drake/objects/novel/{name}.sdf",
+                               camera=camera)
+        assert edge_pinch_grasps(observed(cloud, views=(camera,))) == []
+
+
+def test_antipodal_offers_level_approaches_for_a_vertical_closing_line():
+    """A slab held up in the air, seen from above and from below: its faces' normals are
+    vertical, so antipodal pairs close vertically and can only be approached horizontally
+    (before, none were made)."""
+    slab = box_cloud([0.0, 0.0, 0.045], [0.08, 0.08, 0.02])
+    cands = antipodal_grasps(observed(slab, views=((0.05, 0.03, 0.5), (0.05, 0.03, -0.4))))
+    vertical = [c for c in cands if abs(c.X_WG[2, 0]) > 0.95]
+    assert vertical
+    assert all(abs(c.X_WG[2, 2]) < 1e-9 for c in vertical)
+    assert all(0.02 < c.width < 0.08 for c in vertical)

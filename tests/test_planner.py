@@ -252,3 +252,47 @@ def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
     assert sb.n_candidates > sa.n_candidates
     with pytest.raises(ConfigError, match="fallback.methods"):
         PlannerConfig(fallback=FallbackConfig(methods=("part",))).validate()
+
+
+def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_in(poc_learner):
+    """A good fit whose closing line passes 10 cm from the centre of mass (pads at low
+    friction let the object turn out of the hand) ranks behind a geometric grasp without
+    that lever, unless the lever allowed is longer."""
+    from dataclasses import replace
+
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.planning import FallbackConfig
+
+    cloud = single_view(BOX)[0]
+
+    def planner(fallback):
+        p = GraspPlanner(poc_learner.dictionary_,
+                         PlannerConfig(view_points=(tuple(CAMERA),), fallback=fallback))
+        p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(list(cands[:k]), [])
+        return p
+
+    def candidate(com, x_axis, offset, method, score):
+        X = np.eye(4)
+        X[:3, 0] = x_axis
+        X[:3, 2] = [0.0, 0.0, -1.0] if abs(x_axis[2]) < 0.5 else [1.0, 0.0, 0.0]
+        X[:3, 1] = np.cross(X[:3, 2], X[:3, 0])
+        X[:3, 3] = com + offset
+        return GraspCandidate(X, 0.05, 0 if method == "part" else -1, score, score,
+                              method=method)
+
+    for fallback, expected in ((FallbackConfig(), "edge-pinch"),
+                               (FallbackConfig(max_lever_arm=0.2), "part")):
+        p = planner(fallback)
+        obs, _ = p.observe(cloud)
+        com = obs.points.mean(axis=0)  # about the planner's estimate (unseen space aside)
+        p.generator = lambda o: [candidate(com, [1.0, 0, 0], [0, 0.10, 0], "part", 0.1)]
+        p.fallbacks = [lambda o: [candidate(com, [0, 0, 1.0], [0, 0.10, 0], "edge-pinch",
+                                            0.0)]]
+        cands, status = p.plan(cloud)
+        assert status.chosen_method == expected, status
+        lever = {c.method: c.lever_arm for c in cands}
+        assert lever["part"] == pytest.approx(0.10, abs=0.03)
+        # Not poor, the part grasp keeps the geometric ones out altogether.
+        assert ("edge-pinch" in lever) == (expected == "edge-pinch")
+        assert lever.get("edge-pinch", 0.0) < 1e-9

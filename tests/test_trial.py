@@ -186,9 +186,11 @@ def _sample(t, phase, z=0.05, x=0.0, pads=(False, False), table=False, width=0.0
     return Sample(t, int(phase), X_WO, X_WG, width, pads[0], pads[1], False, table, True)
 
 
-def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False):
-    s = [_sample(0.0, Phase.WAIT), _sample(0.5, Phase.TO_SAFE_HEIGHT),
-         _sample(1.0, Phase.APPROACH), _sample(1.5, Phase.CLOSE, pads=(True, True)),
+def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False, closed_width=0.06):
+    # Opened to 9 cm on the way in, closed onto a 6 cm part.
+    s = [_sample(0.0, Phase.WAIT), _sample(0.5, Phase.TO_SAFE_HEIGHT, width=0.09),
+         _sample(1.0, Phase.APPROACH, width=0.09),
+         _sample(1.5, Phase.CLOSE, pads=(True, True), width=closed_width),
          _sample(2.0, Phase.LIFT, pads=(True, True)),
          _sample(2.5, Phase.LIFT, z=0.05 + lift_dz, pads=(True, True))]
     for k in range(5):
@@ -205,6 +207,8 @@ def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False):
     (_timeline(lift_dz=0.05), "slipped"),
     (_timeline(hold_pads=(True, False)), "slipped"),
     (_timeline(drop_at_end=True), "dropped"),
+    # Fingertips jammed at full opening (on a rim) and raised the body: not a grasp.
+    (_timeline(closed_width=0.088), "jammed"),
     ([_sample(0, Phase.WAIT), _sample(0.09, Phase.WAIT, x=0.03)], "object_unstable"),
     # A push on the way in is the gripper's doing even if no sample caught the contact.
     ([_sample(0, Phase.WAIT), _sample(1, Phase.TO_PREGRASP, x=0.03)], "collision_on_approach"),
@@ -224,6 +228,6 @@ def test_judge(samples, reason):
 
 def test_judge_tolerates_a_touch_that_does_not_push():
     s = _timeline()
-    s[2] = _sample(1.0, Phase.APPROACH, x=0.002, pads=(True, False))
+    s[2] = _sample(1.0, Phase.APPROACH, x=0.002, pads=(True, False), width=0.09)
     v = judge(s, make_pose((0, 0, 0.05)), TrialCriteria())
     assert v.success and v.touched_object_before_close

@@ -43,7 +43,7 @@ from ..transforms import invert, rotation_angle
 log = logging.getLogger(__name__)
 
 FAILURE_REASONS = ("simulation_error", "no_grasp", "object_unstable", "collision_with_table",
-                   "collision_on_approach", "missed", "dropped", "slipped")
+                   "collision_on_approach", "missed", "jammed", "dropped", "slipped")
 
 
 @dataclass
@@ -54,6 +54,10 @@ class TrialCriteria:
     approach_distance: float = 0.005
     approach_angle_deg: float = 5.0
     unstable_distance: float = 0.01
+    #: The fingers must close at least this much (sum of both, from their opening before
+    #: the close) for a grasp: fingertips jammed on a rim at full opening can raise a
+    #: body without holding it between the pads.
+    min_closure: float = 0.004
 
 
 @dataclass
@@ -176,6 +180,11 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
     if not end_close.object_between_pads:
         return fail("missed", f"after closing the object was not between the pads "
                               f"(opening {max(end_close.finger_width, 0.0) * 1000:.0f} mm)")
+    w_open = before[-1].finger_width if before else closing[0].finger_width
+    if w_open - end_close.finger_width < criteria.min_closure:
+        return fail("jammed", f"the fingers did not close (opening {w_open * 1000:.0f} -> "
+                              f"{end_close.finger_width * 1000:.0f} mm): the object is not "
+                              "held between the pads")
 
     z0 = X_WO_rest[2, 3]
     lifting = [s for s in samples if s.phase == Phase.LIFT]
