@@ -243,14 +243,18 @@ def _fpfh_available() -> bool:
     return "dissimilarity" in PartDictionaryLearner().get_params()
 
 
-def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
-    """Every method under the hard protocol, pose given and blind, per group."""
+def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
+                     baseline_trials: dict | None = None):
+    """Every method under the hard protocol, pose given and blind, per group.
+
+    ``baseline_trials``: trials per object of some rows (label -> N) when not ``trials``."""
     from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
     runs = [("part", "part", False, DEFAULT_DICTIONARY), ("part, blind", "part", True,
                                                              DEFAULT_DICTIONARY)]
     runs = [(label, method, blind, path, None) for label, method, blind, path in runs]
+    runs += [(m, m, False, DEFAULT_DICTIONARY, None) for m in baselines]
     if _fpfh_available():
         from partgrasp_drake.dictionary import PartDictionary
         from partgrasp_drake.learning import PartDictionaryLearner
@@ -261,13 +265,13 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
                                   ).fit(LIB / "demos.yaml").dictionary_.save(path)
         runs.append(("part (FPFH)", "part", False, path,
                      {"matching": {"dissimilarity": "fpfh"}}))
-    runs += [(m, m, False, DEFAULT_DICTIONARY, None)
-             for m in baselines]
-    res = {}
+    res, n_trials = {}, {}
     for label, method, blind, dpath, options in runs:
         tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
             .replace(")", "")
-        res[label] = evaluate(dpath, NOVEL, trials, 0, method, OUT / f"{tag}.jsonl",
+        n_trials[label] = n = (baseline_trials or {}).get(label, trials)
+        tag += "" if n == trials else f"_{n}"
+        res[label] = evaluate(dpath, NOVEL, n, 0, method, OUT / f"{tag}.jsonl",
                               resume=True, workers=workers,
                               protocol=Protocol(**HARD, blind=blind), planner_options=options)
     groups = list(res["part"]["per_group"])
@@ -278,14 +282,16 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
         ceilings = data.get("objects", data)
     lines += ["## Transfer under the hard protocol", "",
               f"`partgrasp evaluate --objects examples/novel/objects.yaml --camera random "
-              f"--pad-friction 0.5 [--blind] --planner P --trials-per-object {trials}` "
+              f"--pad-friction 0.5 [--blind] --planner P --trials-per-object N` "
               "(default dictionary unless said, seed 0: the same placements and cameras for "
-              "every planner; random camera: azimuth over 360°, elevation 30–55°, 0.5–0.8 m). "
-              "Successes, rate, 95 % Wilson interval.", "",
-              "| planner | " + " | ".join(groups) + " | all | plan ms |",
-              "|---|" + "---|" * (len(groups) + 2)]
+              "every planner, the first N of them; random camera: azimuth over 360°, "
+              "elevation 30–55°, 0.5–0.8 m). Successes, rate, 95 % Wilson interval; N is "
+              f"{trials} unless the row says.", "",
+              "| planner | N | " + " | ".join(groups) + " | all | plan ms |",
+              "|---|---|" + "---|" * (len(groups) + 2)]
     for label, sm in res.items():
-        lines.append(f"| {label} | " + " | ".join(_rate(sm["per_group"][g]) for g in groups)
+        lines.append(f"| {label} | {n_trials[label]} | "
+                     + " | ".join(_rate(sm["per_group"][g]) for g in groups)
                      + f" | {_rate(sm)} | {sm['planning_ms_median'] or 0:.0f} |")
     if ceilings:
         obj_group = res["part"]["_object_groups"]
@@ -295,7 +301,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
             if isinstance(c, dict) and "successes" in c:
                 k, n = per_g.get(g, (0, 0))
                 per_g[g] = (k + c["successes"], n + c.get("trials", 10))
-        lines.append("| *hand-designed ceiling* | " + " | ".join(
+        lines.append("| *hand-designed ceiling* | 10 | " + " | ".join(
             f"{per_g[g][0]}/{per_g[g][1]}" if g in per_g else "–" for g in groups) + " | | |")
     lines.append("")
     part = res["part"]
@@ -509,6 +515,9 @@ def main(argv=None) -> int:
                     help="trials per object and point of the Fig. 1 / size curves")
     ap.add_argument("--baselines", nargs="*", default=list(BASELINES),
                     help=f"baselines of the transfer table (default: {' '.join(BASELINES)})")
+    ap.add_argument("--fewer-trials", nargs="*", default=[], metavar="ROW=N",
+                    help="trials per object of some transfer rows, e.g. centroid=5 "
+                         "'part (FPFH)'=5 (default: --transfer-trials for all)")
     ap.add_argument("--only", nargs="*", default=None,
                     help="only these sections (library learning success noise transfer "
                          "curves); the others are left out of the page")
@@ -524,8 +533,15 @@ def main(argv=None) -> int:
         library_section(lines)
     if want("learning"):
         learning_section(lines, not args.no_check)
+    fewer = {}
+    for item in args.fewer_trials:
+        label, _, n = item.rpartition("=")
+        if not label or not n.isdigit() or int(n) < 1:
+            ap.error(f"--fewer-trials: expected ROW=N with N >= 1, got {item!r}")
+        fewer[label] = int(n)
     if want("transfer"):
-        transfer_section(lines, args.transfer_trials, args.workers, tuple(args.baselines))
+        transfer_section(lines, args.transfer_trials, args.workers, tuple(args.baselines),
+                         fewer)
     if want("curves"):
         curves_section(lines, args.curve_trials, args.workers)
     if want("success"):
