@@ -243,6 +243,28 @@ def _fpfh_available() -> bool:
     return "dissimilarity" in PartDictionaryLearner().get_params()
 
 
+def _chosen_generators(paths, labels, groups) -> list[str]:
+    """Lines of a table: for the planners ``labels``, which generator proposed the grasp
+    that was executed (``chosen_method`` of the trial records), and how often it worked."""
+    out = ["", "Which generator proposed the executed grasp (the part planner adds the "
+           "geometric ones when no part fits well or the best one levers > 5 cm), "
+           "successes / trials:", "",
+           "| planner | generator | " + " | ".join(groups) + " | all |",
+           "|---|---|" + "---|" * (len(groups) + 1)]
+    for label in labels:
+        rows = [json.loads(x) for x in paths[label].read_text().splitlines() if x.strip()]
+        rows = [r for r in rows if "object" in r]
+        for m in sorted({r.get("chosen_method") or "none" for r in rows}):
+            sel = [r for r in rows if (r.get("chosen_method") or "none") == m]
+
+            def cell(rs):
+                return f"{sum(r['success'] for r in rs)}/{len(rs)}" if rs else "–"
+            out.append(f"| {label} | {m} | " + " | ".join(
+                cell([r for r in sel if r["group"] == g]) for g in groups)
+                + f" | {cell(sel)} |")
+    return out
+
+
 def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                      baseline_trials: dict | None = None):
     """Every method under the hard protocol, pose given and blind, per group.
@@ -265,13 +287,14 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                                   ).fit(LIB / "demos.yaml").dictionary_.save(path)
         runs.append(("part (FPFH)", "part", False, path,
                      {"matching": {"dissimilarity": "fpfh"}}))
-    res, n_trials = {}, {}
+    res, n_trials, paths = {}, {}, {}
     for label, method, blind, dpath, options in runs:
         tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
             .replace(")", "")
         n_trials[label] = n = (baseline_trials or {}).get(label, trials)
         tag += "" if n == trials else f"_{n}"
-        res[label] = evaluate(dpath, NOVEL, n, 0, method, OUT / f"{tag}.jsonl",
+        paths[label] = OUT / f"{tag}.jsonl"
+        res[label] = evaluate(dpath, NOVEL, n, 0, method, paths[label],
                               resume=True, workers=workers,
                               protocol=Protocol(**HARD, blind=blind), planner_options=options)
     groups = list(res["part"]["per_group"])
@@ -334,16 +357,18 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
     for label, sm in res.items():
         lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in
                                                  sorted(sm["failures"].items())) or "none"))
-    lines += ["", "Per object (`part`, pose given / blind):", "",
-              "| object | group | part | part, blind | antipodal | ceiling |",
-              "|---|---|---|---|---|---|"]
-    for name, s in part["per_object"].items():
+    lines += _chosen_generators(paths, ("part", "part, blind"), groups)
+    cols = [c for c in ("part", "part, blind", "whole-object", "antipodal") if c in res]
+    lines += ["", "Per object:", "",
+              "| object | group | " + " | ".join(cols) + " | ceiling |",
+              "|---|---|" + "---|" * (len(cols) + 1)]
+    for name in part["per_object"]:
         c = ceilings.get(name)
         cs = f"{c['successes']}/{c.get('trials', 10)}" if isinstance(c, dict) and \
             "successes" in c else "–"
-        anti = _rate(res["antipodal"]["per_object"][name]) if "antipodal" in res else "–"
-        lines.append(f"| {name} | {part['_object_groups'][name]} | {_rate(s)} | "
-                     f"{_rate(res['part, blind']['per_object'][name])} | {anti} | {cs} |")
+        lines.append(f"| {name} | {part['_object_groups'][name]} | "
+                     + " | ".join(_rate(res[k]["per_object"][name]) for k in cols)
+                     + f" | {cs} |")
     lines.append("")
     (OUT / "transfer_summary.json").write_text(json.dumps(
         {k: {kk: vv for kk, vv in v.items() if not kk.startswith("_")}
