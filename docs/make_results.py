@@ -449,7 +449,8 @@ def curves_section(lines, trials: int, workers: int):
                 run("whole_train", DEFAULT_DICTIONARY, train, "whole-object")))
     sizes = [(k, run(f"k{k}_novel", learned(f"k{k}", n_clusters=k), NOVEL)) for k in DICT_SIZES]
     from partgrasp_drake.dictionary import PartDictionary
-    sizes.append((len(PartDictionary.load(DEFAULT_DICTIONARY)), roi[ROI_SCALES.index(1.0)][1]))  # the default dictionary
+    default_run = roi[ROI_SCALES.index(1.0)][1]  # the default dictionary's point
+    sizes.append((len(PartDictionary.load(DEFAULT_DICTIONARY)), default_run))
     demos = load_demos(LIB / "demos.yaml")
     fracs = []
     for f in DEMO_FRACTIONS:
@@ -467,7 +468,7 @@ def curves_section(lines, trials: int, workers: int):
                                                 "(make_results.py, seed 0)"))
         fracs.append((len(keep), run(f"demos{f:g}_novel", learned(f"demos{f:g}", demos=dpath),
                                      NOVEL)))
-    fracs.append((len(demos.grasps), roi[ROI_SCALES.index(1.0)][1]))  # the default dictionary
+    fracs.append((len(demos.grasps), default_run))
 
     lines += ["## The paper's Fig. 1, dictionary size and demonstrations", "",
               f"Hard protocol (random camera, pads at μ = 0.5), {trials} trials per object, "
