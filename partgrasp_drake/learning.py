@@ -29,8 +29,8 @@ from .demos import Demonstrations, load_demos
 from .dictionary import DemoGrasp, PartDictionary, Prototype
 from .dissimilarity import T_DEFAULT, distance_matrix
 from .errors import ConfigError, PartGraspError
-from .features import (block_count, descriptor_distance_matrix, descriptor_settings,
-                       part_descriptors)
+from .descriptors import descriptor_distance_matrix
+from .features import block_count, descriptor_settings, part_descriptors
 from .objects import DEFAULT_SPACING
 from .parts import DEFAULT_MIN_POINTS, ROIConfig, extract_candidates, load_roi_config
 

@@ -31,7 +31,7 @@ from typing import Literal
 import numpy as np
 
 from .candidates import GraspCandidate
-from .features import matching_descriptors
+from .descriptors import matching_descriptors
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from .refinement import refine_icp
@@ -119,7 +119,7 @@ class MatchingConfig:
     #: share ``descriptor_weight`` of each candidate's fit cost in its rank key goes to the
     #: descriptor distance (``features``: FPFH and moments) between the template and the
     #: observed points in its ROI, so that a part of another size but the same shape can
-    #: still rank well (``features.TemplateDescriptors.rerank``).
+    #: still rank well (``descriptors.TemplateDescriptors.rerank``).
     dissimilarity: Literal["paper", "fpfh"] = "paper"
     descriptor_weight: float = 0.5
 

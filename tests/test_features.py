@@ -6,6 +6,7 @@ from scipy.spatial.transform import Rotation
 from sklearn.utils._param_validation import InvalidParameterError
 
 from partgrasp_drake import PartDictionary, PartDictionaryLearner
+from partgrasp_drake import descriptors as DS
 from partgrasp_drake import features as F
 from partgrasp_drake.dissimilarity import dissimilarity
 from partgrasp_drake.errors import ConfigError
@@ -55,7 +56,7 @@ def test_fpfh_and_descriptor_are_invariant_to_rigid_transforms(seed):
     a, b = F.part_descriptor(p, n), F.part_descriptor(q, m)
     # Histogram, proportions and skewness: invariant to every rigid transform.
     np.testing.assert_allclose(b[:F.FRAME.start], a[:F.FRAME.start], atol=1e-6)
-    assert F.descriptor_distance(a, b, weights={"frame": 0.0}) < 1e-6
+    assert DS.descriptor_distance(a, b, weights={"frame": 0.0}) < 1e-6
     # The spread along the gripper's axes turns with the part (on purpose), not with
     # a translation.
     np.testing.assert_allclose(F.part_descriptor(p + t, n), a, atol=1e-6)
@@ -66,7 +67,7 @@ def test_descriptor_distance_is_robust_to_scale_where_the_papers_is_not():
     big = p * 1.3            # the same patch 1.3x larger (radius 3.9 cm)
     box, box_n = box_edge()
     cyl, scaled, edge = (F.part_descriptor(x, y) for x, y in ((p, n), (big, n), (box, box_n)))
-    d_scaled, d_box = F.descriptor_distance(cyl, scaled), F.descriptor_distance(cyl, edge)
+    d_scaled, d_box = DS.descriptor_distance(cyl, scaled), DS.descriptor_distance(cyl, edge)
     assert d_scaled < 0.2 * d_box
     # The paper's dissimilarity, as a mean truncated cost per point: the scaled patch is
     # far (its surface is 9 mm off and stretched), farther than half its range.
@@ -82,15 +83,15 @@ def test_distances_are_symmetric_non_negative_and_zero_on_the_diagonal():
     assert A.shape == (5, F.DESCRIPTOR_SIZE) and np.isfinite(A).all()
     np.testing.assert_allclose(A[:, F.HIST].sum(axis=1), 1.0)
     np.testing.assert_allclose(A[:, F.SHAPE].sum(axis=1), 1.0)
-    D = F.descriptor_distance_matrix(A)
+    D = DS.descriptor_distance_matrix(A)
     np.testing.assert_array_equal(D, D.T)
     np.testing.assert_array_equal(np.diag(D), 0.0)
     assert (D[~np.eye(5, dtype=bool)] > 0).all()
     for i in range(5):
-        assert F.descriptor_distance(A[i], A[i]) == 0.0
+        assert DS.descriptor_distance(A[i], A[i]) == 0.0
         for j in range(5):
-            assert F.descriptor_distance(A[i], A[j]) == F.descriptor_distance(A[j], A[i])
-            assert F.descriptor_distance(A[i], A[j]) == pytest.approx(D[i, j], abs=1e-6)
+            assert DS.descriptor_distance(A[i], A[j]) == DS.descriptor_distance(A[j], A[i])
+            assert DS.descriptor_distance(A[i], A[j]) == pytest.approx(D[i, j], abs=1e-6)
     # The batch gives each part what it gives alone (parts never see each other's points).
     np.testing.assert_allclose(F.part_descriptor(*parts[2]), A[2], atol=1e-9)
 
@@ -99,8 +100,8 @@ def test_a_part_of_too_few_points_has_no_descriptor_and_is_far_from_all():
     p, n = cylinder_patch()
     A = F.part_descriptors([p, p[:F.MIN_POINTS - 1]], [n, n[:F.MIN_POINTS - 1]])
     assert np.isnan(A[1]).all()
-    assert F.descriptor_distance(A[0], A[1]) == F.SCALE
-    D = F.descriptor_distance_matrix(A)
+    assert DS.descriptor_distance(A[0], A[1]) == F.SCALE
+    D = DS.descriptor_distance_matrix(A)
     assert D[0, 1] == D[1, 0] == F.SCALE and D[1, 1] == 0.0
 
 
@@ -110,7 +111,7 @@ def test_large_parts_are_subsampled_for_the_histogram_only():
     assert per_point[0].shape == (F.MAX_POINTS, F.HIST_SIZE)
     full = F.part_descriptors([p], [n], max_points=len(p))[0]
     np.testing.assert_allclose(desc[0][F.HIST_SIZE:], full[F.HIST_SIZE:])  # moments: all
-    assert F.descriptor_distance(desc[0], full) < 0.05
+    assert DS.descriptor_distance(desc[0], full) < 0.05
 
 
 @pytest.mark.parametrize("call, words", [
@@ -119,9 +120,9 @@ def test_large_parts_are_subsampled_for_the_histogram_only():
     (lambda: F.part_descriptors([]), "no parts"),
     (lambda: F.part_descriptor(np.zeros((10, 3)), radius=0.0), "radius"),
     (lambda: F.part_descriptors([np.zeros((10, 3))], [np.zeros((9, 3))]), "normals"),
-    (lambda: F.descriptor_distance_matrix(np.zeros((2, 5))), "shape"),
-    (lambda: F.descriptor_distance_matrix(np.zeros((2, 42)), weights={"colour": 1}), "colour"),
-    (lambda: F.descriptor_distance_matrix(np.zeros((2, 42)), weights={"hist": -1}),
+    (lambda: DS.descriptor_distance_matrix(np.zeros((2, 5))), "shape"),
+    (lambda: DS.descriptor_distance_matrix(np.zeros((2, 42)), weights={"colour": 1}), "colour"),
+    (lambda: DS.descriptor_distance_matrix(np.zeros((2, 42)), weights={"hist": -1}),
      "non-negative"),
     (lambda: F.check_dissimilarity("spin-images"), "'paper', 'fpfh'"),
 ])
@@ -142,7 +143,7 @@ def test_learner_with_fpfh_gives_a_valid_dictionary(fpfh_learner, poc_learner, t
     L = fpfh_learner
     n = len(L.candidates_)
     assert L.descriptors_.shape == (n, F.DESCRIPTOR_SIZE)
-    np.testing.assert_allclose(L.distance_matrix_, F.descriptor_distance_matrix(L.descriptors_))
+    np.testing.assert_allclose(L.distance_matrix_, DS.descriptor_distance_matrix(L.descriptors_))
     assert 2 <= L.n_clusters_ < n and sorted(set(L.labels_)) == list(range(L.n_clusters_))
     assert L.timings_["descriptors"] <= L.timings_["distance_matrix"]
     d = L.dictionary_
@@ -201,7 +202,7 @@ def test_rerank_blends_the_descriptor_distance_and_favours_the_same_shape_at_ano
     band = prepare_template(Template(p, n, roi, 0.09, 0), cfg, np.random.default_rng(0))
     box, box_n = box_edge(0.05, n=900)
     edge = prepare_template(Template(box, box_n, roi, 0.09, 1), cfg, np.random.default_rng(0))
-    td = F.TemplateDescriptors.of([band, edge])
+    td = DS.TemplateDescriptors.of([band, edge])
     # Seen from +x: the camera-facing half of a band 1.3x larger, G at its axis.
     big, big_n = cylinder_patch(0.039, 0.08, n=900, seed=5)
     views = np.array([[0.5, 0.0, 0.0]])
