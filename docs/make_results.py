@@ -16,7 +16,10 @@
    training objects), and success against dictionary size and number of demonstrations.
 
 Trial records go to ``out/results/`` and are resumed when present (same parameters
-only), so a re-run after an interruption costs only what is missing.
+only), so a re-run after an interruption costs only what is missing. What the numbers
+mean, written by hand after reading the records, is ``docs/results_notes/<section>.md``,
+included after its section's tables (a section run with other numbers should have its
+note read again).
 """
 
 from __future__ import annotations
