@@ -249,8 +249,8 @@ def _fpfh_available() -> bool:
 def _chosen_generators(paths, labels, groups) -> list[str]:
     """Lines of a table: for the planners ``labels``, which generator proposed the grasp
     that was executed (``chosen_method`` of the trial records), and how often it worked."""
-    out = ["", "Which generator proposed the executed grasp (the part planner adds the "
-           "geometric ones when no part fits well or the best one levers > 5 cm), "
+    out = ["", "Which generator proposed the executed grasp (the template planners add "
+           "the geometric ones when no template fits well or the best grasp levers > 5 cm), "
            "successes / trials:", "",
            "| planner | generator | " + " | ".join(groups) + " | all |",
            "|---|---|" + "---|" * (len(groups) + 1)]
@@ -360,7 +360,8 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
     for label, sm in res.items():
         lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in
                                                  sorted(sm["failures"].items())) or "none"))
-    lines += _chosen_generators(paths, ("part", "part, blind"), groups)
+    lines += _chosen_generators(paths, [k for k in ("part", "part, blind", "whole-object",
+                                                    "per-example") if k in paths], groups)
     cols = [c for c in ("part", "part, blind", "whole-object", "antipodal") if c in res]
     lines += ["", "Per object:", "",
               "| object | group | " + " | ".join(cols) + " | ceiling |",
