@@ -232,7 +232,7 @@ def build_grid(p, cell, max_cells, cap):
     return sp, lo, cell, dims, starts, order, emin
 
 
-@njit(**_JIT)
+@njit(inline='always')
 def _cell_range(x, lo, cell, n):
     """Cells [a, b] (of n) that hold every point within ``cell`` of coordinate x."""
     f = np.floor((x - lo) / cell)
@@ -289,7 +289,7 @@ def cell_lower_bounds(sp, lo, cell, dims, starts, emin, r):
     return out
 
 
-@njit(**_JIT)
+@njit(inline='always')
 def _nearest(sp, lo, cell, dims, starts, emin, dlow, x, y, z, r, mask, use_mask):
     """Nearest grid point closer than r to (x, y, z): (d2, sorted index) or (inf, -1).
     With ``use_mask`` only sorted points s with mask[s] count.
@@ -716,7 +716,7 @@ def centre_distances(p, centres, radius):
 
 # --- scoring ------------------------------------------------------------------------------------
 
-@njit(**_JIT)
+@njit(inline='always')
 def _lookup32(values, lo, h, dims, x, y, z):
     """``DistanceGrid.lookup`` of one float32 point: the value at the nearest cell centre."""
     fi = np.rint((x - lo[0]) / h)
@@ -728,7 +728,7 @@ def _lookup32(values, lo, h, dims, x, y, z):
     return values[(i * dims[1] + j) * dims[2] + k]
 
 
-@njit(**_JIT)
+@njit(inline='always')
 def _in_gripper(x, y, z, g):
     """``scoring.in_gripper`` of one point (float64) for the packed boxes g (see
     scoring._gripper_boxes): palm half extents, palm centre z, finger centre |x|, finger
@@ -739,7 +739,7 @@ def _in_gripper(x, y, z, g):
     return abs(ax - g[4]) <= g[5] and ay <= g[6] and abs(z - g[8]) <= g[7]
 
 
-@njit(**_JIT)
+@njit(inline='always')
 def _visible(nx, ny, nz, px, py, pz, views):
     if views.shape[0] == 0:
         return True
@@ -750,11 +750,12 @@ def _visible(nx, ny, nz, px, py, pz, views):
 
 
 @njit(**_JIT)
-def prescore(pts32, nb, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims, grip, weight,
-             sub, subn, views, ovals, olo, oh, odims, scale, cw, up):
+def prescore(pts32, nb, nbd, reach, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims, grip,
+             weight, sub, subn, views, ovals, olo, oh, odims, scale, cw, up):
     """``scoring.prescore`` (float32 steps as there); nb (S, K) are the neighbours of the
-    seeds, hypothesis h using row h % S (S = H: a row each); index len(pts32) - 1 is the
-    far pad, which no ROI or gripper holds.
+    seeds, hypothesis h using row h % S (S = H: a row each); those farther than reach
+    (their distances nbd) and index len(pts32) - 1, the far pad which no ROI or gripper
+    holds, do not count (``Neighbourhoods.within``).
 
     The loops are split so that the compiler vectorizes the transform and the gripper
     test; the template field is read only at the points in the ROI.
@@ -784,7 +785,7 @@ def prescore(pts32, nb, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims, grip, weig
         kv = 0  # the row's neighbours, gathered once for the hypotheses that share it
         for kk in range(K):
             q = nb[row, kk]
-            if q == far:
+            if q == far or nbd[row, kk] > reach:
                 continue
             xs[kv] = pts32[q, 0]
             ys[kv] = pts32[q, 1]
@@ -1050,6 +1051,120 @@ def fit_pose(obs, R, t, roi_c, roi_he, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts
     denom = n_o + n_vis
     fit = cost / denom if denom > 0 else 1.0
     return fit, n_o, n_vis, clear, width, alignment
+
+
+# --- a matcher's templates at once ----------------------------------------------------------
+#
+# A "bank" (scoring.template_bank) holds every template's arrays end to end, with offsets:
+#  0 sub points (float32), 1 their normals, 2 offsets; 3 ROI (centre, half extents) float32,
+#  4 the same float64; 5 template fields' values (float32, flat), 6 offsets, 7 their lo
+#  (float32), 8 cell (float32), 9 dims; 10 packed gripper boxes at the template's width,
+#  11 box corners, 12 the width clipped; 13 pre-score scale, 14 exact-score scale; 15 point
+#  grids' sorted points, 16 order, 17 offsets, 18 lo, 19 cell, 20 dims, 21 starts, 22
+#  offsets, 23 emin, 24 dlow, 25 offsets (cells); 26 ICP points, 27 normals, 28 offsets;
+#  29 gripper scalars; 30 reach (pre-score); 31 ICP's reach (ROI + T, plus its margin).
+
+@njit(**_JIT)
+def _template_grid(bank, t):
+    sp = bank[15][bank[17][t]:bank[17][t + 1]]
+    order = bank[16][bank[17][t]:bank[17][t + 1]]
+    starts = bank[21][bank[22][t]:bank[22][t + 1]]
+    emin = bank[23][bank[25][t]:bank[25][t + 1]]
+    dlow = bank[24][bank[25][t]:bank[25][t + 1]]
+    return sp, bank[18][t], bank[19][t], bank[20][t], starts, order, emin, dlow
+
+
+@njit(**_JIT)
+def prescore_templates(bank, tis, Rs32, ts32, Rs, ts, up, pts32, nb, nbd, views, ovals, olo,
+                       oh, odims, weight, cw, ntop, cpoints, max_points, use_table, table_z,
+                       pregrasp):
+    """``prescore`` of templates tis (of the bank) at their hypotheses (Rs32, ts32: (n, H,
+    ...) float32; Rs, ts float64), each within its reach of the seeds; the best ntop of each
+    (a stable order) and ``collision_free`` there. Returns (costs (n, H), order (n, m),
+    free (n, m)), m = min(ntop, H)."""
+    n, H = Rs32.shape[0], Rs32.shape[1]
+    m = min(ntop, H)
+    costs = np.empty((n, H))
+    order = np.empty((n, m), np.int64)
+    free = np.empty((n, m), np.bool_)
+    for k in range(n):
+        t = tis[k]
+        sub = bank[0][bank[2][t]:bank[2][t + 1]]
+        subn = bank[1][bank[2][t]:bank[2][t + 1]]
+        tvals = bank[5][bank[6][t]:bank[6][t + 1]]
+        c = prescore(pts32, nb, nbd, bank[30][t], Rs32[k], ts32[k], bank[3][t, :3],
+                     bank[3][t, 3:], tvals, bank[7][t], bank[8][t], bank[9][t], bank[10][t],
+                     weight, sub, subn, views, ovals, olo, oh, odims, bank[13][t], cw, up[k])
+        costs[k] = c
+        # the first m of a stable sort (np.argsort(kind="stable")[:m])
+        sel = np.empty(m, np.int64)
+        cnt = 0
+        for h in range(H):
+            if cnt == m and not c[h] < c[sel[m - 1]]:
+                continue
+            j = cnt if cnt < m else m - 1
+            while j > 0 and c[sel[j - 1]] > c[h]:
+                sel[j] = sel[j - 1]
+                j -= 1
+            sel[j] = h
+            if cnt < m:
+                cnt += 1
+        order[k] = sel
+        free[k] = collision_free(cpoints, Rs[k][sel], ts[k][sel], bank[10][t], max_points,
+                                 use_table, table_z, bank[11][t], pregrasp)
+    return costs, order, free
+
+
+@njit(**_JIT)
+def fit_templates(bank, tis, Rs, ts, obs, views, og_sp, og_lo, og_cell, og_dims, og_starts,
+                  og_order, og_emin, og_dlow, T, cw, clearance, tol, adapt, score_width, nrm,
+                  known, k_nn, centroid):
+    """``fit_pose`` of template tis[b] (of the bank) at pose b: (fit, n_obs, n_vis, clearance,
+    width, alignment), each (B,)."""
+    B = len(tis)
+    fit = np.empty(B)
+    n_o = np.empty(B, np.int64)
+    n_v = np.empty(B)
+    clear = np.empty(B)
+    width = np.empty(B)
+    align = np.empty(B)
+    for b in range(B):
+        t = tis[b]
+        tg = _template_grid(bank, t)
+        P = bank[26][bank[28][t]:bank[28][t + 1]]
+        N = bank[27][bank[28][t]:bank[28][t + 1]]
+        fit[b], n_o[b], n_v[b], clear[b], width[b], align[b] = fit_pose(
+            obs, Rs[b], ts[b], bank[4][t, :3], bank[4][t, 3:], tg[0], tg[1], tg[2], tg[3],
+            tg[4], tg[5], tg[6], tg[7], P, N, bank[14][t], views, og_sp, og_lo, og_cell,
+            og_dims, og_starts, og_order, og_emin, og_dlow, T, cw, bank[10][t], bank[29],
+            bank[12][t], clearance, tol, adapt, score_width, nrm, known, k_nn, centroid)
+    return fit, n_o, n_v, clear, width, align
+
+
+@njit(**_JIT)
+def refine_templates(bank, tis, Rs, ts, views, og_sp, og_lo, og_cell, og_dims, og_starts,
+                     og_order, og_emin, og_dlow, T, iterations, tolerance):
+    """``refine_icp`` of template tis[b] (of the bank) from pose b: (Rs, ts) refined."""
+    B = len(tis)
+    Ro = np.empty((B, 3, 3))
+    to = np.empty((B, 3))
+    he = np.empty(3)
+    for b in range(B):
+        t = tis[b]
+        tg = _template_grid(bank, t)
+        P = bank[26][bank[28][t]:bank[28][t + 1]]
+        N = bank[27][bank[28][t]:bank[28][t + 1]]
+        for a in range(3):
+            he[a] = bank[4][t, 3 + a] + T
+        R, tt = refine_icp(np.ascontiguousarray(Rs[b]), np.ascontiguousarray(ts[b]),
+                           np.ascontiguousarray(bank[4][t, :3]), he, bank[31][t], tg[0], tg[1],
+                           tg[2],
+                           tg[3], tg[4], tg[5], tg[6], tg[7], P, N, views, og_sp, og_lo, og_cell,
+                           og_dims, og_starts, og_order, og_emin, og_dlow, T, iterations,
+                           tolerance)
+        Ro[b] = R
+        to[b] = tt
+    return Ro, to
 
 
 # --- refinement ---------------------------------------------------------------------------------

@@ -32,10 +32,10 @@ import numpy as np
 from .candidates import GraspCandidate
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
-from .refinement import refine_icp
 from .schedule import SequencerConfig
-from .scoring import (CoarseView, TemplateStack, _fit, collision_free, prescore,
-                      prescore_visible_all, upright_penalty)
+from . import _plan_kernels as K
+from .scoring import (CoarseView, Fit, TemplateStack, _fit, _observation_args, _views,
+                      prescore_visible_all, template_bank, upright_penalty)
 from .templates import Template, prepare_template
 
 T_DEFAULT = 0.02
@@ -140,6 +140,8 @@ class PartMatcher:
         # For the batched shortlist: a few points per template tell which cannot fit.
         self._stack = TemplateStack.of(self._templates, self.config.shortlist_points)
         self._max_reach = max(p.reach for p in self._templates)
+        # Every template's arrays for the kernels that score many at once.
+        self._bank = template_bank(self._templates, self.config, gripper)
 
     @property
     def templates(self) -> list[Template]:
@@ -179,38 +181,63 @@ class PartMatcher:
         # Every hypothesis puts the anchor on its seed: a template's ROI lies within its
         # reach of the seed. The neighbourhoods of the widest reach, nearest first.
         near = view.sorted_neighbourhoods(seed_points, self._max_reach)
-        scored = []  # (cost, template, R, t)
-        for ti in self._shortlist(view, frames, seed_points, obs.view_points):
+        tis = self._shortlist(view, frames, seed_points, obs.view_points)
+        H = len(frames)
+        Rs, ts, up = np.empty((len(tis), H, 3, 3)), np.empty((len(tis), H, 3)), np.empty(
+            (len(tis), H))
+        for k, ti in enumerate(tis):
             pt = self._templates[ti]
-            Rs, ts = self._hypotheses(frames, seed_points, pt)
-            nb = near.within(pt.reach)
-            costs = prescore(pt, view, Rs, ts, cfg, obs.view_points, nb, self.gripper)
-            order = np.argsort(costs, kind="stable")[:max(cfg.n_refine, cfg.n_alternatives)]
-            # A hypothesis whose gripper would sit in the observed surface or in the table
-            # is not worth refining: the filter would reject it. Those stay as a last resort.
-            free = collision_free(view.points, Rs[order], ts[order], pt.template.width, cfg,
-                                  self.gripper, obs.table_z, self.pregrasp_distance)
-            scored.extend((float(costs[i]) + (0.0 if f else 1.0), ti, Rs[i], ts[i])
-                          for i, f in zip(order, free))
-        scored.sort(key=lambda x: x[0])
-        chosen, per = [], {}
+            Rs[k], ts[k] = self._hypotheses(frames, seed_points, pt)
+            up[k] = upright_penalty(pt.template, Rs[k], cfg)
+        # The pre-score of every hypothesis; each template's best few, and whether their
+        # gripper would sit in the observed surface or in the table (not worth refining:
+        # the filter would reject them; they stay as a last resort).
+        costs, order, free = K.prescore_templates(
+            self._bank, np.asarray(tis, np.int64), Rs.astype(np.float32),
+            ts.astype(np.float32), Rs, ts, up, view.points32, near.idx, near.dist,
+            _views(obs), *view.grid.kernel_args(), float(view.weight),
+            float(cfg.collision_weight), max(cfg.n_refine, cfg.n_alternatives),
+            np.ascontiguousarray(view.points, float), int(cfg.max_points_in_gripper),
+            obs.table_z is not None, float(obs.table_z or 0.0), float(self.pregrasp_distance))
+        # (cost, template, hypothesis) in template order, sorted (stably) by cost.
+        key = np.take_along_axis(costs, order, axis=1) + np.where(free, 0.0, 1.0)
+        which = np.argsort(key.ravel(), kind="stable")
+        ks, js = np.divmod(which, order.shape[1])
+        scored = list(zip(key.ravel()[which].tolist(), ks.tolist(), order[ks, js].tolist()))
+        chosen, rest, per = [], [], {}
         for item in scored:
-            if per.get(item[1], 0) < cfg.max_refine_per_template:
-                per[item[1]] = per.get(item[1], 0) + 1
+            ti = tis[item[1]]
+            if len(chosen) < cfg.n_refine and per.get(ti, 0) < cfg.max_refine_per_template:
+                per[ti] = per.get(ti, 0) + 1
                 chosen.append(item)
-                if len(chosen) == cfg.n_refine:
-                    break
-        out = [self._candidate(obs, ti, *refine_icp(self._templates[ti], obs, R, t, cfg))
-               for _, ti, R, t in chosen]
+            elif len(rest) < cfg.n_alternatives:
+                rest.append(item)
+            if len(chosen) == cfg.n_refine and len(rest) == cfg.n_alternatives:
+                break
+        out = []
+        if chosen:
+            c_tis = [tis[k] for _, k, _ in chosen]
+            R0 = np.array([Rs[k, h] for _, k, h in chosen])
+            t0 = np.array([ts[k, h] for _, k, h in chosen])
+            out = self._candidates(obs, c_tis, *self._refine(obs, c_tis, R0, t0))
         out.sort(key=lambda c: c.rank_key)
         out = [self._polish(obs, c) if i < cfg.n_polish else c for i, c in enumerate(out)]
         # Behind the refined fits, the next best hypotheses as they are: alternatives for
         # when the filter rejects the best ones (a finger would hit the pot beside a handle).
-        taken = {id(c) for c in chosen}
-        rest = [x for x in scored if id(x) not in taken][:cfg.n_alternatives]
-        out += [self._candidate(obs, ti, R, t, prescored=cost) for cost, ti, R, t in rest]
+        out += [self._candidate(obs, tis[k], Rs[k, h], ts[k, h], prescored=cost)
+                for cost, k, h in rest]
         out.sort(key=lambda c: c.rank_key)
         return out
+
+    def _refine(self, obs, tis, Rs, ts):
+        """``refine_icp`` of templates tis from poses (Rs, ts), in one compiled call."""
+        cfg = self.config
+        T = float(cfg.T)
+        _, views, grid, _ = _observation_args(obs, T)
+        return K.refine_templates(self._bank, np.asarray(tis, np.int64),
+                                  np.ascontiguousarray(Rs, float), np.ascontiguousarray(ts, float),
+                                  views, *grid, T, int(cfg.icp_iterations),
+                                  float(cfg.icp_tolerance))
 
     def _polish(self, obs, cand: GraspCandidate) -> GraspCandidate:
         """Local search on the ranking key around a refined fit.
@@ -223,23 +250,41 @@ class PartMatcher:
         ti = self._template_index[cand.prototype]
         best = cand
         R0, t0 = cand.X_WG[:3, :3], cand.X_WG[:3, 3]
-        for deg in self.config.polish_turns_deg:
-            c = self._candidate(obs, ti, R0 @ _rot_z(np.radians(deg)), t0)
+        turns = [R0 @ _rot_z(np.radians(deg)) for deg in self.config.polish_turns_deg]
+        for c in self._candidates(obs, [ti] * len(turns), turns, [t0] * len(turns)):
             if c.rank_key < best.rank_key:
                 best = c
         R, t = best.X_WG[:3, :3], best.X_WG[:3, 3]
         off = obs.centroid - t
         off -= np.dot(off, R[:, 2]) * R[:, 2]
         dist = np.linalg.norm(off)
+        slides = []
         for step in self.config.polish_slides:
             if step >= dist:
                 break
-            c = self._candidate(obs, ti, R, t + off / dist * step)
+            slides.append(t + off / dist * step)
+        for c in self._candidates(obs, [ti] * len(slides), [R] * len(slides), slides):
             if c.rank_key < best.rank_key:
                 best = c
         return best
 
-    def _candidate(self, obs, ti, R, t, prescored=None) -> GraspCandidate:
+    def _candidates(self, obs, tis, Rs, ts) -> list[GraspCandidate]:
+        """``_candidate`` of each (template, pose), the fits in one compiled call."""
+        if not len(tis):
+            return []
+        cfg, g = self.config, self.gripper
+        T = float(cfg.T)
+        points, views, grid, memo = _observation_args(obs, T)
+        Rs, ts = np.ascontiguousarray(Rs, float), np.ascontiguousarray(ts, float)
+        # grasp_contacts, then score_pose at the width it opens to, in one pass each.
+        fits = K.fit_templates(self._bank, np.asarray(tis, np.int64), Rs, ts, points, views,
+                               *grid, T, float(cfg.collision_weight), float(cfg.clearance),
+                               float(cfg.contact_tolerance), bool(cfg.adapt_width), -1.0, *memo)
+        return [self._candidate(obs, ti, R, t, fit=(Fit(float(f), int(no), int(round(nv))),
+                                                    float(cl), float(w), float(al)))
+                for ti, R, t, f, no, nv, cl, w, al in zip(tis, Rs, ts, *fits)]
+
+    def _candidate(self, obs, ti, R, t, prescored=None, fit=None) -> GraspCandidate:
         cfg, pt, g = self.config, self._templates[ti], self.gripper
         # Offset from the centroid, not counting the part along the approach axis: a
         # top grasp sits above the centroid, a side grasp in front of it.
@@ -256,8 +301,8 @@ class PartMatcher:
                                   float(prescored), float(key), distance_to_centroid=dist,
                                   method=self.method)
         up = float(upright_penalty(pt.template, R[None], cfg)[0])
-        # grasp_contacts, then score_pose at the width it opens to, in one pass.
-        fit, clearance, width, alignment = _fit(pt, obs, R, t, cfg, g)
+        # grasp_contacts, then score_pose at the width it opens to (given, or here).
+        fit, clearance, width, alignment = fit or _fit(pt, obs, R, t, cfg, g)
         deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
         # Fingers in space no camera saw may meet hidden parts of the object there.
         hidden = obs.hidden_fraction(g.finger_samples(width), R, t) if obs.buffers else 0.0

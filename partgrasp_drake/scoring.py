@@ -213,8 +213,9 @@ def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neig
     f32 = np.float32
     c, he = pt.roi.center, pt.roi.half_extents
     scale = len(pt.template.points) / len(pt.sub_points)
+    nb = np.ascontiguousarray(neighbours, np.int64)
     return K.prescore(
-        view.points32, np.ascontiguousarray(neighbours, np.int64),
+        view.points32, nb, np.zeros(nb.shape), np.inf,
         np.ascontiguousarray(Rs, f32), np.ascontiguousarray(ts, f32),
         np.array([f32(c[0]), f32(c[1]), f32(c[2])]), np.array([f32(he[0]), f32(he[1]), f32(he[2])]),
         *pt.grid.kernel_args(), _gripper_boxes(gripper, pt.template.width), float(view.weight),
@@ -267,6 +268,49 @@ def _template_args(pt: PreparedTemplate, T: float, gripper: GripperModel):
                  gripper.clip_width(pt.template.width))
         hit = memo[key] = (gripper, tpre, tpost)
     return hit[1], hit[2]
+
+
+def template_bank(templates: list[PreparedTemplate], config, gripper: GripperModel) -> tuple:
+    """Every template's arrays end to end, with offsets, for the kernels that score many
+    templates or poses in one call (the layout is listed in ``_plan_kernels``)."""
+    T = float(config.T)
+    f32 = np.float32
+
+    def cat(arrays, dtype, shape=(0, 3)):
+        arrays = [np.asarray(a, dtype) for a in arrays]
+        off = np.cumsum([0] + [len(a) for a in arrays]).astype(np.int64)
+        out = np.concatenate(arrays) if arrays else np.zeros(shape, dtype)
+        return np.ascontiguousarray(out), off
+
+    sub, sub_off = cat([t.sub_points32 for t in templates], f32)
+    subn, _ = cat([t.sub_normals32 for t in templates], f32)
+    roi64 = np.array([[*t.roi.center, *t.roi.half_extents] for t in templates], float)
+    roi32 = np.array([[f32(v) for v in row] for row in roi64.tolist()], f32)
+    grids = [t.grid.kernel_args() for t in templates]
+    tvals, tv_off = cat([g[0] for g in grids], f32, (0,))
+    pgs = [t.point_grid(T).args() for t in templates]
+    pg_sp, pg_off = cat([g[0] for g in pgs], float)
+    pg_order, _ = cat([g[5] for g in pgs], np.int64, (0,))
+    pg_starts, st_off = cat([g[4] for g in pgs], np.int64, (0,))
+    pg_emin, c_off = cat([g[6] for g in pgs], np.int16, (0,))
+    pg_dlow, _ = cat([g[7] for g in pgs], float, (0,))
+    icp_p, icp_off = cat([t.icp_points for t in templates], float)
+    icp_n, _ = cat([t.icp_normals for t in templates], float)
+    he_icp = [np.asarray(t.roi.half_extents, float) + T for t in templates]
+    return (sub, subn, sub_off, roi32, roi64, tvals, tv_off,
+            np.array([g[1] for g in grids], f32), np.array([g[2] for g in grids], f32),
+            np.array([g[3] for g in grids], np.int64),
+            np.array([_gripper_boxes(gripper, t.template.width) for t in templates], float),
+            np.array([_gripper_corners(gripper, t.template.width) for t in templates], float),
+            np.array([gripper.clip_width(t.template.width) for t in templates], float),
+            np.array([len(t.template.points) / len(t.sub_points) for t in templates], float),
+            np.array([len(t.template.points) / len(t.icp_points) for t in templates], float),
+            pg_sp, pg_order, pg_off, np.array([g[1] for g in pgs], float),
+            np.array([g[2] for g in pgs], float), np.array([g[3] for g in pgs], np.int64),
+            pg_starts, st_off, pg_emin, pg_dlow, c_off, icp_p, icp_n, icp_off,
+            np.asarray(_gripper_scalars(gripper), float),
+            np.array([t.reach for t in templates], float),
+            np.array([float(np.linalg.norm(he) + config.icp_reach_margin) for he in he_icp]))
 
 
 def _observation_args(obs: ObservedCloud, T: float):
