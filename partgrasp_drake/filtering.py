@@ -155,13 +155,95 @@ class StaticScene:
         self._q1 = plant.GetJointByName(gripper.right_joint, instance)
         self._static = set(static_ids)
         self._RigidTransform = RigidTransform
+        self._bounds = self._bounding_shapes(gripper, instance, static_ids)
 
-    def collides(self, X_WG, width: float) -> bool:
-        """True if the gripper at X_WG, opened to width, is within ``margin`` of the scene."""
+    def _bounding_shapes(self, gripper, instance, static_ids):
+        """Boxes around the gripper's collision geometry (centres in G at width 0, their
+        motion per metre of width, orientations in G, half extents; spheres stay spheres)
+        and axis-aligned boxes in W around the static geometry; None when a shape has no
+        simple bound or the fingers do not slide. A pose whose boxes all keep clear of every
+        static box by more than ``margin`` cannot collide: it needs no query
+        (``collides``)."""
+        from pydrake.geometry import Box, Capsule, Cylinder, Ellipsoid, Sphere
+
+        def half_extents(shape):  # of the shape's box in its own frame
+            if isinstance(shape, Box):
+                return np.array([shape.width(), shape.depth(), shape.height()]) / 2
+            if isinstance(shape, Sphere):
+                return np.full(3, shape.radius())
+            if isinstance(shape, Cylinder):
+                return np.array([shape.radius(), shape.radius(), shape.length() / 2])
+            if isinstance(shape, Capsule):
+                return np.array([shape.radius(), shape.radius(),
+                                 shape.length() / 2 + shape.radius()])
+            if isinstance(shape, Ellipsoid):
+                return np.array([shape.a(), shape.b(), shape.c()])
+            return None  # a mesh, a half space: always ask Drake
+
+        inspector = self._sg.model_inspector()
+        query = self._sg.get_query_output_port().Eval(self._sg_context)
+        lo, hi = [], []
+        for gid in static_ids:
+            h = half_extents(inspector.GetShape(gid))
+            if h is None:
+                return None
+            X = query.GetPoseInWorld(gid)
+            e = np.abs(X.rotation().matrix()) @ h
+            lo.append(X.translation() - e)
+            hi.append(X.translation() + e)
+        ids = [gid for b in self._plant.GetBodyIndices(instance)
+               for gid in self._plant.GetCollisionGeometriesForBody(self._plant.get_body(b))]
+        halves, spheres = [], []
+        for gid in ids:
+            shape = inspector.GetShape(gid)
+            h = half_extents(shape)
+            if h is None:
+                return None
+            halves.append(h)
+            spheres.append(isinstance(shape, Sphere))
+        if not ids or not lo:
+            return None
+
+        def placed(width):  # in G: the gripper placed at the identity
+            self._place(np.eye(4), width)
+            q = self._sg.get_query_output_port().Eval(self._sg_context)
+            X = [q.GetPoseInWorld(gid) for gid in ids]
+            return (np.array([x.translation() for x in X]),
+                    np.array([x.rotation().matrix() for x in X]))
+
+        w = float(gripper.stroke)
+        (c0, R0), (c1, R1), (cm, _) = placed(0.0), placed(w), placed(w / 2)
+        slope = (c1 - c0) / w
+        if not (np.allclose(c0 + slope * (w / 2), cm, rtol=0, atol=1e-9)
+                and np.allclose(R0, R1, rtol=0, atol=1e-12)):
+            return None
+        return (c0, slope, R0, np.array(halves), np.array(spheres), np.array(lo),
+                np.array(hi))
+
+    def _clear(self, X_WG, width: float) -> bool:
+        """True if boxes around the gripper's geometry (axis-aligned in W) keep clear of the
+        static boxes by more than ``margin`` (and 1 micrometre for rounding): then the
+        gripper cannot come that close to the scene."""
+        c0, slope, R_G, halves, spheres, lo, hi = self._bounds
+        X = np.asarray(X_WG, float)
+        c = (c0 + width * slope) @ X[:3, :3].T + X[:3, 3]
+        e = np.where(spheres[:, None], halves,
+                     np.einsum("nij,nj->ni", np.abs(X[:3, :3] @ R_G), halves))
+        gap = (np.maximum(lo[:, None] - (c + e)[None], 0.0)
+               + np.maximum((c - e)[None] - hi[:, None], 0.0))
+        return bool(np.sqrt((gap * gap).sum(axis=2)).min() > self.margin + 1e-6)
+
+    def _place(self, X_WG, width: float) -> None:
         self._plant.SetFreeBodyPose(self._plant_context, self._palm,
                                     self._RigidTransform(np.asarray(X_WG, float)) @ self._X_GB)
         self._q0.set_translation(self._plant_context, -width / 2)
         self._q1.set_translation(self._plant_context, width / 2)
+
+    def collides(self, X_WG, width: float) -> bool:
+        """True if the gripper at X_WG, opened to width, is within ``margin`` of the scene."""
+        if self._bounds is not None and self._clear(X_WG, width):
+            return False  # far from the scene: what the query below would find
+        self._place(X_WG, width)
         query = self._sg.get_query_output_port().Eval(self._sg_context)
         for pair in query.ComputeSignedDistancePairwiseClosestPoints(self.margin):
             if (pair.id_A in self._static) != (pair.id_B in self._static):

@@ -317,3 +317,31 @@ def test_filter_checks_equal_the_reference(observations):
             assert reason == REF.check(f, X, width, obs.points)
             reasons.add(reason)
     assert len(reasons) >= 3  # the random poses reach several of the checks
+
+
+@pytest.mark.parametrize("with_table_model", [False, True])
+def test_scene_check_skips_only_poses_that_clear_the_scene(with_table_model):
+    """StaticScene.collides answers far poses from bounding spheres: as Drake's query does."""
+    from partgrasp_drake.filtering import StaticScene
+    from partgrasp_drake.models import TABLE_URI
+    from partgrasp_drake.transforms import make_pose
+
+    models = [(TABLE_URI, make_pose([0.0, 0.0, 0.0]))] if with_table_model else []
+    scene = StaticScene(models=models)
+    bounds = scene._bounds
+    assert bounds is not None
+    rng = np.random.default_rng(12)
+    skipped = 0
+    for _ in range(400):
+        R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        R *= np.sign(np.linalg.det(R))
+        X = np.eye(4)
+        X[:3, :3], X[:3, 3] = R, rng.uniform(-0.3, 0.3, 3) * [1, 1, 0.5] + [0, 0, 0.1]
+        width = rng.uniform(0, 0.11)
+        scene._bounds = bounds
+        fast = scene.collides(X, width)
+        skipped += scene._clear(X, width)
+        scene._bounds = None          # Drake's query only
+        assert fast == scene.collides(X, width)
+    scene._bounds = bounds
+    assert 50 < skipped < 400
