@@ -1286,9 +1286,22 @@ def count_in_boxes(p, centers, halves):
 def count_in_swept_boxes(p, centers, halves, d, length):
     """How many points lie in the union of the boxes swept by s * d, s in [0, length]
     (``filtering._swept_box_mask``, term by term)."""
+    nb = centers.shape[0]
+    # Each swept box lies in an axis-aligned box (grown by 1e-9 for rounding): points outside
+    # all of those are outside the swept boxes, without the slab test.
+    blo = np.empty((nb, 3))
+    bhi = np.empty((nb, 3))
+    for b in range(nb):
+        for a in range(3):
+            s = length * d[a]
+            blo[b, a] = centers[b, a] - halves[b, a] + min(s, 0.0) - 1e-9
+            bhi[b, a] = centers[b, a] + halves[b, a] + max(s, 0.0) + 1e-9
     n = 0
     for q in range(p.shape[0]):
-        for b in range(centers.shape[0]):
+        for b in range(nb):
+            if not (p[q, 0] >= blo[b, 0] and p[q, 0] <= bhi[b, 0] and p[q, 1] >= blo[b, 1]
+                    and p[q, 1] <= bhi[b, 1] and p[q, 2] >= blo[b, 2] and p[q, 2] <= bhi[b, 2]):
+                continue
             lo = 0.0
             hi = length
             for a in range(3):
@@ -1324,3 +1337,35 @@ def nearest_within(sp, lo, cell, dims, starts, order, emin, dlow, queries, r):
             d[q] = np.sqrt(d2)
             idx[q] = order[s]
     return d, idx
+
+
+@njit(**_JIT)
+def boxes_clear(c0, slope, R_G, halves, spheres, lo, hi, X, width, limit):
+    """``StaticScene._clear``: True if every gripper shape's box (centre c0 + width * slope in
+    G, orientation R_G, half extents; spheres as they are), placed by X (4x4) and made
+    axis-aligned in W, is farther than limit from every static box [lo, hi]."""
+    R = X[:3, :3]
+    for g in range(c0.shape[0]):
+        c = np.empty(3)
+        e = np.empty(3)
+        for a in range(3):
+            c[a] = X[a, 3]
+            for b in range(3):
+                c[a] += R[a, b] * (c0[g, b] + width * slope[g, b])
+            if spheres[g]:
+                e[a] = halves[g, a]
+            else:
+                e[a] = 0.0
+                for b in range(3):
+                    m = 0.0
+                    for k in range(3):
+                        m += R[a, k] * R_G[g, k, b]
+                    e[a] += abs(m) * halves[g, b]
+        for s in range(lo.shape[0]):
+            d2 = 0.0
+            for a in range(3):
+                gap = max(lo[s, a] - (c[a] + e[a]), 0.0) + max((c[a] - e[a]) - hi[s, a], 0.0)
+                d2 += gap * gap
+            if not np.sqrt(d2) > limit:
+                return False
+    return True

@@ -79,3 +79,6 @@ def warm_up() -> None:
     X = np.eye(4)
     X[:3, :3], X[:3, 3] = R, tr
     GraspFilter().check(X, 0.07, obs.points)
+    from .filtering import StaticScene
+
+    StaticScene().collides(X, 0.07)

@@ -224,14 +224,10 @@ class StaticScene:
         """True if boxes around the gripper's geometry (axis-aligned in W) keep clear of the
         static boxes by more than ``margin`` (and 1 micrometre for rounding): then the
         gripper cannot come that close to the scene."""
-        c0, slope, R_G, halves, spheres, lo, hi = self._bounds
-        X = np.asarray(X_WG, float)
-        c = (c0 + width * slope) @ X[:3, :3].T + X[:3, 3]
-        e = np.where(spheres[:, None], halves,
-                     np.einsum("nij,nj->ni", np.abs(X[:3, :3] @ R_G), halves))
-        gap = (np.maximum(lo[:, None] - (c + e)[None], 0.0)
-               + np.maximum((c - e)[None] - hi[:, None], 0.0))
-        return bool(np.sqrt((gap * gap).sum(axis=2)).min() > self.margin + 1e-6)
+        from . import _plan_kernels as K
+
+        return bool(K.boxes_clear(*self._bounds, np.ascontiguousarray(X_WG, float),
+                                  float(width), self.margin + 1e-6))
 
     def _place(self, X_WG, width: float) -> None:
         self._plant.SetFreeBodyPose(self._plant_context, self._palm,

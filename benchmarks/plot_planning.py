@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Plots of ``planning_latency.py``'s JSON: planning time against the cloud's size and
+against the dictionary's size.
+
+    python benchmarks/plot_planning.py RESULTS.json [--before BEFORE.json] [--out DIR]
+
+Writes ``planning_vs_cloud_size.png`` (median time per plan against the raw cloud's
+points, at 10 prototypes: the 320x240, 640x480 and 1280x960 snapshots, and the
+2-million-point upsampled cloud) and ``planning_vs_dictionary_size.png`` (against the
+number of prototypes at 640x480: poc-4 ... poc-16 and the default dictionary) into
+``--out`` (default docs/figures). With ``--before``, the same rows of an earlier run are
+drawn dashed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _rows(path):
+    return [r for r in json.loads(Path(path).read_text())["rows"] if r["planner"] == "part"]
+
+
+def _series(rows, x_key, keep):
+    out = {}
+    for r in rows:
+        if keep(r):
+            out.setdefault(r["object"], []).append((r[x_key], r["median_ms"]))
+    return {k: sorted(v) for k, v in out.items()}
+
+
+def _plot(ax, runs, x_key, keep):
+    for (label, rows), style in zip(runs, ("-o", "--s")):
+        for i, (obj, pts) in enumerate(sorted(_series(rows, x_key, keep).items())):
+            xs, ys = zip(*pts)
+            ax.plot(xs, ys, style, color=f"C{i}", label=f"{obj} ({label})", markersize=4,
+                    alpha=1.0 if style == "-o" else 0.6)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("results")
+    ap.add_argument("--before")
+    ap.add_argument("--out", default=str(ROOT / "docs" / "figures"))
+    args = ap.parse_args(argv)
+    runs = [("after" if args.before else "median", _rows(args.results))]
+    if args.before:
+        runs.append(("before", _rows(args.before)))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    _plot(ax, runs, "n_points", lambda r: r["dictionary"] == "poc-10")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("points in the raw cloud")
+    ax.set_ylabel("median time per plan (ms)")
+    ax.set_title("Planning time against cloud size (10 prototypes)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "planning_vs_cloud_size.png", dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    _plot(ax, runs, "n_prototypes", lambda r: r["resolution"] == "640x480")
+    ax.set_xscale("log")
+    ax.set_xlabel("prototypes in the dictionary")
+    ax.set_ylabel("median time per plan (ms)")
+    ax.set_title("Planning time against dictionary size (640x480)")
+    ax.set_ylim(bottom=0)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "planning_vs_dictionary_size.png", dpi=120)
+    plt.close(fig)
+    print(f"wrote {out / 'planning_vs_cloud_size.png'} and {out / 'planning_vs_dictionary_size.png'}")
+
+
+if __name__ == "__main__":
+    main()
