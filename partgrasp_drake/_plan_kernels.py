@@ -698,20 +698,61 @@ def shift_seeds(p, seeds, radius):
 
 
 @njit(**_JIT)
-def centre_distances(p, centres, radius):
-    """(S, N) distances from each centre to each point (as ``np.linalg.norm``), inf for the
-    points not within radius (the ball test of a KD-tree: squared distance <= radius**2)."""
+def sorted_neighbourhoods(p, centres, radius):
+    """Per centre the points within radius (a KD-tree's ball: squared distance <=
+    radius**2), nearest first by ``np.linalg.norm`` distance, ties by index (a stable
+    merge sort): (idx, dist), padded with len(p) and inf to the longest list."""
     r2 = radius * radius
     S, N = centres.shape[0], p.shape[0]
     d = np.empty((S, N))
+    cnt = np.zeros(S, np.int64)
+    mem = np.empty((S, N), np.int64)
     for s in range(S):
         for q in range(N):
             dx = p[q, 0] - centres[s, 0]
             dy = p[q, 1] - centres[s, 1]
             dz = p[q, 2] - centres[s, 2]
             d2 = dx * dx + dy * dy + dz * dz
-            d[s, q] = np.sqrt(d2) if d2 <= r2 else np.inf
-    return d
+            d[s, q] = np.sqrt(d2)
+            if d2 <= r2:
+                mem[s, cnt[s]] = q
+                cnt[s] += 1
+    k = max(1, cnt.max())
+    idx = np.full((S, k), N, np.int64)
+    dist = np.full((S, k), np.inf)
+    a = np.empty(N, np.int64)
+    b = np.empty(N, np.int64)
+    for s in range(S):
+        n = cnt[s]
+        a[:n] = mem[s, :n]
+        width = 1               # bottom-up merge sort of the members (in index order)
+        while width < n:
+            for lo in range(0, n, 2 * width):
+                mid = min(lo + width, n)
+                hi = min(lo + 2 * width, n)
+                i, j, o = lo, mid, lo
+                while i < mid and j < hi:
+                    if d[s, a[j]] < d[s, a[i]]:
+                        b[o] = a[j]
+                        j += 1
+                    else:
+                        b[o] = a[i]
+                        i += 1
+                    o += 1
+                while i < mid:
+                    b[o] = a[i]
+                    i += 1
+                    o += 1
+                while j < hi:
+                    b[o] = a[j]
+                    j += 1
+                    o += 1
+            a, b = b, a
+            width *= 2
+        for r in range(n):
+            idx[s, r] = a[r]
+            dist[s, r] = d[s, a[r]]
+    return idx, dist
 
 
 # --- scoring ------------------------------------------------------------------------------------

@@ -103,14 +103,8 @@ class CoarseView:
 
     def sorted_neighbourhoods(self, centres, radius) -> "Neighbourhoods":
         """The coarse points within ``radius`` of each centre, nearest first."""
-        # The ball of a KD-tree query, distances as np.linalg.norm; nearest first, ties by
-        # index (a stable sort).
-        d = K.centre_distances(self.points, np.ascontiguousarray(centres, float).reshape(-1, 3),
-                               float(radius))
-        k = max(1, int(np.isfinite(d).sum(axis=1).max()))
-        order = np.argsort(d, axis=1, kind="stable")[:, :k]
-        dist = np.take_along_axis(d, order, axis=1)
-        idx = np.where(np.isfinite(dist), order, len(self.points))
+        idx, dist = K.sorted_neighbourhoods(
+            self.points, np.ascontiguousarray(centres, float).reshape(-1, 3), float(radius))
         return Neighbourhoods(idx, dist, len(self.points))
 
 
