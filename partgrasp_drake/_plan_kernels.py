@@ -642,8 +642,10 @@ def truncated_edt(ijk, dims, h, T):
                     run[di + R, dj + R] = abs(dk)
     nx, ny, nz = dims[0], dims[1], dims[2]
     ncell = nx * ny * nz
-    best_s = np.full(ncell, 2 ** 30, np.int32)     # squared offset of the nearest cell
-    best_o = np.zeros(ncell, np.int32)             # which offset: (di * W + dj) * W + dk
+    # Per cell (squared offset << 32) + offset index of the nearest occupied cell found:
+    # one compare per update (ties go to the lower offset index).
+    NONE = np.int64(1) << 62
+    best = np.full(ncell, NONE, np.int64)
     done = np.zeros(ncell, np.bool_)
     for q in range(ijk.shape[0]):
         ci, cj, ck = ijk[q, 0], ijk[q, 1], ijk[q, 2]
@@ -664,15 +666,14 @@ def truncated_edt(ijk, dims, h, T):
                 oij = ((di + R) * W + (dj + R)) * W + R
                 for dk in range(max(-m, -ck), min(m, nz - 1 - ck) + 1):
                     c = base + ck + dk
-                    sq = sij + dk * dk
-                    if sq < best_s[c]:
-                        best_s[c] = sq
-                        best_o[c] = oij + dk
+                    v = (np.int64(sij + dk * dk) << 32) + (oij + dk)
+                    if v < best[c]:
+                        best[c] = v
     out = np.ones(ncell, np.float32)
     flat = o_d.ravel()
     for c in range(ncell):
-        if best_s[c] < 2 ** 30:
-            out[c] = np.float32(min(flat[best_o[c]] / T, 1.0))
+        if best[c] < NONE:
+            out[c] = np.float32(min(flat[best[c] & 0xFFFFFFFF] / T, 1.0))
     return out.reshape((nx, ny, nz))
 
 

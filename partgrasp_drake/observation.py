@@ -129,7 +129,8 @@ class ObservedCloud:
         """The points in a ``PointGrid`` for exact neighbours within ``radius`` (memoized)."""
         g = self._grids.get(radius)
         if g is None:
-            g = self._grids[radius] = PointGrid(self.points, radius)
+            g = self._grids[radius] = PointGrid(self.points, radius,
+                                                cells_per_point=GRID_CELLS_PER_POINT)
         return g
 
     def occluded(self, q) -> np.ndarray:
@@ -345,6 +346,10 @@ def farthest_point_seeds(p, n, start=0):
     """Greedy farthest-point sampling of ``n`` of the points, from point ``start``."""
     n = min(n, len(p))
     return K.farthest_points(np.ascontiguousarray(p, float), n, start % len(p))
+
+
+#: Cells per point of an observation's point grids.
+GRID_CELLS_PER_POINT = 1.0
 
 
 class PointGrid:

@@ -73,6 +73,11 @@ def whole_object_templates(dictionary, margin: float = 0.005) -> list[Template]:
     return out
 
 
+#: Cells per template point of the templates' point grids (coarse cells: a query near the
+#: part scans a few runs of points rather than many small cells).
+GRID_CELLS_PER_POINT = 0.25
+
+
 @dataclass
 class PreparedTemplate:
     """What matching needs of a template, computed once."""
@@ -106,7 +111,7 @@ class PreparedTemplate:
         g = self._grids.get(radius)
         if g is None:
             g = self._grids[radius] = PointGrid(self.template.points, radius, bounds=True,
-                                                cells_per_point=0.5)
+                                                cells_per_point=GRID_CELLS_PER_POINT)
         return g
 
 
