@@ -26,14 +26,16 @@ Templates come from ``templates``; the gripper from ``gripper.GripperModel``.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
+import partgrasp_drake._plan_kernels as K
 from .candidates import GraspCandidate
+from .features import matching_descriptors
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from .schedule import SequencerConfig
-from . import _plan_kernels as K
 from .scoring import (CoarseView, Fit, TemplateStack, _fit, _observation_args, _views,
                       prescore_visible_all, template_bank, upright_penalty)
 from .templates import Template, prepare_template
@@ -113,6 +115,13 @@ class MatchingConfig:
     #: (sign-free: a part may be symmetric). Training objects are taken to rest z up.
     upright_weight: float = 0.2
     seed: int = 0
+    #: Ranking by part shape: "paper" (the fit cost above) or "fpfh": after refinement, the
+    #: share ``descriptor_weight`` of each candidate's fit cost in its rank key goes to the
+    #: descriptor distance (``features``: FPFH and moments) between the template and the
+    #: observed points in its ROI, so that a part of another size but the same shape can
+    #: still rank well (``features.TemplateDescriptors.rerank``).
+    dissimilarity: Literal["paper", "fpfh"] = "paper"
+    descriptor_weight: float = 0.5
 
 
 def _rot_z(a: float) -> np.ndarray:
@@ -139,6 +148,8 @@ class PartMatcher:
         self._template_index = {p.template.index: i for i, p in enumerate(self._templates)}
         # For the batched shortlist: a few points per template tell which cannot fit.
         self._stack = TemplateStack.of(self._templates, self.config.shortlist_points)
+        # With dissimilarity "fpfh": the templates' descriptors, once per matcher (else None).
+        self._descriptors = matching_descriptors(self._templates, self.config)
         self._max_reach = max(p.reach for p in self._templates)
         # Every template's arrays for the kernels that score many at once.
         self._bank = template_bank(self._templates, self.config, gripper)
@@ -226,6 +237,8 @@ class PartMatcher:
         # when the filter rejects the best ones (a finger would hit the pot beside a handle).
         out += [self._candidate(obs, tis[k], Rs[k, h], ts[k, h], prescored=cost)
                 for cost, k, h in rest]
+        if self._descriptors is not None:
+            out = self._descriptors.rerank(obs, out, cfg.descriptor_weight)
         out.sort(key=lambda c: c.rank_key)
         return out
 
