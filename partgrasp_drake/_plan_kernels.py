@@ -603,6 +603,89 @@ def count_within(p, r):
 # --- observation -------------------------------------------------------------------------------
 
 @njit(**_JIT)
+def neighbourhood_covariances(p, r):
+    """Per point of p (N, 3): the covariance (3, 3) of the points of p within r of it
+    (itself included; squared distance <= r**2, as a KD-tree's pairs), about their mean,
+    over their count (``observation.unseen_points``). One pass: sums of the offsets d
+    from the point and of d d^T (offsets within r: no cancellation to speak of)."""
+    sp, lo, cell, dims, starts, order, _ = build_grid(p, r * (1.0 + 1e-9) + 1e-12, _MAX_CELLS, 0)
+    r2 = r * r
+    n = p.shape[0]
+    cov = np.zeros((n, 3, 3))
+    for q in range(n):
+        x, y, z = p[q, 0], p[q, 1], p[q, 2]
+        i0, i1 = _cell_range(x, lo[0], cell, dims[0])
+        j0, j1 = _cell_range(y, lo[1], cell, dims[1])
+        k0, k1 = _cell_range(z, lo[2], cell, dims[2])
+        c = 0
+        mx = my = mz = sxx = sxy = sxz = syy = syz = szz = 0.0
+        for i in range(i0, i1 + 1):
+            for j in range(j0, j1 + 1):
+                base = (i * dims[1] + j) * dims[2]
+                for s in range(starts[base + k0], starts[base + k1 + 1]):
+                    dx, dy, dz = sp[s, 0] - x, sp[s, 1] - y, sp[s, 2] - z
+                    if dx * dx + dy * dy + dz * dz <= r2:
+                        c += 1
+                        mx += dx
+                        my += dy
+                        mz += dz
+                        sxx += dx * dx
+                        sxy += dx * dy
+                        sxz += dx * dz
+                        syy += dy * dy
+                        syz += dy * dz
+                        szz += dz * dz
+        mx, my, mz = mx / c, my / c, mz / c
+        cov[q, 0, 0] = sxx / c - mx * mx
+        cov[q, 1, 1] = syy / c - my * my
+        cov[q, 2, 2] = szz / c - mz * mz
+        cov[q, 0, 1] = cov[q, 1, 0] = sxy / c - mx * my
+        cov[q, 0, 2] = cov[q, 2, 0] = sxz / c - mx * mz
+        cov[q, 1, 2] = cov[q, 2, 1] = syz / c - my * mz
+    return cov
+
+
+@njit(**_JIT)
+def shadow_depths(p, cov, view, max_depth):
+    """Per point of p: the unit ray from ``view`` through it and the depth of its shadow,
+    ``min(sqrt(12 * lam), max_depth)``, lam the smaller spread of ``cov`` across the ray
+    (``observation.unseen_points``: the middle eigenvalue of P cov P, P the projection
+    across the ray, is the smaller eigenvalue of cov restricted to that plane, in
+    closed form here)."""
+    n = p.shape[0]
+    ray = np.empty((n, 3))
+    depth = np.empty(n)
+    for q in range(n):
+        rx, ry, rz = p[q, 0] - view[0], p[q, 1] - view[1], p[q, 2] - view[2]
+        g = max(np.sqrt(rx * rx + ry * ry + rz * rz), 1e-9)
+        rx, ry, rz = rx / g, ry / g, rz / g
+        ray[q, 0], ray[q, 1], ray[q, 2] = rx, ry, rz
+        # u, w: an orthonormal basis of the plane across the ray.
+        if abs(rx) < 0.6:
+            ux, uy, uz = 0.0, rz, -ry           # ray x (1, 0, 0)
+        else:
+            ux, uy, uz = -rz, 0.0, rx           # ray x (0, 1, 0)
+        g = np.sqrt(ux * ux + uy * uy + uz * uz)
+        ux, uy, uz = ux / g, uy / g, uz / g
+        wx, wy, wz = ry * uz - rz * uy, rz * ux - rx * uz, rx * uy - ry * ux
+        C = cov[q]
+        cux = C[0, 0] * ux + C[0, 1] * uy + C[0, 2] * uz
+        cuy = C[1, 0] * ux + C[1, 1] * uy + C[1, 2] * uz
+        cuz = C[2, 0] * ux + C[2, 1] * uy + C[2, 2] * uz
+        cwx = C[0, 0] * wx + C[0, 1] * wy + C[0, 2] * wz
+        cwy = C[1, 0] * wx + C[1, 1] * wy + C[1, 2] * wz
+        cwz = C[2, 0] * wx + C[2, 1] * wy + C[2, 2] * wz
+        a = ux * cux + uy * cuy + uz * cuz
+        b = wx * cux + wy * cuy + wz * cuz
+        c = wx * cwx + wy * cwy + wz * cwz
+        h = 0.5 * (a - c)
+        lam = 0.5 * (a + c) - np.sqrt(h * h + b * b)
+        depth[q] = min(np.sqrt(12.0 * max(lam, 0.0)), max_depth)
+    return ray, depth
+
+
+
+@njit(**_JIT)
 def plane_inlier_counts(sub, origins, normals, tol):
     """Per plane hypothesis h: #points of sub with |(s - origins[h]) . normals[h]| <= tol."""
     out = np.zeros(origins.shape[0], np.int64)

@@ -315,10 +315,8 @@ class GraspFilter:
                 return "collision_on_descent"
         if cfg.check_unseen and p_unseen is not None and len(p_unseen):
             u_G = (np.asarray(p_unseen, float) - t) @ R
-            hidden = np.zeros(len(u_G), bool)
-            for b in boxes:  # at the grasp and swept back to the pre-grasp
-                hidden |= _swept_box_mask(u_G, b, [0, 0, -1], pregrasp, 0.0)
-            if hidden.sum() > cfg.max_unseen_in_gripper:
+            # In any box at the grasp or swept back to the pre-grasp (no margin).
+            if _count_in_boxes(u_G, boxes, 0.0, [0, 0, -1], pregrasp) > cfg.max_unseen_in_gripper:
                 return "collision_with_unseen"
         if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
             return "too_few_points_between_pads"

@@ -137,10 +137,17 @@ class ObservedCloud:
         """Mask of points hidden from every camera (unknown space); none without cameras."""
         if not self.buffers:
             return np.zeros(np.shape(q)[:-1], bool)
-        m = self.buffers[0].occluded(q)
-        for b in self.buffers[1:]:
-            m &= b.occluded(q)
-        return m
+        s = np.ascontiguousarray(q, float).reshape(-1, 3)
+        if not np.isfinite(s).all():  # the kernel's pose (identity) would turn inf to NaN
+            m = self.buffers[0].occluded(q)
+            for b in self.buffers[1:]:
+                m &= b.occluded(q)
+            return m
+        m = None
+        for b in self.buffers:  # DepthBuffer.occluded, compiled
+            o = K.occluded(s, _EYE3, _ZERO3, *b.kernel_args())
+            m = o if m is None else m & o
+        return m.reshape(np.shape(q)[:-1])
 
     def hidden_fraction(self, samples, R, t) -> float:
         """``occluded(samples @ R.T + t).mean()`` (0 without cameras), compiled."""
@@ -347,6 +354,8 @@ def farthest_point_seeds(p, n, start=0):
     n = min(n, len(p))
     return K.farthest_points(np.ascontiguousarray(p, float), n, start % len(p))
 
+
+_EYE3, _ZERO3 = np.eye(3), np.zeros(3)
 
 #: Cells per point of an observation's point grids.
 GRID_CELLS_PER_POINT = 1.0
@@ -561,31 +570,17 @@ def unseen_points(obs: ObservedCloud, view_points=None,
     p = voxel_downsample(obs.points, h)
     if len(p) < 3:
         return np.zeros((0, 3))
-    tree = cKDTree(p)
-    pairs = tree.query_pairs(config.radius, output_type="ndarray")
-    i = np.concatenate([np.arange(len(p)), pairs[:, 0], pairs[:, 1]])
-    j = np.concatenate([np.arange(len(p)), pairs[:, 1], pairs[:, 0]])
-    count = np.bincount(i, minlength=len(p)).astype(float)
-    mean = np.stack([np.bincount(i, p[j, a], len(p)) for a in range(3)], axis=1) / count[:, None]
-    d = p[j] - mean[i]
-    cov = np.zeros((len(p), 3, 3))
-    for a in range(3):
-        for b in range(a, 3):
-            cov[:, a, b] = cov[:, b, a] = np.bincount(i, d[:, a] * d[:, b], len(p))
-    cov /= count[:, None, None]
+    # Each point's neighbourhood covariance, compiled (the pairs of a KD-tree, summed).
+    cov = K.neighbourhood_covariances(p, float(config.radius))
     if not len(views):  # normals of the coarse surface, outward from the centroid
         n = np.linalg.eigh(cov)[1][:, :, 0]
         n *= np.sign(np.einsum("ij,ij->i", n, p - p.mean(axis=0)) + 1e-12)[:, None]
         views = estimated_view_point(p, n, config)[None]
+    steps = np.arange(1, int(np.ceil(config.max_depth / h)) + 1) * h
     out = []
     for v in views:
-        ray = p - v
-        rng = np.linalg.norm(ray, axis=1)
-        ray /= np.maximum(rng, 1e-9)[:, None]
-        P = np.eye(3)[None] - ray[:, :, None] * ray[:, None, :]  # across the ray
-        lam = np.linalg.eigvalsh(P @ cov @ P)  # ascending: ~0 (along the ray), narrow, wide
-        depth = np.minimum(np.sqrt(12.0 * np.maximum(lam[:, 1], 0.0)), config.max_depth)
-        steps = np.arange(1, int(np.ceil(config.max_depth / h)) + 1) * h
+        ray, depth = K.shadow_depths(p, cov, np.ascontiguousarray(v, float),
+                                     float(config.max_depth))
         keep = steps[None, :] <= depth[:, None]
         q = p[:, None, :] + ray[:, None, :] * steps[None, :, None]
         out.append(q[keep])

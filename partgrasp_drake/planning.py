@@ -102,9 +102,14 @@ class RankingConfig:
 def lever_arm(X_WG, com) -> float:
     """Gravity's lever arm (m) about the closing line x of G through G, for a centre of
     mass at ``com``: |((com - p_WG) x z_W) . x_G|."""
-    X_WG = np.asarray(X_WG, float)
-    r = np.asarray(com, float) - X_WG[:3, 3]
-    return float(abs(np.dot(np.cross(r, [0.0, 0.0, 1.0]), X_WG[:3, 0])))
+    return float(lever_arms(np.asarray(X_WG, float)[None], com)[0])
+
+
+def lever_arms(X_WGs, com) -> np.ndarray:
+    """``lever_arm`` of each pose of X_WGs (K, 4, 4): (r x z_W) . x_G = r_y x_x - r_x x_y."""
+    X = np.asarray(X_WGs, float).reshape(-1, 4, 4)
+    r = np.asarray(com, float) - X[:, :3, 3]
+    return np.abs(r[:, 1] * X[:, 0, 0] - r[:, 0] * X[:, 1, 0])
 
 
 @dataclass
@@ -314,10 +319,11 @@ class GraspPlanner:
     def _rank(self, candidates, com):
         """Adds the shared preferences (``RankingConfig``) to the rank keys, and sorts."""
         w = self.config.ranking.torque_weight
-        out = []
-        for c in candidates:
-            arm = lever_arm(c.X_WG, com)
-            out.append(replace(c, lever_arm=arm, rank_key=c.rank_key + w * arm / 0.1))
+        if not candidates:
+            return []
+        arms = lever_arms([c.X_WG for c in candidates], com).tolist()
+        out = [replace(c, lever_arm=arm, rank_key=c.rank_key + w * arm / 0.1)
+               for c, arm in zip(candidates, arms)]
         return sorted(out, key=lambda c: c.rank_key)
 
     def _plan(self, cloud, camera_poses):

@@ -16,7 +16,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from partgrasp_drake.candidates import GraspCandidate
-from partgrasp_drake.filtering import _swept_box_mask
+from partgrasp_drake.filtering import _count_in_boxes, _swept_box_mask
 from partgrasp_drake.gripper import GripperModel
 from partgrasp_drake.matching import PartMatcher, _rot_z
 from partgrasp_drake.observation import DistanceGrid, ObservationConfig, ObservedCloud
@@ -678,3 +678,115 @@ class ReferenceMatcher(PartMatcher):
                + cfg.occlusion_weight * hidden + cfg.alignment_weight * (1.0 - alignment) + up)
         return GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),
                               fit.n_obs, fit.n_vis, float(clearance), dist, self.method)
+
+
+# --- partgrasp_drake/observation.py: unseen_points (as at main f38b793, before its kernels;
+# voxel_downsample is observation's, as there), its two steps the kernels replace as functions.
+def unseen_points(obs: ObservedCloud, view_points=None, config=None) -> np.ndarray:
+    """Points standing for the space behind the observed surface that may hold the object."""
+    from partgrasp_drake.observation import UnseenConfig, estimated_view_point, voxel_downsample
+
+    config = config or UnseenConfig()
+    views = obs.view_points if view_points is None else np.asarray(view_points, float)
+    views = np.asarray(views, float).reshape(-1, 3)
+    h = config.voxel_size
+    p = voxel_downsample(obs.points, h)
+    if len(p) < 3:
+        return np.zeros((0, 3))
+    cov = neighbourhood_covariances(p, config.radius)
+    if not len(views):  # normals of the coarse surface, outward from the centroid
+        n = np.linalg.eigh(cov)[1][:, :, 0]
+        n *= np.sign(np.einsum("ij,ij->i", n, p - p.mean(axis=0)) + 1e-12)[:, None]
+        views = estimated_view_point(p, n, config)[None]
+    out = []
+    for v in views:
+        ray, depth = shadow_depths(p, cov, v, config.max_depth)
+        steps = np.arange(1, int(np.ceil(config.max_depth / h)) + 1) * h
+        keep = steps[None, :] <= depth[:, None]
+        q = p[:, None, :] + ray[:, None, :] * steps[None, :, None]
+        out.append(q[keep])
+    q = np.concatenate(out) if out else np.zeros((0, 3))
+    if obs.table_z is not None:
+        q = q[q[:, 2] > obs.table_z + h / 2]
+    if len(q) and obs.buffers:  # several cameras: hidden from all of them
+        q = q[obs.occluded(q)]
+    return voxel_downsample(q, h) if len(q) else q
+
+
+def neighbourhood_covariances(p, radius):
+    tree = cKDTree(p)
+    pairs = tree.query_pairs(radius, output_type="ndarray")
+    i = np.concatenate([np.arange(len(p)), pairs[:, 0], pairs[:, 1]])
+    j = np.concatenate([np.arange(len(p)), pairs[:, 1], pairs[:, 0]])
+    count = np.bincount(i, minlength=len(p)).astype(float)
+    mean = np.stack([np.bincount(i, p[j, a], len(p)) for a in range(3)], axis=1) / count[:, None]
+    d = p[j] - mean[i]
+    cov = np.zeros((len(p), 3, 3))
+    for a in range(3):
+        for b in range(a, 3):
+            cov[:, a, b] = cov[:, b, a] = np.bincount(i, d[:, a] * d[:, b], len(p))
+    cov /= count[:, None, None]
+    return cov
+
+
+def shadow_depths(p, cov, v, max_depth):
+    ray = p - v
+    rng = np.linalg.norm(ray, axis=1)
+    ray /= np.maximum(rng, 1e-9)[:, None]
+    P = np.eye(3)[None] - ray[:, :, None] * ray[:, None, :]  # across the ray
+    lam = np.linalg.eigvalsh(P @ cov @ P)  # ascending: ~0 (along the ray), narrow, wide
+    return ray, np.minimum(np.sqrt(12.0 * np.maximum(lam[:, 1], 0.0)), max_depth)
+
+
+# --- partgrasp_drake/filtering.py: GraspFilter.check (as at main f38b793: the fingertips'
+# table clearance and the unseen space; the point counts are the masks' of ``check`` above)
+def check_unseen(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> str | None:
+    """The reason to reject the grasp, or None if it passes. ``p_unseen`` (M, 3):
+    points standing for unseen space (``observation.unseen_points``), if any."""
+    cfg, g = self.config, self.gripper
+    pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
+    X_WG = np.asarray(X_WG, float)
+    if not 0 < width <= g.stroke + 1e-9:
+        return "width_out_of_range"
+    R, t = X_WG[:3, :3], X_WG[:3, 3]
+    if self.table_z is not None and \
+            self.tip_height(X_WG, width) < self.table_z + cfg.tip_clearance:
+        return "fingertips_at_table"
+    p_G = (np.asarray(p_W, float) - t) @ R
+    boxes = g.boxes(width)
+    if _count_in_boxes(p_G, boxes, cfg.margin) > cfg.max_points_in_gripper:
+        return "collision_at_grasp"
+    # The gripper at the grasp, swept back to the pre-grasp (-z of G).
+    if _count_in_boxes(p_G, boxes, cfg.margin, [0, 0, -1], pregrasp) \
+            > cfg.max_points_in_gripper:
+        return "collision_on_approach"
+    pre = X_WG.copy()
+    pre[:3, 3] = t - pregrasp * R[:, 2]
+    drop = safe_height - pre[2, 3]
+    if drop > 0:
+        up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
+        p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
+        if _count_in_boxes(p_pre, boxes, cfg.margin, up_G, drop) > cfg.max_points_in_gripper:
+            return "collision_on_descent"
+    if cfg.check_unseen and p_unseen is not None and len(p_unseen):
+        u_G = (np.asarray(p_unseen, float) - t) @ R
+        hidden = np.zeros(len(u_G), bool)
+        for b in boxes:  # at the grasp and swept back to the pre-grasp
+            hidden |= _swept_box_mask(u_G, b, [0, 0, -1], pregrasp, 0.0)
+        if hidden.sum() > cfg.max_unseen_in_gripper:
+            return "collision_with_unseen"
+    if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
+        return "too_few_points_between_pads"
+    if self.scene is not None:
+        n = max(2, cfg.approach_samples)
+        for s in np.linspace(0.0, 1.0, n):
+            X = X_WG.copy()
+            X[:3, 3] = t - s * pregrasp * R[:, 2]
+            if self.scene.collides(X, width):
+                return "collision_with_scene"
+        if drop > 0:
+            top = pre.copy()
+            top[2, 3] = safe_height
+            if self.scene.collides(top, width):
+                return "collision_with_scene"
+    return None

@@ -11,14 +11,14 @@ import pytest
 from scipy.spatial import cKDTree
 
 import plan_reference as REF
-from partgrasp_drake import _plan_kernels as K
+import partgrasp_drake._plan_kernels as K
 from partgrasp_drake.filtering import FilterConfig, GraspFilter, _count_in_boxes, _swept_box_mask
 from partgrasp_drake.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.matching import MatchingConfig, PartMatcher
 from partgrasp_drake.observation import (DepthBuffer, DistanceGrid, ObservationConfig,
                                          ObservedCloud, PointGrid, crop_and_voxelize,
                                          farthest_point_seeds, observe, remove_large_planes,
-                                         surface_seeds, voxel_downsample)
+                                         surface_seeds, unseen_points, voxel_downsample)
 from partgrasp_drake.refinement import refine_icp
 from partgrasp_drake.scoring import (CoarseView, collision_free, grasp_contacts, prescore,
                                      prescore_visible_all, score_pose)
@@ -163,6 +163,20 @@ def test_depth_buffers_and_hidden_fractions_equal_the_reference(observations):
             assert obs.hidden_fraction(s, R, t) == REF.occluded(ref, s @ R.T + t).mean()
 
 
+def test_occluded_equals_the_depth_buffers(observations):
+    rng = np.random.default_rng(12)
+    for obs, _ in observations.values():
+        two = ObservedCloud.from_points(obs.points, [CAMERA, [-0.3, 0.3, 0.5]], obs.table_z)
+        q = obs.centroid + rng.normal(0, 0.08, (4000, 3))
+        for o in (obs, two):
+            m = o.buffers[0].occluded(q)
+            for b in o.buffers[1:]:
+                m &= b.occluded(q)
+            assert 0 < m.sum() < len(q)
+            np.testing.assert_array_equal(o.occluded(q), m)
+            np.testing.assert_array_equal(o.occluded(q.reshape(40, 100, 3)), m.reshape(40, 100))
+
+
 def test_truncated_edt_equals_scipys(observations):
     for obs, _ in observations.values():
         for T, h in ((0.02, 0.005), (0.02, 0.004), (0.015, 0.007)):
@@ -170,6 +184,37 @@ def test_truncated_edt_equals_scipys(observations):
             b = REF.distance_grid_from_edt(obs.points, T, h)
             np.testing.assert_array_equal(a.dims, b.dims)
             np.testing.assert_array_equal(a.values, b.values)
+
+
+def test_unseen_space_kernels_equal_the_reference():
+    # Sums in another order: covariances to rounding; the depths' square root magnifies
+    # the rounding of a spread near 0 (a line of points), still far below the 1 cm steps.
+    rng = np.random.default_rng(11)
+    a = rng.uniform(0, 2 * np.pi, 1500)
+    p = np.column_stack([0.05 * np.cos(a), 0.05 * np.sin(a), rng.uniform(0, 0.2, 1500)])
+    p = np.vstack([p, rng.normal(0, 0.1, (300, 3)), [[1.0, 1.0, 1.0]]])  # strays, a loner
+    cov = K.neighbourhood_covariances(p, 0.055)
+    ref = REF.neighbourhood_covariances(p, 0.055)
+    np.testing.assert_allclose(cov, ref, rtol=0, atol=1e-15)
+    for v in (CAMERA, np.array([0.0, 0.0, 1.0]), np.array([0.3, -0.2, 0.05])):
+        ray, depth = K.shadow_depths(p, cov, v, 0.12)
+        r_ray, r_depth = REF.shadow_depths(p, ref, v, 0.12)
+        np.testing.assert_array_equal(ray, r_ray)
+        np.testing.assert_allclose(depth, r_depth, rtol=0, atol=1e-7)
+
+
+def test_unseen_points_equal_the_reference(observations):
+    for obs, _ in observations.values():
+        blind = ObservedCloud.from_points(obs.points, (), obs.table_z)
+        two = ObservedCloud.from_points(obs.points, [CAMERA, [-0.3, 0.3, 0.5]], obs.table_z)
+        for o in (obs, two):
+            u = unseen_points(o)
+            assert len(u)
+            np.testing.assert_array_equal(u, REF.unseen_points(o))
+        # Blind, the guessed camera comes from normals of the covariances: to rounding.
+        u, ref = unseen_points(blind), REF.unseen_points(blind)
+        assert len(u) and u.shape == ref.shape
+        np.testing.assert_allclose(u, ref, rtol=0, atol=1e-12)
 
 
 def test_point_grid_nearest_equals_the_kd_tree():
@@ -319,6 +364,24 @@ def test_filter_checks_equal_the_reference(observations):
     assert len(reasons) >= 3  # the random poses reach several of the checks
 
 
+def test_filter_checks_with_table_and_unseen_space_equal_the_reference(observations):
+    rng = np.random.default_rng(13)
+    f = GraspFilter(FilterConfig(), table_z=0.0)
+    reasons = set()
+    for obs, _ in observations.values():
+        u = unseen_points(obs)
+        for _ in range(80):
+            R = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+            R *= np.sign(np.linalg.det(R))
+            X = np.eye(4)
+            X[:3, :3], X[:3, 3] = R, obs.centroid + rng.normal(0, 0.06, 3)
+            width = rng.uniform(0.01, 0.11)
+            reason = f.check(X, width, obs.points, u)
+            assert reason == REF.check_unseen(f, X, width, obs.points, u)
+            reasons.add(reason)
+    assert {"fingertips_at_table", "collision_with_unseen"} <= reasons
+
+
 @pytest.mark.parametrize("with_table_model", [False, True])
 def test_scene_check_skips_only_poses_that_clear_the_scene(with_table_model):
     """StaticScene.collides answers far poses from bounding spheres: as Drake's query does."""
@@ -345,3 +408,16 @@ def test_scene_check_skips_only_poses_that_clear_the_scene(with_table_model):
         assert fast == scene.collides(X, width)
     scene._bounds = bounds
     assert 50 < skipped < 400
+
+
+def test_lever_arms_equal_the_cross_product():
+    from partgrasp_drake.planning import lever_arm, lever_arms
+
+    rng = np.random.default_rng(14)
+    X = np.tile(np.eye(4), (200, 1, 1))
+    X[:, :3, :3] = np.linalg.qr(rng.normal(size=(200, 3, 3)))[0]
+    X[:, :3, 3] = rng.normal(0, 0.1, (200, 3))
+    com = rng.normal(0, 0.1, 3)
+    ref = [abs(np.dot(np.cross(com - x[:3, 3], [0.0, 0.0, 1.0]), x[:3, 0])) for x in X]
+    np.testing.assert_allclose(lever_arms(X, com), ref, rtol=1e-12, atol=1e-15)
+    assert lever_arm(X[0], com) == lever_arms(X[:1], com)[0]
