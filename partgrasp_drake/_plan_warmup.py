@@ -33,7 +33,8 @@ def warm_up() -> None:
     from .filtering import GraspFilter
     from .gripper import DEFAULT_GRIPPER
     from .matching import MatchingConfig, PartMatcher
-    from .observation import ObservationConfig, crop_and_voxelize, observe, voxel_downsample
+    from .observation import (ObservationConfig, crop_and_voxelize, observe, unseen_points,
+                              voxel_downsample)
     from .parts import ROI
     from .scoring import (CoarseView, TemplateStack, collision_free, grasp_contacts,
                           prescore_visible_all, score_pose)
@@ -75,10 +76,11 @@ def warm_up() -> None:
     collision_free(view_c.points, R[None], tr[None], 0.07, cfg, DEFAULT_GRIPPER, None, 0.1)
     obs.local_frames(seeds)
     obs.normals_at(seeds)
-    # The filter's point tests.
+    # The filter's point tests, with the table and the unseen space.
     X = np.eye(4)
     X[:3, :3], X[:3, 3] = R, tr
     GraspFilter().check(X, 0.07, obs.points)
+    GraspFilter(table_z=-1.0).check(X, 0.07, obs.points, unseen_points(obs))
     from .filtering import StaticScene
 
     StaticScene().collides(X, 0.07)

@@ -266,7 +266,7 @@ def _template_args(pt: PreparedTemplate, T: float, gripper: GripperModel):
 
 def template_bank(templates: list[PreparedTemplate], config, gripper: GripperModel) -> tuple:
     """Every template's arrays end to end, with offsets, for the kernels that score many
-    templates or poses in one call (the layout is listed in ``_plan_kernels``)."""
+    templates or poses in one call (the layout is listed in ``_plan_matching_kernels``)."""
     T = float(config.T)
     f32 = np.float32
 
