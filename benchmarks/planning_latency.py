@@ -18,7 +18,8 @@ noise, seed 0), also as a Drake PointCloud.
     python benchmarks/planning_latency.py [--json PATH] [--repeats N]
 
 Prints a table; with --json writes {"rows": [...]} with median_ms, p95_ms,
-n_prototypes and n_points per row (plus object, resolution, n_object_points).
+n_prototypes and n_points per row (plus object, resolution, n_object_points, and
+median_cpu_ms: the process's CPU time per plan, less swayed by other jobs on the machine).
 Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal) and ``planner``;
 ``peak_traced_mb`` (tracemalloc's peak during one more plan: Python and numpy
 allocations) and ``peak_rss_mb`` (the process's resident-memory high-water mark during
@@ -29,6 +30,7 @@ that plan over its size before, Linux; null elsewhere), and on the 1280x960 rows
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 import tracemalloc
@@ -127,18 +129,20 @@ def main(argv=None):
     clouds = [(m, r, *snapshot(m, *r)) for m in OBJECTS for r in RESOLUTIONS]
     rows = []
     header = (f"{'object':<16} {'camera':>9} {'points':>7} {'object pts':>10} {'planner':>9} "
-              f"{'dictionary':>10} {'protos':>6} {'median ms':>9} {'p95 ms':>7}  status")
+              f"{'dictionary':>10} {'protos':>6} {'median ms':>9} {'p95 ms':>7} {'cpu ms':>7}  "
+              f"status")
     print(header)
     print("-" * len(header))
 
     def measure(model, res, cloud, views, method, name, d, repeats=None):
         planner = PartGraspPlanner(d, PlannerConfig(method=method, view_points=tuple(views)))
         planner.plan(cloud)  # warm-up (first KD-trees, Drake query)
-        times = []
+        times, cpu = [], []
         for _ in range(repeats or args.repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             _, status = planner.plan(cloud)
             times.append((time.perf_counter() - t0) * 1e3)
+            cpu.append((time.process_time() - c0) * 1e3)
         traced, rss = peak_memory(lambda: planner.plan(cloud))
         row = {"object": Path(model).stem,
                "resolution": res if isinstance(res, str) else f"{res[0]}x{res[1]}",
@@ -146,12 +150,14 @@ def main(argv=None):
                "n_prototypes": len(d) if d is not None else 0,
                "n_points": int(cloud.size()), "n_object_points": status.n_points,
                "median_ms": round(float(np.median(times)), 2),
-               "p95_ms": round(float(np.percentile(times, 95)), 2), "status": status.code,
+               "p95_ms": round(float(np.percentile(times, 95)), 2),
+               "median_cpu_ms": round(float(np.median(cpu)), 2), "status": status.code,
                "peak_traced_mb": traced, "peak_rss_mb": rss}
         rows.append(row)
         print(f"{row['object']:<16} {row['resolution']:>9} {row['n_points']:>7} "
               f"{row['n_object_points']:>10} {method:>9} {name:>10} {row['n_prototypes']:>6} "
-              f"{row['median_ms']:>9.1f} {row['p95_ms']:>7.1f}  {row['status']}", flush=True)
+              f"{row['median_ms']:>9.1f} {row['p95_ms']:>7.1f} {row['median_cpu_ms']:>7.1f}  "
+              f"{row['status']}", flush=True)
         return row
 
     for model, res, cloud, views in clouds:
@@ -177,8 +183,11 @@ def main(argv=None):
                   dictionaries["poc-10"], repeats=min(args.repeats, 7))
     print(f"  peak memory of that plan: traced {row['peak_traced_mb']} MB, "
           f"resident {row['peak_rss_mb']} MB")
+    load = [round(x, 2) for x in os.getloadavg()]  # noisy when other jobs share the cores
+    print(f"load average (1, 5, 15 min): {load}")
     if args.json:
-        write_json_atomic(args.json, {"benchmark": "planning_latency", "rows": rows})
+        write_json_atomic(args.json, {"benchmark": "planning_latency", "rows": rows,
+                                      "load_average_at_end": load})
         print(f"wrote {args.json}")
 
 
