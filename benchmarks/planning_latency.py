@@ -15,7 +15,7 @@ One more row plans on a 2-million-point cloud: the table lamp's 640x480 snapshot
 upsampled (``upsampled``: each point repeated to 2,000,000, plus 0.5 mm Gaussian
 noise, seed 0), also as a Drake PointCloud.
 
-    python benchmarks/planning_latency.py [--json PATH] [--repeats N]
+    python benchmarks/planning_latency.py [--json PATH] [--repeats N] [--objects NAME ...]
 
 Prints a table; with --json writes {"rows": [...]} with median_ms, p95_ms,
 n_prototypes and n_points per row (plus object, resolution, n_object_points, and
@@ -115,7 +115,11 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=15)
     ap.add_argument("--json", metavar="PATH")
+    ap.add_argument("--objects", nargs="+", metavar="NAME",
+                    help="only these objects (file stems, e.g. table_lamp; the 2-million-point "
+                         "row needs table_lamp)")
     args = ap.parse_args(argv)
+    objects = [m for m in OBJECTS if not args.objects or Path(m).stem in args.objects]
 
     from partgrasp_drake import PartDictionaryLearner, PartGraspPlanner
     from partgrasp_drake.sim.demo import poc_demos_path
@@ -126,7 +130,7 @@ def main(argv=None):
     dictionaries = {f"poc-{k}": PartDictionaryLearner(n_clusters=k).fit(poc_demos_path())
                     .dictionary_ for k in PROTOTYPES}
     dictionaries["default"] = PartDictionary.default()
-    clouds = [(m, r, *snapshot(m, *r)) for m in OBJECTS for r in RESOLUTIONS]
+    clouds = [(m, r, *snapshot(m, *r)) for m in objects for r in RESOLUTIONS]
     rows = []
     header = (f"{'object':<16} {'camera':>9} {'points':>7} {'object pts':>10} {'planner':>9} "
               f"{'dictionary':>10} {'protos':>6} {'median ms':>9} {'p95 ms':>7} {'cpu ms':>7}  "
@@ -177,12 +181,13 @@ def main(argv=None):
             a["part_over_antipodal"] = round(part["median_ms"] / a["median_ms"], 2)
             print(f"  part (default dictionary) / antipodal: {a['part_over_antipodal']:.1f}x")
     # Two million points: the lamp's 640x480 snapshot, upsampled.
-    model, res, cloud, views = next(c for c in clouds if c[0] == OBJECTS[-1]
-                                    and c[1] == (640, 480))
-    row = measure(model, "upsampled", upsampled(cloud), views, "part", "poc-10",
-                  dictionaries["poc-10"], repeats=min(args.repeats, 7))
-    print(f"  peak memory of that plan: traced {row['peak_traced_mb']} MB, "
-          f"resident {row['peak_rss_mb']} MB")
+    if OBJECTS[-1] in objects:
+        model, res, cloud, views = next(c for c in clouds if c[0] == OBJECTS[-1]
+                                        and c[1] == (640, 480))
+        row = measure(model, "upsampled", upsampled(cloud), views, "part", "poc-10",
+                      dictionaries["poc-10"], repeats=min(args.repeats, 7))
+        print(f"  peak memory of that plan: traced {row['peak_traced_mb']} MB, "
+              f"resident {row['peak_rss_mb']} MB")
     load = [round(x, 2) for x in os.getloadavg()]  # noisy when other jobs share the cores
     print(f"load average (1, 5, 15 min): {load}")
     if args.json:
