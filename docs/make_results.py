@@ -16,7 +16,10 @@
    training objects), and success against dictionary size and number of demonstrations.
 
 Trial records go to ``out/results/`` and are resumed when present (same parameters
-only), so a re-run after an interruption costs only what is missing.
+only), so a re-run after an interruption costs only what is missing. What the numbers
+mean, written by hand after reading the records, is ``docs/results_notes/<section>.md``,
+included after its section's tables (a section run with other numbers should have its
+note read again).
 """
 
 from __future__ import annotations
@@ -243,14 +246,40 @@ def _fpfh_available() -> bool:
     return "dissimilarity" in PartDictionaryLearner().get_params()
 
 
-def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
-    """Every method under the hard protocol, pose given and blind, per group."""
+def _chosen_generators(paths, labels, groups) -> list[str]:
+    """Lines of a table: for the planners ``labels``, which generator proposed the grasp
+    that was executed (``chosen_method`` of the trial records), and how often it worked."""
+    out = ["", "Which generator proposed the executed grasp (the template planners add "
+           "the geometric ones when no template fits well or the best grasp levers > 5 cm), "
+           "successes / trials:", "",
+           "| planner | generator | " + " | ".join(groups) + " | all |",
+           "|---|---|" + "---|" * (len(groups) + 1)]
+    for label in labels:
+        rows = [json.loads(x) for x in paths[label].read_text().splitlines() if x.strip()]
+        rows = [r for r in rows if "object" in r]
+        for m in sorted({r.get("chosen_method") or "none" for r in rows}):
+            sel = [r for r in rows if (r.get("chosen_method") or "none") == m]
+
+            def cell(rs):
+                return f"{sum(r['success'] for r in rs)}/{len(rs)}" if rs else "–"
+            out.append(f"| {label} | {m} | " + " | ".join(
+                cell([r for r in sel if r["group"] == g]) for g in groups)
+                + f" | {cell(sel)} |")
+    return out
+
+
+def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
+                     baseline_trials: dict | None = None):
+    """Every method under the hard protocol, pose given and blind, per group.
+
+    ``baseline_trials``: trials per object of some rows (label -> N) when not ``trials``."""
     from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
     runs = [("part", "part", False, DEFAULT_DICTIONARY), ("part, blind", "part", True,
                                                              DEFAULT_DICTIONARY)]
     runs = [(label, method, blind, path, None) for label, method, blind, path in runs]
+    runs += [(m, m, False, DEFAULT_DICTIONARY, None) for m in baselines]
     if _fpfh_available():
         from partgrasp_drake.dictionary import PartDictionary
         from partgrasp_drake.learning import PartDictionaryLearner
@@ -261,13 +290,14 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
                                   ).fit(LIB / "demos.yaml").dictionary_.save(path)
         runs.append(("part (FPFH)", "part", False, path,
                      {"matching": {"dissimilarity": "fpfh"}}))
-    runs += [(m, m, False, DEFAULT_DICTIONARY, None)
-             for m in baselines]
-    res = {}
+    res, n_trials, paths = {}, {}, {}
     for label, method, blind, dpath, options in runs:
         tag = "transfer_" + label.replace(" ", "").replace(",", "_").replace("(", "_") \
             .replace(")", "")
-        res[label] = evaluate(dpath, NOVEL, trials, 0, method, OUT / f"{tag}.jsonl",
+        n_trials[label] = n = (baseline_trials or {}).get(label, trials)
+        tag += "" if n == trials else f"_{n}"
+        paths[label] = OUT / f"{tag}.jsonl"
+        res[label] = evaluate(dpath, NOVEL, n, 0, method, paths[label],
                               resume=True, workers=workers,
                               protocol=Protocol(**HARD, blind=blind), planner_options=options)
     groups = list(res["part"]["per_group"])
@@ -278,14 +308,16 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
         ceilings = data.get("objects", data)
     lines += ["## Transfer under the hard protocol", "",
               f"`partgrasp evaluate --objects examples/novel/objects.yaml --camera random "
-              f"--pad-friction 0.5 [--blind] --planner P --trials-per-object {trials}` "
+              f"--pad-friction 0.5 [--blind] --planner P --trials-per-object N` "
               "(default dictionary unless said, seed 0: the same placements and cameras for "
-              "every planner; random camera: azimuth over 360°, elevation 30–55°, 0.5–0.8 m). "
-              "Successes, rate, 95 % Wilson interval.", "",
-              "| planner | " + " | ".join(groups) + " | all | plan ms |",
-              "|---|" + "---|" * (len(groups) + 2)]
+              "every planner, the first N of them; random camera: azimuth over 360°, "
+              "elevation 30–55°, 0.5–0.8 m). Successes, rate, 95 % Wilson interval; N is "
+              f"{trials} unless the row says.", "",
+              "| planner | N | " + " | ".join(groups) + " | all | plan ms |",
+              "|---|---|" + "---|" * (len(groups) + 2)]
     for label, sm in res.items():
-        lines.append(f"| {label} | " + " | ".join(_rate(sm["per_group"][g]) for g in groups)
+        lines.append(f"| {label} | {n_trials[label]} | "
+                     + " | ".join(_rate(sm["per_group"][g]) for g in groups)
                      + f" | {_rate(sm)} | {sm['planning_ms_median'] or 0:.0f} |")
     if ceilings:
         obj_group = res["part"]["_object_groups"]
@@ -295,7 +327,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
             if isinstance(c, dict) and "successes" in c:
                 k, n = per_g.get(g, (0, 0))
                 per_g[g] = (k + c["successes"], n + c.get("trials", 10))
-        lines.append("| *hand-designed ceiling* | " + " | ".join(
+        lines.append("| *hand-designed ceiling* | 10 | " + " | ".join(
             f"{per_g[g][0]}/{per_g[g][1]}" if g in per_g else "–" for g in groups) + " | | |")
     lines.append("")
     part = res["part"]
@@ -328,16 +360,19 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES):
     for label, sm in res.items():
         lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in
                                                  sorted(sm["failures"].items())) or "none"))
-    lines += ["", "Per object (`part`, pose given / blind):", "",
-              "| object | group | part | part, blind | antipodal | ceiling |",
-              "|---|---|---|---|---|---|"]
-    for name, s in part["per_object"].items():
+    lines += _chosen_generators(paths, [k for k in ("part", "part, blind", "whole-object",
+                                                    "per-example") if k in paths], groups)
+    cols = [c for c in ("part", "part, blind", "whole-object", "antipodal") if c in res]
+    lines += ["", "Per object:", "",
+              "| object | group | " + " | ".join(cols) + " | ceiling |",
+              "|---|---|" + "---|" * (len(cols) + 1)]
+    for name in part["per_object"]:
         c = ceilings.get(name)
         cs = f"{c['successes']}/{c.get('trials', 10)}" if isinstance(c, dict) and \
             "successes" in c else "–"
-        anti = _rate(res["antipodal"]["per_object"][name]) if "antipodal" in res else "–"
-        lines.append(f"| {name} | {part['_object_groups'][name]} | {_rate(s)} | "
-                     f"{_rate(res['part, blind']['per_object'][name])} | {anti} | {cs} |")
+        lines.append(f"| {name} | {part['_object_groups'][name]} | "
+                     + " | ".join(_rate(res[k]["per_object"][name]) for k in cols)
+                     + f" | {cs} |")
     lines.append("")
     (OUT / "transfer_summary.json").write_text(json.dumps(
         {k: {kk: vv for kk, vv in v.items() if not kk.startswith("_")}
@@ -418,7 +453,8 @@ def curves_section(lines, trials: int, workers: int):
                 run("whole_train", DEFAULT_DICTIONARY, train, "whole-object")))
     sizes = [(k, run(f"k{k}_novel", learned(f"k{k}", n_clusters=k), NOVEL)) for k in DICT_SIZES]
     from partgrasp_drake.dictionary import PartDictionary
-    sizes.append((len(PartDictionary.load(DEFAULT_DICTIONARY)), roi[2][1]))
+    default_run = roi[ROI_SCALES.index(1.0)][1]  # the default dictionary's point
+    sizes.append((len(PartDictionary.load(DEFAULT_DICTIONARY)), default_run))
     demos = load_demos(LIB / "demos.yaml")
     fracs = []
     for f in DEMO_FRACTIONS:
@@ -436,7 +472,7 @@ def curves_section(lines, trials: int, workers: int):
                                                 "(make_results.py, seed 0)"))
         fracs.append((len(keep), run(f"demos{f:g}_novel", learned(f"demos{f:g}", demos=dpath),
                                      NOVEL)))
-    fracs.append((len(demos.grasps), roi[2][1]))
+    fracs.append((len(demos.grasps), default_run))
 
     lines += ["## The paper's Fig. 1, dictionary size and demonstrations", "",
               f"Hard protocol (random camera, pads at μ = 0.5), {trials} trials per object, "
@@ -509,6 +545,9 @@ def main(argv=None) -> int:
                     help="trials per object and point of the Fig. 1 / size curves")
     ap.add_argument("--baselines", nargs="*", default=list(BASELINES),
                     help=f"baselines of the transfer table (default: {' '.join(BASELINES)})")
+    ap.add_argument("--fewer-trials", nargs="*", default=[], metavar="ROW=N",
+                    help="trials per object of some transfer rows, e.g. centroid=5 "
+                         "'part (FPFH)'=5 (default: --transfer-trials for all)")
     ap.add_argument("--only", nargs="*", default=None,
                     help="only these sections (library learning success noise transfer "
                          "curves); the others are left out of the page")
@@ -524,8 +563,15 @@ def main(argv=None) -> int:
         library_section(lines)
     if want("learning"):
         learning_section(lines, not args.no_check)
+    fewer = {}
+    for item in args.fewer_trials:
+        label, _, n = item.rpartition("=")
+        if not label or not n.isdigit() or int(n) < 1:
+            ap.error(f"--fewer-trials: expected ROW=N with N >= 1, got {item!r}")
+        fewer[label] = int(n)
     if want("transfer"):
-        transfer_section(lines, args.transfer_trials, args.workers, tuple(args.baselines))
+        transfer_section(lines, args.transfer_trials, args.workers, tuple(args.baselines),
+                         fewer)
     if want("curves"):
         curves_section(lines, args.curve_trials, args.workers)
     if want("success"):
