@@ -24,7 +24,8 @@ from scipy.spatial import cKDTree
 
 import partgrasp_drake._plan_kernels as K
 from .gripper import GripperModel
-from .observation import DistanceGrid, ObservedCloud, voxel_downsample
+from .observation import ObservedCloud, voxel_downsample
+from .point_tables import DistanceGrid
 from .templates import PreparedTemplate, Template
 
 #: A point far outside every ROI and gripper: pads neighbourhood lists to equal length.

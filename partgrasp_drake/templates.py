@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .observation import DistanceGrid, PointGrid
+from .point_tables import DistanceGrid, PointGrid
 from .parts import ROI
 
 
