@@ -209,7 +209,7 @@ def count_within(p, r):
 def neighbourhood_covariances(p, r):
     """Per point of p (N, 3): the covariance (3, 3) of the points of p within r of it
     (itself included; squared distance <= r**2, as a KD-tree's pairs), about their mean,
-    over their count (``observation.unseen_points``). One pass: sums of the offsets d
+    over their count (``unseen.unseen_points``). One pass: sums of the offsets d
     from the point and of d d^T (offsets within r: no cancellation to speak of)."""
     sp, lo, cell, dims, starts, order, _ = G.build_grid(p, r * (1.0 + 1e-9) + 1e-12,
                                                         G._MAX_CELLS, 0)
@@ -253,7 +253,7 @@ def neighbourhood_covariances(p, r):
 def shadow_depths(p, cov, view, max_depth):
     """Per point of p: the unit ray from ``view`` through it and the depth of its shadow,
     ``min(sqrt(12 * lam), max_depth)``, lam the smaller spread of ``cov`` across the ray
-    (``observation.unseen_points``: the middle eigenvalue of P cov P, P the projection
+    (``unseen.unseen_points``: the middle eigenvalue of P cov P, P the projection
     across the ray, is the smaller eigenvalue of cov restricted to that plane, in
     closed form here)."""
     n = p.shape[0]

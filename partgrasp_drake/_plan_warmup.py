@@ -33,8 +33,8 @@ def warm_up() -> None:
     from .filtering import GraspFilter
     from .gripper import DEFAULT_GRIPPER
     from .matching import MatchingConfig, PartMatcher
-    from .observation import (ObservationConfig, crop_and_voxelize, observe, unseen_points,
-                              voxel_downsample)
+    from .observation import ObservationConfig, crop_and_voxelize, observe, voxel_downsample
+    from .unseen import unseen_points
     from .parts import ROI
     from .scoring import (CoarseView, TemplateStack, collision_free, grasp_contacts,
                           prescore_visible_all, score_pose)

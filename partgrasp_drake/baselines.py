@@ -29,6 +29,7 @@ from .candidates import GraspCandidate
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud
 from .transforms import look_at_rotation
+from .unseen import unseen_points
 
 
 @dataclass
@@ -229,8 +230,6 @@ def edge_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     approaching horizontally (``_horizontal_approaches``). Ranked by the
     distance to the centroid (``centroid_weight``); near-duplicates dropped.
     """
-    from .observation import unseen_points  # noqa: PLC0415 (only when asked for)
-
     config = config or BaselineConfig()
     rng = np.random.default_rng(config.seed)
     pts = obs.points

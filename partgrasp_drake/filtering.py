@@ -15,7 +15,7 @@ The safe height and pre-grasp distance are the executor's
   gripper model's boxes) would be less than ``tip_clearance`` above the table top at
   the grasp (a grasp that starts pressed into the table drags along it);
 - ``collision_with_unseen``: more than ``max_unseen_in_gripper`` of the points standing
-  for space no camera saw behind the object (``observation.unseen_points``) lie inside
+  for space no camera saw behind the object (``unseen.unseen_points``) lie inside
   the palm or fingers at the grasp or along the approach: the hidden part of a body
   seen from one side is, roughly, as deep as it looks wide;
 - ``too_few_points_between_pads``: the pads would close on fewer than
@@ -287,7 +287,7 @@ class GraspFilter:
 
     def check(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> str | None:
         """The reason to reject the grasp, or None if it passes. ``p_unseen`` (M, 3):
-        points standing for unseen space (``observation.unseen_points``), if any."""
+        points standing for unseen space (``unseen.unseen_points``), if any."""
         cfg, g = self.config, self.gripper
         pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
         X_WG = np.asarray(X_WG, float)

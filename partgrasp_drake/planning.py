@@ -30,10 +30,10 @@ from .generators import LEARNED, METHODS, make_generator
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig
 from ._plan_warmup import warm_up
-from .observation import (ObservationConfig, ObservedCloud, UnseenConfig, guess_view_point,
-                          observe, unseen_points)
+from .observation import ObservationConfig, ObservedCloud, observe
 from .schedule import SequencerConfig
 from .transforms import make_pose
+from .unseen import UnseenConfig, guess_view_point, unseen_points
 
 log = logging.getLogger(__name__)
 
@@ -195,7 +195,7 @@ class PlannerStatus:
     bounds_min: tuple | None = None
     bounds_max: tuple | None = None
     #: Where the camera positions came from: camera_poses (port), config, estimated (blind:
-    #: guessed from the cloud, ``observation.guess_view_point``) or none.
+    #: guessed from the cloud, ``unseen.guess_view_point``) or none.
     view_source: str = "none"
     #: The generator of the chosen grasp (a method name; "" when none).
     chosen_method: str = ""

@@ -684,7 +684,8 @@ class ReferenceMatcher(PartMatcher):
 # voxel_downsample is observation's, as there), its two steps the kernels replace as functions.
 def unseen_points(obs: ObservedCloud, view_points=None, config=None) -> np.ndarray:
     """Points standing for the space behind the observed surface that may hold the object."""
-    from partgrasp_drake.observation import UnseenConfig, estimated_view_point, voxel_downsample
+    from partgrasp_drake.observation import voxel_downsample
+    from partgrasp_drake.unseen import UnseenConfig, estimated_view_point
 
     config = config or UnseenConfig()
     views = obs.view_points if view_points is None else np.asarray(view_points, float)

@@ -18,11 +18,12 @@ from partgrasp_drake.matching import MatchingConfig, PartMatcher
 from partgrasp_drake.observation import (DepthBuffer, DistanceGrid, ObservationConfig,
                                          ObservedCloud, PointGrid, crop_and_voxelize,
                                          farthest_point_seeds, observe, remove_large_planes,
-                                         surface_seeds, unseen_points, voxel_downsample)
+                                         surface_seeds, voxel_downsample)
 from partgrasp_drake.refinement import refine_icp
 from partgrasp_drake.scoring import (CoarseView, collision_free, grasp_contacts, prescore,
                                      prescore_visible_all, score_pose)
 from partgrasp_drake.templates import prototype_templates
+from partgrasp_drake.unseen import unseen_points
 
 from test_matching import CAMERA, single_view
 

@@ -7,8 +7,8 @@ import pytest
 from partgrasp_drake.baselines import topdown_grasps
 from partgrasp_drake.filtering import FilterConfig, GraspFilter
 from partgrasp_drake.gripper import DEFAULT_GRIPPER
-from partgrasp_drake.observation import (ObservedCloud, UnseenConfig, estimated_view_point,
-                                         unseen_points)
+from partgrasp_drake.observation import ObservedCloud
+from partgrasp_drake.unseen import UnseenConfig, estimated_view_point, unseen_points
 from partgrasp_drake.planning import lever_arm
 from partgrasp_drake.transforms import make_pose
 
