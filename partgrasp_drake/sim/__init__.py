@@ -1,5 +1,6 @@
 """Running grasp trials in the simulated world: ``run_trial`` -> ``TrialResult``."""
 
-from .trial import FAILURE_REASONS, TrialCriteria, TrialResult, judge, run_trial
+from .judge import FAILURE_REASONS, TrialCriteria, TrialResult, judge
+from .trial import run_trial
 
 __all__ = ["FAILURE_REASONS", "TrialCriteria", "TrialResult", "judge", "run_trial"]
