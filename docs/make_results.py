@@ -578,6 +578,9 @@ def main(argv=None) -> int:
         success_section(lines, args.trials, args.workers)
     if want("noise"):
         noise_section(lines, args.noise_trials, args.workers)
+    if (DOCS / "results_earlier.md").exists() and not (want("success") and want("noise")):
+        lines += ["Measurements of earlier sessions, on the first novel set: "
+                  "[results_earlier.md](results_earlier.md).", ""]
     from partgrasp_drake._io import write_text_atomic
     write_text_atomic(DOCS / "results.md", "\n".join(lines) + "\n")
     print(f"wrote {DOCS / 'results.md'}")
