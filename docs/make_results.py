@@ -492,7 +492,9 @@ def curves_section(lines, trials: int, workers: int):
     shape = ("an inverted U (best at an intermediate scale, as the paper predicts)"
              if 0 < peak < len(rates) - 1 and rates[peak] > max(rates[0], rates[-1])
              else "no inverted U (the paper predicts one: best at intermediate part sizes)")
-    lines += ["", f"On the novel set the curve shows {shape}; best at {roi[peak][0]} "
+    best = [roi[k][0] for k, r in enumerate(rates) if r == rates[peak]]
+    lines += ["", f"On the novel set the curve shows {shape}; best at "
+              f"{' and '.join(best)}{' (a tie)' if len(best) > 1 else ''} "
               f"({rates[peak]:.0f} %). Intervals at {trials} trials per object are wide: "
               "read differences inside them as none.", "",
               "| prototypes | novel: all | hard |", "|---|---|---|"]
