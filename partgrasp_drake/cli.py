@@ -347,6 +347,53 @@ def _cmd_evaluate(args) -> int:
     return 0
 
 
+# --- evaluate-clutter -------------------------------------------------------------------------
+
+@subcommand
+def _add_evaluate_clutter(sub):
+    p = sub.add_parser(
+        "evaluate-clutter", help="clear cluttered tables, one depth view per attempt",
+        description="Seeded scenes of several objects (packed side by side, or dropped in a "
+                    "pile); per attempt one depth snapshot from a random camera, one planned "
+                    "grasp; a lifted object is removed. Prints grasp success and declutter "
+                    "rates with 95 %% Wilson intervals; one JSON line per attempt.")
+    p.add_argument("--objects", required=True, metavar="OBJECTS.yaml",
+                   help="the objects to draw scenes from (the evaluate format)")
+    p.add_argument("--layout", required=True, choices=["packed", "pile"])
+    p.add_argument("--scenes", type=int, required=True, metavar="N")
+    p.add_argument("--objects-per-scene", type=int, required=True, metavar="K")
+    p.add_argument("--seed", type=int, default=0, metavar="S")
+    p.add_argument("--method", default="part", choices=_planner_choices(),
+                   help="the planner (default part; antipodal is the geometric baseline)")
+    p.add_argument("--dictionary", metavar="DICT.npz",
+                   help="default: the dictionary shipped with the package")
+    p.add_argument("--camera", default="random", choices=["fixed", "random"],
+                   help="random (default): a new camera pose per attempt")
+    p.add_argument("--pad-friction", type=float, default=0.5, metavar="MU",
+                   help="friction of the gripper's pads (default 0.5)")
+    p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per attempt")
+    p.add_argument("--summary-json", metavar="PATH")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run (only one with the same parameters)")
+    p.add_argument("--workers", type=int, default=1, metavar="W",
+                   help="simulation processes, one scene each (default 1)")
+    p.add_argument("--no-progress", action="store_true")
+    p.set_defaults(func=_cmd_evaluate_clutter)
+
+
+def _cmd_evaluate_clutter(args) -> int:
+    from .sim.clutter_eval import evaluate_clutter, format_clutter_summary
+    from .sim.evaluate import Protocol
+
+    protocol = Protocol(camera=args.camera, pad_friction=args.pad_friction)
+    summary = evaluate_clutter(args.objects, args.layout, args.scenes, args.objects_per_scene,
+                               args.seed, args.method, args.dictionary, args.output,
+                               args.summary_json, args.resume, args.workers, protocol,
+                               show_progress=not args.no_progress)
+    print(format_clutter_summary(summary))
+    return 0
+
+
 # --- demo -------------------------------------------------------------------------------------
 
 @subcommand

@@ -33,6 +33,7 @@ from ._plan_warmup import warm_up
 from .observation import (ObservationConfig, ObservedCloud, UnseenConfig, guess_view_point,
                           observe, unseen_points)
 from .schedule import SequencerConfig
+from .segmentation import SegmentationConfig, split_observation
 from .transforms import make_pose
 
 log = logging.getLogger(__name__)
@@ -136,6 +137,8 @@ class PlannerConfig:
     #: The guess of the space the cameras could not see (for the filter and the ranking).
     unseen: UnseenConfig = field(default_factory=UnseenConfig)
     ranking: RankingConfig = field(default_factory=RankingConfig)
+    #: Clutter: plan on one segment (object) of the cloud at a time, the rest obstacles.
+    segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 5
     #: Check the gripper's Drake model against the static scene with SceneGraph queries.
@@ -155,7 +158,7 @@ class PlannerConfig:
             raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
         for name, sub in (("gripper", self.gripper), ("motion", self.motion),
                           ("observation", self.observation), ("fallback", self.fallback),
-                          ("ranking", self.ranking)):
+                          ("ranking", self.ranking), ("segmentation", self.segmentation)):
             try:
                 sub.validate(f"{where}.{name}")
             except ValueError as e:
@@ -187,6 +190,11 @@ class PlannerStatus:
     view_source: str = "none"
     #: The generator of the chosen grasp (a method name; "" when none).
     chosen_method: str = ""
+    #: Clutter (segmentation on): segments found, planned on, and the chosen one's
+    #: clearance to its nearest neighbour (m; None: not segmented or alone).
+    n_segments: int = 0
+    segments_planned: int = 0
+    clearance: float | None = None
 
     def to_dict(self) -> dict:
         return {"code": self.code, "message": self.message, "n_points": self.n_points,
@@ -195,7 +203,9 @@ class PlannerStatus:
                 "n_object_points": self.n_object_points,
                 "bounds_min": None if self.bounds_min is None else list(self.bounds_min),
                 "bounds_max": None if self.bounds_max is None else list(self.bounds_max),
-                "view_source": self.view_source, "chosen_method": self.chosen_method}
+                "view_source": self.view_source, "chosen_method": self.chosen_method,
+                "n_segments": self.n_segments, "segments_planned": self.segments_planned,
+                "clearance": self.clearance}
 
 
 def points_array(cloud) -> np.ndarray:
@@ -324,14 +334,49 @@ class GraspPlanner:
         obs, status = self.observe(cloud, camera_poses)
         if obs is None:
             return [], status
+        if self.config.segmentation.enabled:
+            segments = split_observation(obs, self.config.segmentation)
+            if len(segments) > 1:
+                return self._plan_segments(obs, segments, status)
+        return self._plan_on(obs, obs.points, None, status)
+
+    def _unseen(self, obs):
+        return unseen_points(obs, config=self.config.unseen) \
+            if self.config.filtering.check_unseen else np.zeros((0, 3))
+
+    def _plan_segments(self, obs, segments, status):
+        """Clutter: each segment in turn (most clearance first) is the object, every point
+        and the unseen space behind every segment the obstacles. The first segment whose
+        best grasp fits well is taken; failing that, the best-ranked grasp of any."""
+        unseen = [self._unseen(seg) for seg, _ in segments]
+        everywhere = np.concatenate(unseen)
+        status = replace(status, n_segments=len(segments))
+        good = self.config.fallback.max_score
+        best = None
+        for k, (seg, clear) in enumerate(segments):
+            cands, st = self._plan_on(seg, obs.points, everywhere, status, unseen[k])
+            st = replace(st, segments_planned=k + 1,
+                         clearance=None if not np.isfinite(clear) else clear)
+            if cands and (self.config.method not in LEARNED or cands[0].score <= good):
+                return cands, st
+            if best is None or (cands and (not best[0]
+                                           or cands[0].rank_key < best[0][0].rank_key)):
+                best = (cands, st)
+        return best[0], replace(best[1], segments_planned=len(segments))
+
+    def _plan_on(self, obs, obstacles, unseen_all, status, unseen=None):
+        """Candidates on ``obs`` filtered against ``obstacles`` (observed points) and the
+        unseen space (``unseen_all``; default: ``obs``'s own)."""
         c = self.config
         # Space no camera saw behind the object: an obstacle for fingers and palm, and
         # (with what was seen) the estimate of where the mass is.
-        unseen = unseen_points(obs, config=c.unseen) if c.filtering.check_unseen \
-            else np.zeros((0, 3))
+        if unseen is None:
+            unseen = self._unseen(obs)
+        if unseen_all is None:
+            unseen_all = unseen
         com = np.concatenate([obs.points, unseen]).mean(axis=0)
         candidates = self._rank(self.generator(obs), com)
-        result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
+        result = self.filter.filter(candidates, obstacles, c.max_candidates, unseen_all)
         fb = c.fallback
         if self.fallbacks and (not result.accepted or result.accepted[0].score > fb.max_score):
             # No part fits well, or every part grasp collides: geometric grasps join in,
@@ -341,7 +386,7 @@ class GraspPlanner:
             parts = [k if k.score <= fb.max_score else replace(k, rank_key=k.rank_key + 1.0)
                      for k in candidates]
             candidates = sorted(parts + extra, key=lambda k: k.rank_key)
-            result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
+            result = self.filter.filter(candidates, obstacles, c.max_candidates, unseen_all)
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")

@@ -259,14 +259,13 @@ class TrialWorld:
         from pydrake.math import RigidTransform
 
         from ..gripper import DEFAULT_GRIPPER
-        from ..systems.scene import object_rest_pose
+        from ..systems.scene import object_config_pose
 
         sc, context = self.scene, self.simulator.get_mutable_context()
         context.SetTimeStateAndParametersFrom(self._defaults)
         sc.monitor_log.FindMutableLog(context).Clear()
         oc = config.object
-        X_WO = object_rest_pose(sc.object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg,
-                                config.table.top_z)
+        X_WO = object_config_pose(sc.object_model, oc, config.table.top_z)
         sc.plant.SetFreeBodyPose(sc.plant.GetMyMutableContextFromRoot(context), sc.object_body,
                                  RigidTransform(X_WO))
         if sc.cameras is not None:

@@ -39,6 +39,7 @@ from ..models import GRIPPER_URI, add_package, add_static_model, resolve_uri
 from ..objects import ObjectModel, load_object
 from ..transforms import make_pose
 from .gantry import add_gantry, set_gantry_default_pose
+from .clutter_monitor import add_clutter_monitor
 from .monitor import Sample, TrialMonitor, add_trial_monitor, samples_from_log
 from .perception import CameraRig, add_cameras
 from .scene_config import (ObjectConfig, SceneConfig, TableConfig, WsgConfig,  # noqa: F401
@@ -53,6 +54,15 @@ def object_rest_pose(object_model: ObjectModel, x: float, y: float, yaw_deg: flo
     R_WO = make_pose(rpy=(0.0, 0.0, math.radians(yaw_deg)))[:3, :3] @ R_rest
     z = table_top_z - object_model.lowest_point_z(R_WO)
     return make_pose((x, y, z), R=R_WO)
+
+
+def object_config_pose(object_model: ObjectModel, oc: ObjectConfig,
+                       table_top_z: float = 0.0) -> np.ndarray:
+    """``X_WO`` of an ``ObjectConfig``: at rest (``object_rest_pose``), raised by its
+    ``drop_height``."""
+    X = object_rest_pose(object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg, table_top_z)
+    X[2, 3] += oc.drop_height
+    return X
 
 
 def _rigid_transform(X: np.ndarray) -> RigidTransform:
@@ -164,6 +174,12 @@ class Scene:
     visualizer: MeshcatVisualizer | None = None
     meshcat: Meshcat | None = None
     scripted: ScriptedGrasp | None = None  #: the scripted grasp's source (no grasp source)
+    #: Every object's model instance and model: ``object`` first, then ``config.objects``.
+    objects: list | None = None
+    object_models: list | None = None
+    #: With further objects (clutter): a ``ClutterMonitor`` and its log.
+    clutter_monitor: LeafSystem | None = None
+    clutter_log: VectorLogSink | None = None
 
     @property
     def object_body(self):
@@ -266,6 +282,7 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
              for i in add_static_model(parser, url, X_WM, "table" if k == 0 else f"static_{k}")]
     (gripper,) = parser.AddModels(url=GRIPPER_URI)
     obj, object_model = _add_object(parser, plant, config.object)
+    extra = [_add_object(parser, plant, oc) for oc in config.objects]
 
     if config.cameras and not config.gripper_visible_to_cameras:
         _hide_from_cameras(plant, scene_graph, gripper)
@@ -281,13 +298,19 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     plant.GetJointByName("right_finger_sliding_joint", gripper).set_default_translation(half_open)
 
     oc = config.object
-    X_WO = object_rest_pose(object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg,
-                            config.table.top_z)
-    base = plant.get_body(plant.GetBodyIndices(obj)[0])
-    plant.SetDefaultFloatingBaseBodyPose(base, _rigid_transform(X_WO))
+    X_WO = object_config_pose(object_model, oc, config.table.top_z)
+    objects = [obj] + [i for i, _ in extra]
+    bases = []
+    for inst, model, c in zip(objects, [object_model] + [m for _, m in extra],
+                              [oc, *config.objects]):
+        base = plant.get_body(plant.GetBodyIndices(inst)[0])
+        plant.SetDefaultFloatingBaseBodyPose(base, _rigid_transform(
+            object_config_pose(model, c, config.table.top_z)))
+        bases.append((base, c.model))
     plant.Finalize()
-    if not base.is_floating_base_body():
-        raise ModelError(f"{oc.model}: the object's first link must be free (not welded)")
+    for base, model in bases:
+        if not base.is_floating_base_body():
+            raise ModelError(f"{model}: the object's first link must be free (not welded)")
 
     sequencer = builder.AddNamedSystem("grasp_sequencer", GraspSequencer(config.sequencer))
     # The sequencer's joint trajectory drives the gantry directly (GantryPoseController
@@ -333,6 +356,12 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
         builder, plant, gripper_instance=gripper, object_instance=obj, table_instance=table,
         period=config.monitor_period)
     builder.Connect(sequencer.GetOutputPort("phase"), monitor.GetInputPort("phase"))
+    clutter_monitor = clutter_log = None
+    if config.objects:
+        clutter_monitor, clutter_log = add_clutter_monitor(
+            builder, plant, gripper_instance=gripper, object_instances=objects,
+            table_instances=table, period=config.monitor_period)
+        builder.Connect(sequencer.GetOutputPort("phase"), clutter_monitor.GetInputPort("phase"))
 
     visualizer = None
     if meshcat is not None:
@@ -347,7 +376,9 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
                  wsg_controller=wsg, monitor=monitor,
                  monitor_log=monitor_log,
                  cameras=rig, grasp_source=grasp_source, visualizer=visualizer, meshcat=meshcat,
-                 scripted=scripted)
+                 scripted=scripted, objects=objects,
+                 object_models=[object_model] + [m for _, m in extra],
+                 clutter_monitor=clutter_monitor, clutter_log=clutter_log)
 
 
 def _connect_grasp_source(builder, source: LeafSystem, rig: CameraRig, sequencer,

@@ -77,18 +77,23 @@ class TableConfig:
 @dataclass
 class ObjectConfig:
     """The object and where it rests: (x, y) on the table, yaw about the vertical, in degrees,
-    on top of its resting orientation ``rest_rpy_deg`` (roll, pitch, yaw of O in W)."""
+    on top of its resting orientation ``rest_rpy_deg`` (roll, pitch, yaw of O in W), its
+    lowest point ``drop_height`` above the table top (0: resting on it; more: dropped)."""
 
     model: str = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
     x: float = 0.0
     y: float = 0.0
     yaw_deg: float = 0.0
     rest_rpy_deg: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    drop_height: float = 0.0
 
     def validate(self, where: str = "object") -> None:
         if len(self.rest_rpy_deg) != 3:
             raise ValueError(f"{where}.rest_rpy_deg: expected 3 values, got "
                              f"{len(self.rest_rpy_deg)}")
+        if not (math.isfinite(self.drop_height) and 0 <= self.drop_height <= 1.0):
+            raise ValueError(f"{where}.drop_height: expected metres in [0, 1], "
+                             f"got {self.drop_height}")
 
 
 @dataclass
@@ -116,6 +121,8 @@ class SceneConfig:
     plant: MultibodyPlantConfig = field(default_factory=default_plant_config)
     table: TableConfig = field(default_factory=TableConfig)
     object: ObjectConfig = field(default_factory=ObjectConfig)
+    #: Further objects on the table (clutter), beside ``object``.
+    objects: list[ObjectConfig] = field(default_factory=list)
     gantry: GantryConfig = field(default_factory=GantryConfig)
     wsg: WsgConfig = field(default_factory=WsgConfig)
     sequencer: SequencerConfig = field(default_factory=SequencerConfig)
@@ -137,6 +144,8 @@ class SceneConfig:
         """Raises ``ValueError`` naming the field when a value is out of range."""
         validate_plant_config(self.plant, f"{where}.plant")
         self.object.validate(f"{where}.object")
+        for i, o in enumerate(self.objects):
+            o.validate(f"{where}.objects[{i}]")
         self.gantry.validate(f"{where}.gantry")
         self.wsg.validate(f"{where}.wsg")
         self.sequencer.validate(f"{where}.sequencer")
@@ -220,7 +229,7 @@ def scene_config_from_yaml(text: str, where: str = "scene",
         except Exception as e:  # noqa: BLE001 - wrap whatever Drake raises in one line
             raise ConfigError(f"{where}: {_first_line(e)}") from None
     if base_dir is not None:
-        for part in (config.object, config.table):
+        for part in (config.object, *config.objects, config.table):
             if not part.model.startswith("package://") and not Path(
                     part.model).expanduser().is_absolute():
                 part.model = str(Path(base_dir) / part.model)
