@@ -14,6 +14,9 @@
    the hand-designed ceilings (``examples/novel/ceilings.json``).
 6. The paper's Fig. 1 measured (success against ROI scale, on the novel set and on
    training objects), and success against dictionary size and number of demonstrations.
+7. Clutter: clearing packed and piled tables of 5 objects, part against antipodal
+   (``examples/clutter/objects.yaml``; ``--splice --only clutter`` rewrites just that
+   section of the page).
 
 Trial records go to ``out/results/`` and are resumed when present (same parameters
 only), so a re-run after an interruption costs only what is missing.
@@ -497,6 +500,80 @@ def curves_section(lines, trials: int, workers: int):
               "(figures/fig1_curves.png)", ""]
 
 
+CLUTTER = ROOT / "examples" / "clutter" / "objects.yaml"
+CLUTTER_BEGIN, CLUTTER_END = "<!-- clutter:begin -->", "<!-- clutter:end -->"
+
+
+def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = None):
+    """Clearing cluttered tables (issue 12): packed and pile, part against antipodal."""
+    from partgrasp_drake.sim.clutter_eval import evaluate_clutter
+
+    rows = []
+    for layout in ("packed", "pile"):
+        for method in ("part", "antipodal"):
+            out = OUT / f"clutter_{layout}_{method}.jsonl"
+            s = evaluate_clutter(CLUTTER, layout, scenes, 5, seed=0, planner=method,
+                                 output=out, resume=True, workers=workers)
+            rows.append((layout, method, s))
+    lines += [CLUTTER_BEGIN, "## Clutter", "",
+              f"`partgrasp evaluate-clutter --objects examples/clutter/objects.yaml --layout "
+              f"packed|pile --scenes {scenes} --objects-per-scene 5 --method part|antipodal "
+              "--resume` (seed 0): scenes of 5 objects drawn from the novel set's 20 easy and "
+              "irregular objects, in a 30 x 30 cm area; `packed`: upright, side by side, "
+              "5-30 mm apart; `pile`: dropped one by one from 20-30 cm in random orientations "
+              "into a box around the area, which is then taken away. Per attempt one depth "
+              "snapshot from a random camera (azimuth 0-360°, elevation 30-55°, 0.5-0.8 m, "
+              "aimed at the area's centre), pads at friction 0.5, the default dictionary; a "
+              "scene ends when clear, after 2 failures in a row or when the planner returns "
+              "no grasp. Both planners segment the cloud themselves (no labels), plan on the "
+              "object with most clearance first (all other points and their unseen space are "
+              "obstacles), try last an object where a grasp already failed, and put grasps "
+              "whose contacts tilt more than 30° from the closing direction last.", "",
+              "| layout | planner | scenes | attempts | grasp success | declutter | failures "
+              "| redraws | plan ms (median) |", "|---|---|---|---|---|---|---|---|---|"]
+    for layout, method, s in rows:
+        lo, hi = s["grasp_success_rate_wilson_95"]
+        dlo, dhi = s["declutter_rate_wilson_95"]
+        fails = ", ".join(f"{k} {v}" for k, v in sorted(s["failures"].items(),
+                                                        key=lambda kv: -kv[1]))
+        ms = "-" if s["planning_ms_median"] is None else f"{s['planning_ms_median']:.0f}"
+        lines.append(
+            f"| {layout} | {method} | {s['scenes']} | {s['attempts']} | "
+            f"{s['successes']}/{s['attempts']} ({100 * s['grasp_success_rate']:.0f} %, "
+            f"[{100 * lo:.0f}, {100 * hi:.0f}]) | {s['objects_removed']}/{s['objects']} "
+            f"({100 * s['declutter_rate']:.0f} %, [{100 * dlo:.0f}, {100 * dhi:.0f}]) | "
+            f"{fails or '-'} | {s['redraws']} | {ms} |")
+    targets = {"packed": (0.90, 0.90), "pile": (0.75, 0.65)}
+    verdicts = []
+    for layout, method, s in rows:
+        if method != "part":
+            continue
+        ts, td = targets[layout]
+        ok = s["grasp_success_rate"] >= ts and s["declutter_rate"] >= td
+        verdicts.append(f"`{layout}` success {100 * s['grasp_success_rate']:.0f} % (target "
+                        f"≥ {100 * ts:.0f} %), declutter {100 * s['declutter_rate']:.0f} % "
+                        f"(target ≥ {100 * td:.0f} %): {'met' if ok else 'NOT met'}")
+    lines += ["", "Targets (part): " + "; ".join(verdicts) + ". For reference, single-view "
+              "figures in simulation from the literature (other objects, grippers and "
+              "simulators): VGN 74.5 / 79.2 % (packed), 60.7 / 44.0 % (pile); GIGA-HR "
+              "87.9 / 86.0 % and 69.8 / 51.1 %.", ""]
+    if screenshot:
+        lines += [f"![A packed scene being cleared (partgrasp demo --clutter)]({screenshot})",
+                  "", "*`partgrasp demo --clutter` writes the Meshcat replay of one scene "
+                  "being cleared (`clutter.html`); a frame of it, rendered headless.*", ""]
+    lines += [CLUTTER_END, ""]
+
+
+def splice(text: str, section: list[str], begin: str, end: str) -> str:
+    """``text`` with the block between ``begin`` and ``end`` replaced by ``section`` (or
+    ``section`` appended when there is no such block)."""
+    block = "\n".join(section).strip("\n")
+    if begin in text and end in text:
+        head, rest = text.split(begin, 1)
+        return head + block + rest.split(end, 1)[1]
+    return text.rstrip("\n") + "\n\n" + block + "\n"
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=10, help="trials per novel object")
@@ -511,7 +588,14 @@ def main(argv=None) -> int:
                     help=f"baselines of the transfer table (default: {' '.join(BASELINES)})")
     ap.add_argument("--only", nargs="*", default=None,
                     help="only these sections (library learning success noise transfer "
-                         "curves); the others are left out of the page")
+                         "curves clutter); the others are left out of the page")
+    ap.add_argument("--clutter-scenes", type=int, default=100,
+                    help="scenes per layout and planner of the clutter section")
+    ap.add_argument("--clutter-screenshot", default=None,
+                    help="a picture of the clutter replay to show (path relative to docs/)")
+    ap.add_argument("--splice", action="store_true",
+                    help="with --only clutter: replace only that section of the existing "
+                         "docs/results.md")
     ap.add_argument("--no-check", action="store_true",
                     help="do not require the shipped dictionary to equal the one learned now")
     args = ap.parse_args(argv)
@@ -533,6 +617,16 @@ def main(argv=None) -> int:
     if want("noise"):
         noise_section(lines, args.noise_trials, args.workers)
     from partgrasp_drake._io import write_text_atomic
+    if want("clutter"):
+        section = []
+        clutter_section(section, args.clutter_scenes, args.workers, args.clutter_screenshot)
+        if args.splice and args.only == ["clutter"]:
+            old = (DOCS / "results.md").read_text()
+            write_text_atomic(DOCS / "results.md",
+                              splice(old, section, CLUTTER_BEGIN, CLUTTER_END))
+            print(f"wrote the clutter section of {DOCS / 'results.md'}")
+            return 0
+        lines += section
     write_text_atomic(DOCS / "results.md", "\n".join(lines) + "\n")
     print(f"wrote {DOCS / 'results.md'}")
     return 0

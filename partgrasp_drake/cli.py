@@ -410,11 +410,26 @@ def _add_demo(sub):
     p.add_argument("--dictionary", metavar="DICT.npz",
                    help="grasp with this dictionary (default: the one shipped with the package)")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--clutter", action="store_true",
+                   help="instead: clear one cluttered table (5 objects) and write its Meshcat "
+                        "replay to OUTPUT/clutter.html")
+    p.add_argument("--layout", default="packed", choices=["packed", "pile"],
+                   help="with --clutter: the scene's layout (default packed)")
+    p.add_argument("--objects", metavar="OBJECTS.yaml",
+                   help="with --clutter: the objects to draw from (default "
+                        "examples/clutter/objects.yaml)")
     p.set_defaults(func=_cmd_demo)
 
 
 def _cmd_demo(args) -> int:
     from .sim.demo import run_demo
+
+    if args.clutter:
+        from .sim.clutter_demo import run_clutter_demo
+
+        print(run_clutter_demo(Path(args.output), args.objects, args.layout, seed=args.seed,
+                               dictionary_path=args.dictionary))
+        return 0
 
     summary = run_demo(Path(args.output), args.object,
                        _numbers(args.object_pose, 3, "--object-pose", "x y yaw"), args.seed,

@@ -71,6 +71,10 @@ class FilterConfig:
     check_unseen: bool = True
     #: Unseen-space points tolerated inside the gripper (the guess is coarse, 1 cm).
     max_unseen_in_gripper: int = 2
+    #: Grasps whose pads would touch surfaces tilted more than this from the closing
+    #: direction (``contacts.contact_angle``, degrees) go behind those that do not; None:
+    #: not checked (the single-object protocol, whose objects stand upright).
+    max_contact_angle_deg: float | None = None
 
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:

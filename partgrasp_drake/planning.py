@@ -23,6 +23,7 @@ import numpy as np
 
 from ._config import from_mapping
 from .baselines import BaselineConfig
+from .contacts import contact_angle
 from .dictionary import PartDictionary
 from .errors import ConfigError
 from .filtering import FilterConfig, GraspFilter, StaticScene
@@ -310,11 +311,12 @@ class GraspPlanner:
             NO_GRASP, f"only {counts['object']} object points above the table in the "
             f"workspace (need {c.observation.min_points})", **base)
 
-    def plan(self, cloud, camera_poses=None):
-        """``(candidates, status)`` for a cloud in W; never raises on a bad cloud."""
+    def plan(self, cloud, camera_poses=None, avoid=None):
+        """``(candidates, status)`` for a cloud in W; never raises on a bad cloud. ``avoid``
+        (M, 3): where grasps already failed (clutter: those objects are tried last)."""
         t0 = time.perf_counter()
         try:
-            cands, status = self._plan(cloud, camera_poses)
+            cands, status = self._plan(cloud, camera_poses, avoid)
         except Exception as e:  # never let a bad cloud take a simulation down
             log.warning("planning failed", exc_info=True)
             cands, status = [], PlannerStatus(INVALID_INPUT, f"planning failed: {e}")
@@ -330,12 +332,12 @@ class GraspPlanner:
             out.append(replace(c, lever_arm=arm, rank_key=c.rank_key + w * arm / 0.1))
         return sorted(out, key=lambda c: c.rank_key)
 
-    def _plan(self, cloud, camera_poses):
+    def _plan(self, cloud, camera_poses, avoid=None):
         obs, status = self.observe(cloud, camera_poses)
         if obs is None:
             return [], status
         if self.config.segmentation.enabled:
-            segments = split_observation(obs, self.config.segmentation)
+            segments = split_observation(obs, self.config.segmentation, avoid)
             if len(segments) > 1:
                 return self._plan_segments(obs, segments, status)
         return self._plan_on(obs, obs.points, None, status)
@@ -364,6 +366,22 @@ class GraspPlanner:
                 best = (cands, st)
         return best[0], replace(best[1], segments_planned=len(segments))
 
+    def _holding_first(self, obs, candidates, obstacles, unseen_all):
+        """The filter's result over more candidates, those whose contacts can hold
+        (``contacts.contact_angle``) first, in rank order."""
+        c = self.config
+        result = self.filter.filter(candidates, obstacles, 4 * c.max_candidates, unseen_all)
+        limit = c.filtering.max_contact_angle_deg
+
+        def holds(k):
+            a = contact_angle(obs, k.X_WG, k.width, c.gripper)
+            return a is None or a <= limit
+
+        ok = [holds(k) for k in result.accepted]
+        order = [k for k, h in zip(result.accepted, ok) if h] + \
+            [k for k, h in zip(result.accepted, ok) if not h]
+        return replace(result, accepted=order[:c.max_candidates])
+
     def _plan_on(self, obs, obstacles, unseen_all, status, unseen=None):
         """Candidates on ``obs`` filtered against ``obstacles`` (observed points) and the
         unseen space (``unseen_all``; default: ``obs``'s own)."""
@@ -390,6 +408,8 @@ class GraspPlanner:
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")
+        if c.filtering.max_contact_angle_deg is not None and result.accepted:
+            result = self._holding_first(obs, candidates, obstacles, unseen_all)
         n = len(candidates)
         if not result.accepted:
             counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))

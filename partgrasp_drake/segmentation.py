@@ -36,6 +36,10 @@ class SegmentationConfig:
     #: Segments planned on, most clearance first; later ones only when the earlier ones give
     #: no grasp that fits well.
     max_segments: int = 8
+    #: Segments within this of a grasp that already failed (``avoid`` points given with the
+    #: plan: the robot's own record, not labels) are tried last: the same object seen again
+    #: from a new view tends to fail the same way.
+    avoid_radius: float = 0.03
 
     def validate(self, where: str = "segmentation") -> None:
         if not self.radius > 0:
@@ -68,16 +72,22 @@ def clearances(points: np.ndarray, labels: np.ndarray, segments) -> np.ndarray:
     return out
 
 
-def split_observation(obs: ObservedCloud, config: SegmentationConfig):
+def split_observation(obs: ObservedCloud, config: SegmentationConfig, avoid=None):
     """``[(segment's ObservedCloud, clearance)]``, most clearance first (ties: larger
-    segment first). Each segment keeps the whole observation's cameras and depth buffers:
-    a neighbour that hides part of an object hides it from the matching too."""
+    segment first), those near an ``avoid`` point ((M, 3) in W) last. Each segment keeps
+    the whole observation's cameras and depth buffers: a neighbour that hides part of an
+    object hides it from the matching too."""
     labels = segment_labels(obs.points, config.radius)
     ids, counts = np.unique(labels, return_counts=True)
     big = ids[counts >= config.min_points]
     clear = clearances(obs.points, labels, big)
     sizes = counts[np.searchsorted(ids, big)]
-    order = np.lexsort((-sizes, -clear))
+    near = np.zeros(len(big), bool)
+    avoid = np.zeros((0, 3)) if avoid is None else np.asarray(avoid, float).reshape(-1, 3)
+    if len(avoid):
+        d, _ = cKDTree(avoid).query(obs.points)
+        near = np.array([d[labels == b].min() < config.avoid_radius for b in big], bool)
+    order = np.lexsort((-sizes, -clear, near))
     out = []
     for k in order[:config.max_segments]:
         p = obs.points[labels == big[k]]

@@ -126,10 +126,14 @@ class ClutterWorld:
         self.simulator = Simulator(self.scene.diagram)
         self._defaults = self.scene.diagram.CreateDefaultContext()
         self.n = len(scene.objects)
+        #: With a Meshcat: each attempt is recorded after the previous ones (seconds).
+        self.recorded_time = 0.0
 
-    def attempt(self, X_WO, removed, camera_seed: int) -> tuple[AttemptResult, list, dict]:
-        """Runs one attempt from poses ``X_WO`` (objects ``removed`` are parked); returns the
-        verdict, the objects' poses at the end and what the planner said."""
+    def attempt(self, X_WO, removed, camera_seed: int, avoid=()) -> tuple[AttemptResult, list,
+                                                                           dict]:
+        """Runs one attempt from poses ``X_WO`` (objects ``removed`` are parked; ``avoid``:
+        where earlier grasps failed, told to the planner); returns the verdict, the objects'
+        poses at the end and what the planner said."""
         from pydrake.math import RigidTransform
 
         from .evaluate import random_camera
@@ -150,12 +154,18 @@ class ClutterWorld:
         eye, aim = random_camera(camera_seed, AREA_TARGET, self.protocol) \
             if self.protocol.camera == "random" else ((0.45, 0.0, 0.45), AREA_TARGET)
         cam = look_at_camera_config(eye, aim)
+        if hasattr(sc.grasp_source, "set_avoid"):
+            sc.grasp_source.set_avoid(sc.grasp_source.GetMyMutableContextFromRoot(context),
+                                      np.asarray(avoid, float).reshape(-1, 3))
         sensor = sc.cameras.sensors[0]
         sensor.SetX_PB(sensor.GetMyMutableContextFromRoot(context),
                        cam.X_PB.GetDeterministicValue())
         seq = self.config.sequencer
         end = seq.end_time() + 0.02
         error = None
+        visualizer = sc.visualizer
+        if visualizer is not None:  # every attempt starts at t = 0: shift it in the replay
+            visualizer.get_mutable_recording().set_start_time(-self.recorded_time)
         try:
             sim.Initialize()
             sim.AdvanceTo(seq.latch_time + 2 * self.config.monitor_period)
@@ -164,6 +174,8 @@ class ClutterWorld:
                 sim.AdvanceTo(end)
         except (RuntimeError, ValueError, SystemExit) as e:
             error = f"{type(e).__name__}: {e}"
+        if visualizer is not None:
+            self.recorded_time += context.get_time() + 0.2
         motion = sc.sequencer.latched_motion(sc.sequencer.GetMyContextFromRoot(context))
         samples = clutter_samples(sc.clutter_log.FindLog(context), self.n)
         plan = plan_record(sc.grasp_source, context)
@@ -174,22 +186,25 @@ class ClutterWorld:
                                    else motion.X_WG, [not r for r in removed])
         poses = [sc.plant.EvalBodyPoseInWorld(pc, b).GetAsMatrix4() for b in bodies]
         plan["camera_eye"] = [round(float(v), 4) for v in eye]
+        plan["X_WG"] = None if motion is None or motion.aborted else np.asarray(motion.X_WG)
         return result, poses, plan
 
 
 def clear_table(scene, settler, world: ClutterWorld, seed: int, scene_index: int,
-                record=None, max_failures: int = 2) -> list[dict]:
+                max_failures: int = 2, before_attempt=None) -> list[dict]:
     """Runs the attempts of one scene (see the module doc); returns one record each."""
     from .clutter_scenes import scene_seed
 
     n = len(scene.objects)
     X = [np.asarray(x, float) for x in scene.X_WO]
     removed, fell = [False] * n, [False] * n
-    rows, failures, attempt = [], 0, 0
+    rows, failures, attempt, failed_at = [], 0, 0, []
     while not all(removed) and failures < max_failures and attempt < 3 * n + 2:
         t0 = time.perf_counter()
         cam_seed = scene_seed(seed, "camera", scene_index, attempt)
-        result, X_end, plan = world.attempt(X, removed, cam_seed)
+        if before_attempt is not None:
+            before_attempt(world)
+        result, X_end, plan = world.attempt(X, removed, cam_seed, failed_at)
         best = plan.get("best") or {}
         names = [o.name for o in scene.objects]
         row = {"scene": scene_index, "attempt": attempt,
@@ -209,6 +224,8 @@ def clear_table(scene, settler, world: ClutterWorld, seed: int, scene_index: int
             failures = 0
         else:
             failures += 1
+            if plan["X_WG"] is not None:  # the robot remembers where it failed
+                failed_at.append(plan["X_WG"][:3, 3])
         # The rest stay where they fell: they settle, and those off the table are gone.
         active = [not r for r in removed]
         if any(active):

@@ -32,19 +32,24 @@ from .stats import wilson_interval
 
 log = logging.getLogger(__name__)
 
-#: The clutter protocol's planner options: the cloud is split into objects.
-CLUTTER_OPTIONS = {"segmentation": {"enabled": True}}
+#: The clutter protocol's planner options: the cloud is split into objects; grasps whose
+#: contacts cannot hold go last, and gravity's lever arm weighs more (objects lying in a
+#: pile, taken off their centre, twist out of the pads).
+CLUTTER_OPTIONS = {"segmentation": {"enabled": True},
+                   "filtering": {"max_contact_angle_deg": 30.0},
+                   "ranking": {"torque_weight": 0.5}}
 
 
 def run_scene(objects, layout: str, k: int, seed: int, scene: int, planner, protocol,
-              meshcat=None) -> tuple[list[dict], object]:
-    """Draws and clears scene ``scene``; returns its attempt records and the world."""
+              meshcat=None, before_attempt=None) -> tuple[list[dict], object]:
+    """Draws and clears scene ``scene``; returns its attempt records and the world
+    (``before_attempt(world)`` is called before each attempt)."""
     from .clutter import ClutterWorld, clear_table
     from .clutter_scenes import draw_scene
 
     drawn, settler = draw_scene(objects, layout, k, seed, scene)
     world = ClutterWorld(drawn, planner, protocol, meshcat=meshcat)
-    rows = clear_table(drawn, settler, world, seed, scene)
+    rows = clear_table(drawn, settler, world, seed, scene, before_attempt=before_attempt)
     last = rows[-1]
     removed = sum(1 for r in rows if r["success"])
     if last["failure_reason"] == "no_grasp":

@@ -11,7 +11,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform
 from pydrake.perception import PointCloud
-from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
+from pydrake.systems.framework import (AbstractParameterIndex, BasicVector, LeafSystem,
+                                       ValueProducer)
 
 from ..dictionary import PartDictionary
 from ..planning import (INVALID_INPUT, NO_GRASP, PLANNED, GraspPlanner, PlannerConfig,
@@ -83,10 +84,12 @@ class PartGraspPlanner(LeafSystem):
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
                                                     AbstractValue.Make(PointCloud(0)))
         self._cameras = self.DeclareAbstractInputPort("camera_poses", camera_poses_model())
+        self._avoid = self.DeclareAbstractParameter(AbstractValue.Make(np.zeros((0, 3))))
         self._plan = self.DeclareCacheEntry(
             "plan", ValueProducer(allocate=AbstractValue.Make(([], None)).Clone,
                                   calc=self._calc_plan),
-            {self._cloud.ticket(), self._cameras.ticket()})
+            {self._cloud.ticket(), self._cameras.ticket(),
+             self.abstract_parameter_ticket(AbstractParameterIndex(self._avoid))})
         deps = {self._plan.ticket()}
         self.DeclareAbstractOutputPort("X_WG", lambda: AbstractValue.Make(RigidTransform()),
                                        self._calc_X_WG, deps)
@@ -118,11 +121,18 @@ class PartGraspPlanner(LeafSystem):
         """Plans for a cloud outside any diagram (a PointCloud or an (N, 3) array)."""
         return self._planner.plan(cloud, camera_poses)
 
+    def set_avoid(self, context, points) -> None:
+        """Sets the ``avoid`` parameter ((M, 3) points in W) in this system's ``context``."""
+        context.get_mutable_abstract_parameter(self._avoid).set_value(
+            np.asarray(points, float).reshape(-1, 3))
+
     def _calc_plan(self, context, value):
         poses = self._cameras.Eval(context) if self._cameras.HasValue(context) else None
         if isinstance(poses, RigidTransform):
             poses = [poses]
-        value.set_value(self._planner.plan(self._cloud.Eval(context), poses))
+        avoid = context.get_abstract_parameter(self._avoid).get_value()
+        value.set_value(self._planner.plan(self._cloud.Eval(context), poses,
+                                           avoid if len(avoid) else None))
 
     def _calc_X_WG(self, context, output):
         cands, _ = self._plan.Eval(context)

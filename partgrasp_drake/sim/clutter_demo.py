@@ -1,0 +1,75 @@
+"""``partgrasp demo --clutter``: one cluttered scene cleared, as a Meshcat replay.
+
+The scene is drawn and cleared as ``evaluate-clutter`` does (same seed, same
+scene: same attempts); every attempt is recorded after the one before in a
+single Meshcat animation, written as standalone HTML (``Meshcat.StaticHtml``),
+with the attempts' records beside it as JSON.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .._io import write_json_atomic, write_text_atomic
+
+log = logging.getLogger(__name__)
+
+
+def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int = 5,
+                     seed: int = 0, scene: int = 0, method: str = "part",
+                     dictionary_path=None) -> str:
+    """Clears one scene with a Meshcat recording; returns a printable summary."""
+    from pydrake.geometry import Meshcat
+
+    from ..object_sets import load_objects_file
+    from ..systems.visualization import frame_workspace
+    from .clutter_eval import CLUTTER_OPTIONS, run_scene
+    from .evaluate import Protocol, make_planner
+
+    t0 = time.perf_counter()
+    output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
+    objects_path = objects_path or default_clutter_objects()
+    objects = load_objects_file(objects_path)
+    planner = make_planner(dictionary_path, method, False, CLUTTER_OPTIONS)
+    meshcat = Meshcat()
+    frame_workspace(meshcat, 0.0, np.eye(4), distance=1.0, elevation_deg=45.0)
+    started = []
+
+    def start_once(world):
+        if not started:
+            world.scene.visualizer.StartRecording(set_transforms_while_recording=False)
+            started.append(True)
+
+    rows, world = run_scene(objects, layout, k, seed, scene, planner,
+                            Protocol(camera="random", pad_friction=0.5), meshcat=meshcat,
+                            before_attempt=start_once)
+    world.scene.visualizer.StopRecording()
+    world.scene.visualizer.PublishRecording()
+    html = output / "clutter.html"
+    write_text_atomic(html, meshcat.StaticHtml())
+    write_json_atomic(output / "clutter.json", rows)
+    last = rows[-1]
+    lines = [f"clutter ({layout}, {k} objects: {', '.join(last['scene_objects'])})"]
+    for r in rows:
+        lines.append(f"  attempt {r['attempt']}: " + (
+            f"took {r['object']}" if r["success"] else f"failed ({r['failure_reason']})"))
+    lines += [f"removed {last['objects_removed']}/{last['objects_placed']} "
+              f"({last['scene_end']}); records -> {output / 'clutter.json'}",
+              f"replay: {html} (open in a browser; works offline)",
+              f"total {time.perf_counter() - t0:.1f} s"]
+    return "\n".join(lines)
+
+
+def default_clutter_objects() -> Path:
+    """The clutter objects file of a checkout (examples/clutter/objects.yaml)."""
+    p = Path(__file__).resolve().parents[2] / "examples" / "clutter" / "objects.yaml"
+    if not p.is_file():
+        from ..errors import ConfigError
+        raise ConfigError("demo --clutter: examples/clutter/objects.yaml is not here "
+                          "(not a checkout); give --objects")
+    return p

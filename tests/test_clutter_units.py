@@ -1,0 +1,191 @@
+"""Clutter pieces without a grasp simulation: layouts, segmentation, the attempt judge,
+the resume bookkeeping and the summary."""
+
+import math
+
+import numpy as np
+import pytest
+
+from partgrasp_drake.errors import ConfigError
+from partgrasp_drake.objects import load_object
+from partgrasp_drake.object_sets import load_objects_file
+from partgrasp_drake.schedule import Phase
+from partgrasp_drake.segmentation import SegmentationConfig, clearances, segment_labels
+from partgrasp_drake.sim import clutter_scenes as C
+from partgrasp_drake.sim.clutter import judge_attempt
+from partgrasp_drake.sim.clutter_eval import complete_scenes, summarize_clutter
+from partgrasp_drake.systems.clutter_monitor import ClutterSample
+from partgrasp_drake.transforms import make_pose
+
+from conftest import ROOT
+
+CLUTTER_OBJECTS = ROOT / "examples" / "clutter" / "objects.yaml"
+
+
+def _models(names):
+    objs = {o.name: o for o in load_objects_file(CLUTTER_OBJECTS)}
+    return [(load_object(objs[n].model), make_pose(rpy=np.radians(objs[n].rest_rpy_deg))[:3, :3])
+            for n in names]
+
+
+def _boxes(models, poses):
+    out = []
+    for (m, _), X in zip(models, poses):
+        p, _ = m.sample_surface()
+        q = p @ X[:3, :3].T + X[:3, 3]
+        out.append((q[:, :2].min(axis=0), q[:, :2].max(axis=0), q[:, 2].min()))
+    return out
+
+
+def test_packed_objects_stand_apart_inside_the_area_on_the_table():
+    models = _models(["thermos", "hex_tin", "spice_jar", "union_b", "goblet"])
+    for seed in range(5):
+        poses = C.packed_poses(models, np.random.default_rng(seed))
+        assert poses is not None
+        boxes = _boxes(models, poses)
+        for i, (lo, hi, z) in enumerate(boxes):
+            assert np.all(lo >= -C.AREA_HALF - 1e-3) and np.all(hi <= C.AREA_HALF + 1e-3)
+            assert abs(z) < 2e-3  # resting on the table top
+            gaps = [C._box_gap((lo, hi), (b[0], b[1])) for j, b in enumerate(boxes) if j != i]
+            assert min(gaps) >= C.GAP_RANGE[0] - 1e-3  # no overlap, at least 5 mm apart
+        # Upright: every object keeps its rest orientation up to a yaw.
+        for X, (_, R_rest) in zip(poses, models):
+            assert abs((X[:3, :3] @ R_rest.T)[2, 2] - 1.0) < 1e-9
+
+
+def test_each_packed_object_has_a_neighbour_within_the_gap_range():
+    models = _models(["tumbler", "blob_tall", "union_c", "pepper_grinder"])
+    poses = C.packed_poses(models, np.random.default_rng(3))
+    boxes = _boxes(models, poses)
+    for i in range(1, len(boxes)):  # each placed one touches the pack within 30 mm
+        gaps = [C._box_gap(boxes[i][:2], boxes[j][:2]) for j in range(i)]
+        assert min(gaps) <= C.GAP_RANGE[1] + 1e-3
+
+
+def test_layout_draws_are_functions_of_the_seed():
+    models = _models(["thermos", "hex_tin", "union_b"])
+    a = C.packed_poses(models, np.random.default_rng(7))
+    b = C.packed_poses(models, np.random.default_rng(7))
+    c = C.packed_poses(models, np.random.default_rng(8))
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert not all(np.allclose(x, y) for x, y in zip(a, c))
+    assert C.scene_seed(0, "pile", 3) == C.scene_seed(0, "pile", 3) != C.scene_seed(1, "pile", 3)
+
+
+def test_pile_drops_are_random_rotations_from_20_to_30_cm():
+    (m, _), = _models(["gable_carton"])
+    rng = np.random.default_rng(0)
+    lows = []
+    for _ in range(50):
+        X = C.drop_pose(m, rng)
+        R = X[:3, :3]
+        assert np.allclose(R @ R.T, np.eye(3), atol=1e-9) and np.linalg.det(R) > 0
+        lows.append(X[2, 3] + m.lowest_point_z(R))  # the lowest point's height
+    assert min(lows) >= 0.20 - 1e-6 and max(lows) <= 0.30 + 1e-6
+
+
+def test_bad_layout_and_too_many_objects_are_named():
+    objs = load_objects_file(CLUTTER_OBJECTS)
+    with pytest.raises(ConfigError, match="--layout"):
+        C.draw_scene(objs, "heap", 2, 0, 0)
+    with pytest.raises(ConfigError, match="--objects-per-scene"):
+        C.draw_scene(objs, "packed", len(objs) + 1, 0, 0)
+
+
+def _blob(centre, r=0.02, seed=0):
+    """A cube of points on a 5 mm grid (like voxel-averaged surface), jittered by 0.5 mm."""
+    g = np.arange(-r, r + 1e-9, 0.005)
+    p = np.stack(np.meshgrid(g, g, g), axis=-1).reshape(-1, 3)
+    return np.asarray(centre) + p + np.random.default_rng(seed).uniform(-5e-4, 5e-4, p.shape)
+
+
+def test_segments_split_apart_objects_and_merge_touching_ones():
+    a, b, c = _blob([0, 0, 0.05]), _blob([0.10, 0, 0.05], seed=1), _blob([0.13, 0, 0.05], seed=2)
+    p, n = np.concatenate([a, b]), len(a)
+    labels = segment_labels(p, SegmentationConfig().radius)
+    assert len(set(labels[:n])) == 1 and len(set(labels[n:])) == 1
+    assert labels[0] != labels[n]
+    merged = segment_labels(np.concatenate([b, c]), SegmentationConfig().radius)
+    assert len(set(merged)) == 1  # b and c overlap: one segment
+
+
+def test_clearance_is_the_gap_to_the_nearest_other_segment():
+    a, b, far = _blob([0, 0, 0.05]), _blob([0.07, 0, 0.05], seed=1), _blob([0.4, 0, 0.05], seed=2)
+    p, n = np.concatenate([a, b, far]), len(a)
+    labels = segment_labels(p, 0.009)
+    ids = [labels[0], labels[n], labels[2 * n]]
+    clear = clearances(p, labels, ids)
+    assert clear[2] > 0.25 and abs(clear[0] - clear[1]) < 1e-12
+    assert 0.02 < clear[0] < 0.04
+
+
+def _sample(t, phase, p, touch=None, table=False):
+    p = np.asarray(p, float)
+    touch = np.zeros((len(p), 3), bool) if touch is None else np.asarray(touch, bool)
+    return ClutterSample(t, int(phase), p, touch, table)
+
+
+def _attempt(lift_object=1, lift=0.15, hold_touch=True, touch_table=False, present=None):
+    """A synthetic attempt on two objects: object ``lift_object`` taken and raised."""
+    p0 = np.array([[0.0, 0.0, 0.05], [0.1, 0.0, 0.05]])
+    both = np.zeros((2, 3), bool)
+    both[lift_object, :2] = True
+    up = p0.copy()
+    up[lift_object, 2] += lift
+    s = [_sample(0.05, Phase.WAIT, p0), _sample(0.2, Phase.TO_SAFE_HEIGHT, p0),
+         _sample(1.5, Phase.APPROACH, p0, table=touch_table),
+         _sample(1.8, Phase.CLOSE, p0, both), _sample(2.3, Phase.LIFT, up, both)]
+    s += [_sample(2.5 + 0.1 * i, Phase.HOLD, up, both if hold_touch or i < 3 else None)
+          for i in range(8)]
+    X_WG = make_pose(p0[lift_object])
+    return judge_attempt(s, X_WG, present)
+
+
+def test_the_judge_names_the_object_lifted_and_held():
+    r = _attempt(lift_object=1)
+    assert r.success and r.grasped == 1 and r.target == 1 and abs(r.lift_height - 0.15) < 1e-9
+    r = _attempt(lift_object=0)
+    assert r.success and r.grasped == 0
+
+
+@pytest.mark.parametrize("kw, reason", [({"lift": 0.05}, "slipped"),
+                                        ({"hold_touch": False}, "dropped"),
+                                        ({"touch_table": True}, "collision_with_table")])
+def test_the_judge_failures(kw, reason):
+    r = _attempt(**kw)
+    assert not r.success and r.failure_reason == reason
+
+
+def test_an_aborted_attempt_is_no_grasp_and_parked_objects_are_not_taken():
+    p0 = np.array([[0.0, 0.0, 0.05], [10.0, 0.0, -2.0]])
+    s = [_sample(0.05, Phase.WAIT, p0), _sample(0.2, Phase.ABORTED, p0)]
+    assert judge_attempt(s, None).failure_reason == "no_grasp"
+    # A parked object between the pads (it cannot be) does not count as taken.
+    r = _attempt(lift_object=1, present=[True, False])
+    assert not r.success and r.failure_reason == "missed"
+
+
+def _rows(scene, outcomes, placed=3):
+    rows = [{"scene": scene, "attempt": i, "success": ok, "failure_reason": None if ok else "missed",
+             "planning_ms": 10.0 * (i + 1)} for i, ok in enumerate(outcomes)]
+    rows[-1].update(scene_end="clear", objects_placed=placed,
+                    objects_removed=sum(outcomes), fell_off=[], redraws=1, redraw_reasons=["x"])
+    return rows
+
+
+def test_complete_scenes_drop_cut_blocks_and_keep_reruns():
+    cut = _rows(1, [True, True])[:1]          # killed after attempt 0
+    records = _rows(0, [True, False, True]) + cut + _rows(1, [True, True, True])
+    done = complete_scenes(records)
+    assert sorted(done) == [0, 1] and len(done[1]) == 3
+    assert complete_scenes(_rows(2, [True])[:0] + cut) == {}
+
+
+def test_summary_rates_and_intervals():
+    s = summarize_clutter({0: _rows(0, [True, False, True]), 1: _rows(1, [True, True, True])},
+                          "part", "packed")
+    assert s["attempts"] == 6 and s["successes"] == 5 and s["scenes"] == 2 and s["objects"] == 6
+    assert math.isclose(s["grasp_success_rate"], 5 / 6)
+    assert math.isclose(s["declutter_rate"], 5 / 6)
+    lo, hi = s["grasp_success_rate_wilson_95"]
+    assert lo < 5 / 6 < hi and s["redraws"] == 2 and s["planning_ms_median"] == 20.0
