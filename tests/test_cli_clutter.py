@@ -96,3 +96,20 @@ def test_one_small_scene_end_to_end_and_resumed(capsys, tmp_path):
     code, _, _ = _run(capsys, *argv, "--resume")
     assert code == 0 and out.read_text() == before
     assert json.loads(summary.read_text())["attempts"] == s["attempts"]
+
+
+@pytest.mark.sim
+@pytest.mark.slow
+def test_the_clutter_demo_records_every_attempt_in_one_replay(tmp_path):
+    import re
+
+    from partgrasp_drake.sim.clutter_demo import run_clutter_demo
+
+    text = run_clutter_demo(tmp_path, OBJECTS, "packed", k=2, seed=1, method="antipodal")
+    rows = json.loads((tmp_path / "clutter.json").read_text())
+    html = (tmp_path / "clutter.html").read_text()
+    assert "set_animation" in html and len(rows) >= 1
+    seconds = float(re.search(r"\(([0-9.]+) s of simulation", text).group(1))
+    # Attempts follow each other in the replay: a full attempt lasts 3.9 s, an aborted 0.1 s.
+    full = sum(1 for r in rows if r["failure_reason"] != "no_grasp")
+    assert seconds >= 3.9 * full and f"removed {rows[-1]['objects_removed']}/2" in text

@@ -166,7 +166,8 @@ def test_an_aborted_attempt_is_no_grasp_and_parked_objects_are_not_taken():
 
 
 def _rows(scene, outcomes, placed=3):
-    rows = [{"scene": scene, "attempt": i, "success": ok, "failure_reason": None if ok else "missed",
+    rows = [{"scene": scene, "attempt": i, "success": ok,
+             "failure_reason": None if ok else "missed",
              "planning_ms": 10.0 * (i + 1)} for i, ok in enumerate(outcomes)]
     rows[-1].update(scene_end="clear", objects_placed=placed,
                     objects_removed=sum(outcomes), fell_off=[], redraws=1, redraw_reasons=["x"])

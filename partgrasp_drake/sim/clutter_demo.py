@@ -37,7 +37,8 @@ def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int =
     objects = load_objects_file(objects_path)
     planner = make_planner(dictionary_path, method, False, CLUTTER_OPTIONS)
     meshcat = Meshcat()
-    frame_workspace(meshcat, 0.0, np.eye(4), distance=1.0, elevation_deg=45.0)
+    frame_workspace(meshcat, 0.0, np.eye(4), distance=0.75, elevation_deg=40.0,
+                    target_height=0.05)
     started = []
 
     def start_once(world):
@@ -60,7 +61,8 @@ def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int =
             f"took {r['object']}" if r["success"] else f"failed ({r['failure_reason']})"))
     lines += [f"removed {last['objects_removed']}/{last['objects_placed']} "
               f"({last['scene_end']}); records -> {output / 'clutter.json'}",
-              f"replay: {html} (open in a browser; works offline)",
+              f"replay: {html} ({world.recorded_time:.1f} s of simulation; open in a "
+              "browser, works offline)",
               f"total {time.perf_counter() - t0:.1f} s"]
     return "\n".join(lines)
 
