@@ -70,7 +70,7 @@ def test_resume_refuses_a_file_of_another_run(capsys, tmp_path):
 def test_one_small_scene_end_to_end_and_resumed(capsys, tmp_path):
     out, summary = tmp_path / "r.jsonl", tmp_path / "s.json"
     argv = ["--objects", OBJECTS, "--layout", "packed", "--scenes", 1, "--objects-per-scene", 2,
-            "--method", "antipodal", "--seed", 3, "--output", out, "--summary-json", summary,
+            "--method", "antipodal", "--seed", 0, "--output", out, "--summary-json", summary,
             "--no-progress"]
     code, text, _ = _run(capsys, *argv)
     assert code == 0 and "grasp success" in text
@@ -89,6 +89,13 @@ def test_one_small_scene_end_to_end_and_resumed(capsys, tmp_path):
         assert r["success"] == (r["failure_reason"] is None)
         assert r["object"] is None or r["object"] in rows[-1]["scene_objects"]
     assert rows[-1]["scene_end"] in ("clear", "two_failures", "no_grasp", "attempt_limit")
+    assert any(r["failure_reason"] != "no_grasp" for r in rows)  # a grasp was executed
+    # A lifted object leaves the table: the next attempt sees one object fewer.
+    fell_before = 0
+    for a, b in zip(rows, rows[1:]):
+        gone = int(a["success"]) + len(a["fell_off"]) - fell_before
+        assert b["objects_left"] == a["objects_left"] - gone
+        fell_before = len(a["fell_off"])
     lo, hi = s["grasp_success_rate_wilson_95"]
     assert lo <= s["grasp_success_rate"] <= hi
     # Resumed: the scene is complete, nothing runs again and the summary is the same.
