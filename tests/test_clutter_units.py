@@ -190,3 +190,64 @@ def test_summary_rates_and_intervals():
     assert math.isclose(s["declutter_rate"], 5 / 6)
     lo, hi = s["grasp_success_rate_wilson_95"]
     assert lo < 5 / 6 < hi and s["redraws"] == 2 and s["planning_ms_median"] == 20.0
+
+
+def _cylinder(x, y, r=0.03, h=0.12, step=0.004):
+    """Surface points of an upright cylinder on the table (side and top)."""
+    a = np.arange(0, 2 * np.pi, step / r)
+    z = np.arange(step, h, step)
+    side = np.stack([x + r * np.cos(a)[:, None] + 0 * z, y + r * np.sin(a)[:, None] + 0 * z,
+                     0 * a[:, None] + z], axis=-1).reshape(-1, 3)
+    g = np.arange(-r, r, step)
+    top = np.array([(x + u, y + v, h) for u in g for v in g if u * u + v * v < r * r])
+    return np.concatenate([side, top])
+
+
+def _clutter_planner(enabled=True):
+    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+
+    c = PlannerConfig(method="antipodal", view_points=((0.6, 0.0, 0.5),))
+    c.segmentation.enabled = enabled
+    c.filtering.check_unseen = False  # full surfaces here: nothing is hidden
+    return GraspPlanner(None, c)
+
+
+def test_the_planner_takes_the_most_isolated_object_and_avoids_its_neighbours():
+    near_a, near_b = _cylinder(0.0, 0.0), _cylinder(0.075, 0.0)   # 1.5 cm apart
+    alone = _cylinder(-0.2, 0.15)
+    cloud = np.concatenate([near_a, near_b, alone])
+    planner = _clutter_planner()
+    cands, status = planner.plan(cloud)
+    assert status.code == "planned" and status.n_segments == 3
+    p = cands[0].X_WG[:3, 3]
+    assert np.linalg.norm(p[:2] - [-0.2, 0.15]) < 0.04  # on the isolated cylinder
+    # Without it, the grasp goes on one of the pair, and the gripper stays off the other.
+    cands, status = planner.plan(np.concatenate([near_a, near_b]))
+    assert status.code == "planned" and status.n_segments == 2
+    for c in cands:
+        assert planner.filter.check(c.X_WG, c.width, np.concatenate([near_a, near_b])) is None
+
+
+def test_a_failed_grasp_sends_its_object_to_the_back():
+    near_a, alone = _cylinder(0.0, 0.0), _cylinder(-0.2, 0.15)
+    planner = _clutter_planner()
+    cloud = np.concatenate([near_a, alone])
+    first, _ = planner.plan(cloud)
+    where = first[0].X_WG[:3, 3]
+    again, _ = planner.plan(cloud, avoid=[where])
+    assert np.linalg.norm(again[0].X_WG[:3, 3][:2] - where[:2]) > 0.1  # the other cylinder
+
+
+@pytest.mark.sim
+def test_a_drawn_pile_is_settled_on_the_table_and_the_same_for_the_same_seed():
+    objs = load_objects_file(CLUTTER_OBJECTS)
+    a, settler = C.draw_scene(objs, "pile", 2, 5, 0)
+    b, _ = C.draw_scene(objs, "pile", 2, 5, 0)
+    assert [o.name for o in a.objects] == [o.name for o in b.objects]
+    assert all(np.array_equal(x, y) for x, y in zip(a.X_WO, b.X_WO))
+    assert a.redraws == len(a.notes) and all(C.on_table(x) for x in a.X_WO)
+    # At rest: left alone again, nothing moves (more than the settle test's own tolerance).
+    again, settled, t = settler.settle(a.X_WO, [True, True], max_time=0.5)
+    assert settled and t <= 0.3
+    for x, y in zip(a.X_WO, again):
+        assert np.linalg.norm(x[:3, 3] - y[:3, 3]) < 3 * C.REST_MOVE
