@@ -126,3 +126,36 @@ def test_static_models_is_the_table():
     expected = np.eye(4)
     expected[2, 3] = 0.2
     np.testing.assert_array_equal(X_WM, expected)
+
+
+def test_several_objects_load_relative_to_the_file_and_are_checked(tmp_path):
+    path = tmp_path / "scene.yaml"
+    path.write_text("objects:\n  - {model: a.sdf, x: 0.1, drop_height: 0.2}\n"
+                    "  - {model: package://partgrasp_drake/objects/poc/box.sdf}\n")
+    c = load_scene_config(path)
+    assert [o.model for o in c.objects] == [str(tmp_path / "a.sdf"),
+                                            "package://partgrasp_drake/objects/poc/box.sdf"]
+    assert c.objects[0].x == 0.1 and c.objects[0].drop_height == 0.2
+    path.write_text("objects:\n  - {model: a.sdf}\n  - {model: b.sdf, drop_height: -1}\n")
+    with pytest.raises(ConfigError, match=r"scene\.objects\[1\]\.drop_height"):
+        load_scene_config(path)
+    path.write_text("objects:\n  - {model: a.sdf, colour: red}\n")
+    with pytest.raises(ConfigError, match=r"objects\[0\]: unknown field"):
+        load_scene_config(path)
+
+
+def test_a_scene_of_several_objects_has_each_where_its_config_says():
+    c = SceneConfig()
+    c.object.x = -0.1
+    c.objects = [type(c.object)(model="package://partgrasp_drake/objects/poc/box.sdf", x=0.1,
+                                y=0.05, drop_height=0.2)]
+    scene = build_scene(c)
+    context = scene.diagram.CreateDefaultContext()
+    pc = scene.plant.GetMyContextFromRoot(context)
+    p = [scene.plant.EvalBodyPoseInWorld(pc, scene.plant.get_body(
+        scene.plant.GetBodyIndices(i)[0])).translation() for i in scene.objects]
+    assert len(p) == 2 and scene.clutter_monitor is not None
+    assert np.allclose(p[0][:2], [-0.1, 0.0]) and np.allclose(p[1][:2], [0.1, 0.05])
+    box = scene.object_models[1]
+    lowest = p[1][2] + box.lowest_point_z(np.eye(3))
+    assert abs(lowest - 0.2) < 1e-9  # dropped from 20 cm above the table top
