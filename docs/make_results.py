@@ -528,9 +528,11 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
               "no grasp. Both planners segment the cloud themselves (no labels), plan on the "
               "object with most clearance first (all other points and their unseen space are "
               "obstacles), try last an object where a grasp already failed, and put grasps "
-              "whose contacts tilt more than 30° from the closing direction last.", "",
+              "whose contacts tilt more than 30° from the closing direction last. Redraws: "
+              "draws thrown away, in brackets those that did not come to rest within 2 s or "
+              "lost an object off the table (the others did not fit the area).", "",
               "| layout | planner | scenes | attempts | grasp success | declutter | failures "
-              "| redraws | plan ms (median) |", "|---|---|---|---|---|---|---|---|---|"]
+              "| redraws (unsettled) | plan ms (median) |", "|---|---|---|---|---|---|---|---|---|"]
     for layout, method, s in rows:
         lo, hi = s["grasp_success_rate_wilson_95"]
         dlo, dhi = s["declutter_rate_wilson_95"]
@@ -542,7 +544,7 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
             f"{s['successes']}/{s['attempts']} ({100 * s['grasp_success_rate']:.0f} %, "
             f"[{100 * lo:.0f}, {100 * hi:.0f}]) | {s['objects_removed']}/{s['objects']} "
             f"({100 * s['declutter_rate']:.0f} %, [{100 * dlo:.0f}, {100 * dhi:.0f}]) | "
-            f"{fails or '-'} | {s['redraws']} | {ms} |")
+            f"{fails or '-'} | {s['redraws']} ({s['redraws_unsettled']}) | {ms} |")
     targets = {"packed": (0.90, 0.90), "pile": (0.75, 0.65)}
     verdicts = []
     for layout, method, s in rows:
