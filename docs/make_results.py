@@ -525,7 +525,8 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
               "snapshot from a random camera (azimuth 0-360°, elevation 30-55°, 0.5-0.8 m, "
               "aimed at the area's centre), pads at friction 0.5, the default dictionary; a "
               "scene ends when clear, after 2 failures in a row or when the planner returns "
-              "no grasp. Both planners segment the cloud themselves (no labels), plan on the "
+              "no grasp (such a snapshot executes nothing: it is not an attempt, and is "
+              "counted apart, after the failures). Both planners segment the cloud themselves (no labels), plan on the "
               "object with most clearance first (all other points and their unseen space are "
               "obstacles), try last an object where a grasp already failed, and put grasps "
               "whose contacts tilt more than 30° from the closing direction last. Redraws: "
@@ -538,6 +539,8 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
         dlo, dhi = s["declutter_rate_wilson_95"]
         fails = ", ".join(f"{k} {v}" for k, v in sorted(s["failures"].items(),
                                                         key=lambda kv: -kv[1]))
+        if s["no_grasp"]:
+            fails += f"; no grasp found {s['no_grasp']}"
         ms = "-" if s["planning_ms_median"] is None else f"{s['planning_ms_median']:.0f}"
         lines.append(
             f"| {layout} | {method} | {s['scenes']} | {s['attempts']} | "

@@ -79,7 +79,9 @@ def test_one_small_scene_end_to_end_and_resumed(capsys, tmp_path):
     for key in ("grasp_success_rate", "declutter_rate", "attempts", "scenes", "objects",
                 "planning_ms_median", "grasp_success_rate_wilson_95", "declutter_rate_wilson_95"):
         assert key in s
-    assert s["attempts"] == len(rows) and s["scenes"] == 1 and s["objects"] == 2
+    executed = [r for r in rows if r["failure_reason"] != "no_grasp"]
+    assert s["attempts"] == len(executed) and s["no_grasp"] == len(rows) - len(executed)
+    assert s["scenes"] == 1 and s["objects"] == 2
     assert s["successes"] == sum(r["success"] for r in rows)
     assert s["objects_removed"] == rows[-1]["objects_removed"] <= 2
     assert [r["attempt"] for r in rows] == list(range(len(rows)))

@@ -183,6 +183,13 @@ def test_complete_scenes_drop_cut_blocks_and_keep_reruns():
 
 
 def test_summary_rates_and_intervals():
+    ended = _rows(2, [True, False])
+    ended[-1]["failure_reason"] = "no_grasp"  # the planner found nothing: not an attempt
+    s = summarize_clutter({0: _rows(0, [True, False, True]), 1: _rows(1, [True, True, True]),
+                           2: ended}, "part", "packed")
+    assert s["attempts"] == 7 and s["successes"] == 6 and s["no_grasp"] == 1
+    assert s["failures"] == {"missed": 1} and s["scenes"] == 3 and s["objects"] == 9
+    assert math.isclose(s["declutter_rate"], 6 / 9)
     s = summarize_clutter({0: _rows(0, [True, False, True]), 1: _rows(1, [True, True, True])},
                           "part", "packed")
     assert s["attempts"] == 6 and s["successes"] == 5 and s["scenes"] == 2 and s["objects"] == 6

@@ -9,7 +9,8 @@ again; its stale lines are ignored) and refuses a file of another run. The
 number of scenes is not a parameter of the run: resuming with a larger
 ``--scenes`` extends it.
 
-The summary: ``grasp_success_rate`` (successful attempts / attempts) and
+The summary: ``grasp_success_rate`` (successful attempts / attempts: grasps executed; a
+snapshot on which the planner found none ends its scene and is counted as ``no_grasp``) and
 ``declutter_rate`` (objects removed / objects placed), each with a 95 %
 Wilson interval (``..._wilson_95``), ``attempts``, ``scenes``, ``objects``,
 ``planning_ms_median``, failure counts and redraws.
@@ -96,14 +97,17 @@ def complete_scenes(records) -> dict[int, list[dict]]:
 
 
 def summarize_clutter(scenes: dict[int, list[dict]], planner: str, layout: str) -> dict:
-    rows = [r for s in sorted(scenes) for r in scenes[s]]
+    every = [r for s in sorted(scenes) for r in scenes[s]]
+    # A snapshot on which the planner found no grasp ends the scene but executes nothing:
+    # it is not a grasp attempt (VGN's count); its line is kept, and counted apart.
+    rows = [r for r in every if r["failure_reason"] != "no_grasp"]
     ends = [scenes[s][-1] for s in sorted(scenes)]
     n, k = len(rows), sum(1 for r in rows if r["success"])
     placed = sum(e["objects_placed"] for e in ends)
     removed = sum(e["objects_removed"] for e in ends)
-    ms = [r["planning_ms"] for r in rows if r.get("planning_ms") is not None]
+    ms = [r["planning_ms"] for r in every if r.get("planning_ms") is not None]
     failures = {}
-    for r in rows:
+    for r in rows:  # executed grasps only
         if not r["success"]:
             failures[r["failure_reason"]] = failures.get(r["failure_reason"], 0) + 1
     scene_ends = {}
@@ -116,6 +120,7 @@ def summarize_clutter(scenes: dict[int, list[dict]], planner: str, layout: str) 
         "declutter_rate": removed / placed if placed else 0.0,
         "declutter_rate_wilson_95": list(wilson_interval(removed, placed)),
         "attempts": n, "successes": k, "scenes": len(ends), "objects": placed,
+        "no_grasp": len(every) - n,
         "objects_removed": removed,
         "fell_off": sum(len(e.get("fell_off", [])) for e in ends),
         "planning_ms_median": float(np.median(ms)) if ms else None,
@@ -136,7 +141,8 @@ def format_clutter_summary(s: dict) -> str:
         f"  [{100 * lo:.1f}, {100 * hi:.1f}]",
         f"declutter      {s['objects_removed']}/{s['objects']} = "
         f"{100 * s['declutter_rate']:.1f} %  [{100 * dlo:.1f}, {100 * dhi:.1f}]",
-        f"planning ms (median) {ms}; redraws {s['redraws']}; failures {s['failures']}"])
+        f"planning ms (median) {ms}; no grasp found {s['no_grasp']} times; redraws "
+        f"{s['redraws']}; failures {s['failures']}"])
 
 
 def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: int,
