@@ -540,7 +540,7 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
         fails = ", ".join(f"{k} {v}" for k, v in sorted(s["failures"].items(),
                                                         key=lambda kv: -kv[1]))
         if s["no_grasp"]:
-            fails += f"; no grasp found {s['no_grasp']}"
+            fails = "; ".join(x for x in (fails, f"no grasp found {s['no_grasp']}") if x)
         ms = "-" if s["planning_ms_median"] is None else f"{s['planning_ms_median']:.0f}"
         lines.append(
             f"| {layout} | {method} | {s['scenes']} | {s['attempts']} | "
