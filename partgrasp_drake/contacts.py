@@ -6,7 +6,7 @@ from the closing direction by more than the friction cone's half-angle
 This happens in piles: a top-down grasp on a lying bottle centred above its
 axis touches the curved surface high up. ``contact_angle`` estimates, from the
 observed points in the closing region nearest each pad and their normals, how
-far the contact surfaces tilt.
+far the contact surfaces tilt; ``pad_coverage`` how much of the pads would touch.
 """
 
 from __future__ import annotations
@@ -37,3 +37,16 @@ def contact_angle(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPP
         angles = np.degrees(np.arccos(np.clip(np.abs(n_G[:, 0]), 0.0, 1.0)))
         worst = max(worst, float(np.median(angles)))
     return worst
+
+
+def pad_coverage(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER) -> float:
+    """The fraction of the pads' length (along z of G) over which observed points lie
+    between them: a grasp at the very edge of a surface touches with a sliver of each
+    pad and is pushed off as the pads squeeze."""
+    X_WG = np.asarray(X_WG, float)
+    p_G = (obs.points - X_WG[:3, 3]) @ X_WG[:3, :3]
+    region = gripper.closing_region(width)
+    z = p_G[region.contains(p_G), 2]
+    if len(z) < 2:
+        return 0.0
+    return float((z.max() - z.min()) / (2 * region.half_extents[2]))

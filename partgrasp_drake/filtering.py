@@ -75,6 +75,9 @@ class FilterConfig:
     #: direction (``contacts.contact_angle``, degrees) go behind those that do not; None:
     #: not checked (the single-object protocol, whose objects stand upright).
     max_contact_angle_deg: float | None = None
+    #: ... and so do grasps whose pads would have observed points over less than this
+    #: fraction of their length (``contacts.pad_coverage``; None: not checked).
+    min_pad_coverage: float | None = None
 
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:

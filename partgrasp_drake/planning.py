@@ -23,7 +23,7 @@ import numpy as np
 
 from ._config import from_mapping
 from .baselines import BaselineConfig
-from .contacts import contact_angle
+from .contacts import contact_angle, pad_coverage
 from .dictionary import PartDictionary
 from .errors import ConfigError
 from .filtering import FilterConfig, GraspFilter, StaticScene
@@ -368,13 +368,15 @@ class GraspPlanner:
 
     def _holding_first(self, obs, candidates, obstacles, unseen_all):
         """The filter's result over more candidates, those whose contacts can hold
-        (``contacts.contact_angle``) first, in rank order."""
+        (``contacts.contact_angle``, ``contacts.pad_coverage``) first, in rank order."""
         c = self.config
         result = self.filter.filter(candidates, obstacles, 4 * c.max_candidates, unseen_all)
-        limit = c.filtering.max_contact_angle_deg
+        limit, cover = c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage
 
         def holds(k):
-            a = contact_angle(obs, k.X_WG, k.width, c.gripper)
+            if cover is not None and pad_coverage(obs, k.X_WG, k.width, c.gripper) < cover:
+                return False
+            a = None if limit is None else contact_angle(obs, k.X_WG, k.width, c.gripper)
             return a is None or a <= limit
 
         ok = [holds(k) for k in result.accepted]
@@ -408,7 +410,8 @@ class GraspPlanner:
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")
-        if c.filtering.max_contact_angle_deg is not None and result.accepted:
+        if result.accepted and (c.filtering.max_contact_angle_deg is not None
+                                or c.filtering.min_pad_coverage is not None):
             result = self._holding_first(obs, candidates, obstacles, unseen_all)
         n = len(candidates)
         if not result.accepted:

@@ -258,3 +258,36 @@ def test_a_drawn_pile_is_settled_on_the_table_and_the_same_for_the_same_seed():
     assert settled and t <= 0.3
     for x, y in zip(a.X_WO, again):
         assert np.linalg.norm(x[:3, 3] - y[:3, 3]) < 3 * C.REST_MOVE
+
+
+def _lying_cylinder(r=0.035, length=0.2, step=0.004):
+    """The upper half of a cylinder lying along y on the table (what a camera above sees)."""
+    a = np.arange(0.0, np.pi + 1e-9, step / r)
+    y = np.arange(-length / 2, length / 2, step)
+    p = np.stack([np.repeat(r * np.cos(a), len(y)), np.tile(y, len(a)),
+                  np.repeat(r + r * np.sin(a), len(y))], axis=1)
+    from partgrasp_drake.observation import ObservedCloud
+    return ObservedCloud.from_points(p, [(0.0, 0.0, 1.0)], 0.0)
+
+
+def _top_down(z, x=0.0):
+    """G pointing down at height z, closing along x of W."""
+    return make_pose((x, 0.0, z), rpy=(np.pi, 0.0, 0.0))
+
+
+def test_contacts_high_on_a_lying_cylinder_tilt_and_at_its_axis_do_not():
+    from partgrasp_drake.contacts import contact_angle
+
+    obs = _lying_cylinder()
+    high = contact_angle(obs, _top_down(0.07), 0.09)   # G 3.5 cm above the axis
+    level = contact_angle(obs, _top_down(0.05), 0.09)  # the pads reach down to the axis
+    assert high > 40 and level < 25
+
+
+def test_pad_coverage_is_small_at_an_edge_and_full_across_a_body():
+    from partgrasp_drake.contacts import pad_coverage
+
+    obs = _lying_cylinder()
+    assert pad_coverage(obs, _top_down(0.05), 0.09) > 0.9
+    assert pad_coverage(obs, _top_down(0.075), 0.09) < 0.5   # pads mostly above its top
+    assert pad_coverage(obs, _top_down(0.05, x=0.3), 0.09) == 0.0  # nothing between
