@@ -349,22 +349,26 @@ class GraspPlanner:
     def _plan_segments(self, obs, segments, status):
         """Clutter: each segment in turn (most clearance first) is the object, every point
         and the unseen space behind every segment the obstacles. The first segment whose
-        best grasp fits well is taken; failing that, the best-ranked grasp of any."""
-        unseen = [self._unseen(seg) for seg, _ in segments]
+        best grasp fits well is taken; failing that, the best-ranked grasp of any, an
+        object where a grasp already failed only when no other has one."""
+        unseen = [self._unseen(seg) for seg, _, _ in segments]
         everywhere = np.concatenate(unseen)
         status = replace(status, n_segments=len(segments))
         good = self.config.fallback.max_score
-        best = None
-        for k, (seg, clear) in enumerate(segments):
+        best = {False: None, True: None}  # per "near a failed grasp"
+        for k, (seg, clear, near) in enumerate(segments):
             cands, st = self._plan_on(seg, obs.points, everywhere, status, unseen[k])
             st = replace(st, segments_planned=k + 1,
                          clearance=None if not np.isfinite(clear) else clear)
             if cands and (self.config.method not in LEARNED or cands[0].score <= good):
                 return cands, st
-            if best is None or (cands and (not best[0]
-                                           or cands[0].rank_key < best[0][0].rank_key)):
-                best = (cands, st)
-        return best[0], replace(best[1], segments_planned=len(segments))
+            b = best[near]
+            if b is None or (cands and (not b[0] or cands[0].rank_key < b[0][0].rank_key)):
+                best[near] = (cands, st)
+        chosen = best[False] if best[False] is not None and best[False][0] else (
+            best[True] if best[True] is not None and best[True][0] else
+            best[False] or best[True])
+        return chosen[0], replace(chosen[1], segments_planned=len(segments))
 
     def _holding_first(self, obs, candidates, obstacles, unseen_all):
         """The filter's result over more candidates, those whose contacts can hold

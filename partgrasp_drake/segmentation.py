@@ -73,8 +73,8 @@ def clearances(points: np.ndarray, labels: np.ndarray, segments) -> np.ndarray:
 
 
 def split_observation(obs: ObservedCloud, config: SegmentationConfig, avoid=None):
-    """``[(segment's ObservedCloud, clearance)]``, most clearance first (ties: larger
-    segment first), those near an ``avoid`` point ((M, 3) in W) last. Each segment keeps
+    """``[(segment's ObservedCloud, clearance, near)]``, most clearance first (ties:
+    larger segment first), those ``near`` an ``avoid`` point ((M, 3) in W) last. Each segment keeps
     the whole observation's cameras and depth buffers: a neighbour that hides part of an
     object hides it from the matching too."""
     labels = segment_labels(obs.points, config.radius)
@@ -93,5 +93,5 @@ def split_observation(obs: ObservedCloud, config: SegmentationConfig, avoid=None
         p = obs.points[labels == big[k]]
         seg = ObservedCloud(p, p.mean(axis=0), None, obs.view_points, obs.buffers, obs.table_z,
                             len(p), obs.normal_neighbours)
-        out.append((seg, float(clear[k])))
+        out.append((seg, float(clear[k]), bool(near[k])))
     return out

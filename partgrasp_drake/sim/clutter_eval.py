@@ -34,10 +34,11 @@ from .stats import wilson_interval
 log = logging.getLogger(__name__)
 
 #: The clutter protocol's planner options: the cloud is split into objects; grasps whose
-#: contacts cannot hold go last, and gravity's lever arm weighs more (objects lying in a
-#: pile, taken off their centre, twist out of the pads).
+#: contacts cannot hold (tilted more than the friction cone at mu = 0.5, 27 deg, or with
+#: pads on the object over less than 60 % of their length) go last, and gravity's lever
+#: arm weighs more (objects lying in a pile, taken off their centre, twist out of the pads).
 CLUTTER_OPTIONS = {"segmentation": {"enabled": True},
-                   "filtering": {"max_contact_angle_deg": 30.0},
+                   "filtering": {"max_contact_angle_deg": 25.0, "min_pad_coverage": 0.6},
                    "ranking": {"torque_weight": 0.5}}
 
 
