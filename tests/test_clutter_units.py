@@ -291,3 +291,18 @@ def test_pad_coverage_is_small_at_an_edge_and_full_across_a_body():
     assert pad_coverage(obs, _top_down(0.05), 0.09) > 0.9
     assert pad_coverage(obs, _top_down(0.075), 0.09) < 0.5   # pads mostly above its top
     assert pad_coverage(obs, _top_down(0.05, x=0.3), 0.09) == 0.0  # nothing between
+
+
+def test_the_part_planner_also_leaves_a_failed_object_for_last():
+    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+
+    c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
+    c.segmentation.enabled = True
+    planner = GraspPlanner(None, c)
+    cloud = np.concatenate([_cylinder(0.0, 0.0), _cylinder(-0.2, 0.15)])
+    first, status = planner.plan(cloud)
+    assert status.code == "planned" and status.n_segments == 2
+    where = first[0].X_WG[:3, 3]
+    again, status = planner.plan(cloud, avoid=[where])
+    assert status.code == "planned"
+    assert np.linalg.norm(again[0].X_WG[:3, 3][:2] - where[:2]) > 0.1
