@@ -506,7 +506,7 @@ CLUTTER_BEGIN, CLUTTER_END = "<!-- clutter:begin -->", "<!-- clutter:end -->"
 
 def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = None):
     """Clearing cluttered tables (issue 12): packed and pile, part against antipodal."""
-    from partgrasp_drake.sim.clutter_eval import evaluate_clutter
+    from partgrasp_drake.sim.clutter_eval import CLUTTER_OPTIONS, evaluate_clutter
 
     rows = []
     for layout in ("packed", "pile"):
@@ -528,8 +528,12 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
               "no grasp (such a snapshot executes nothing: it is not an attempt, and is "
               "counted apart, after the failures). Both planners segment the cloud themselves (no labels), plan on the "
               "object with most clearance first (all other points and their unseen space are "
-              "obstacles), try last an object where a grasp already failed, and put grasps "
-              "whose contacts tilt more than 30° from the closing direction last. Redraws: "
+              "obstacles), try last an object where a grasp already failed, and put last the "
+              "grasps whose contacts tilt more than "
+              f"{CLUTTER_OPTIONS['filtering']['max_contact_angle_deg']:.0f}° from the closing "
+              "direction or whose pads would be on the object over less than "
+              f"{100 * CLUTTER_OPTIONS['filtering']['min_pad_coverage']:.0f} % of their "
+              "length (`sim/clutter_eval.CLUTTER_OPTIONS`). Redraws: "
               "draws thrown away, in brackets those that did not come to rest within 2 s or "
               "lost an object off the table (the others did not fit the area).", "",
               "| layout | planner | scenes | attempts | grasp success | declutter | failures "
@@ -554,10 +558,11 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
         if method != "part":
             continue
         ts, td = targets[layout]
-        ok = s["grasp_success_rate"] >= ts and s["declutter_rate"] >= td
+        met = {True: "met", False: "NOT met"}
         verdicts.append(f"`{layout}` success {100 * s['grasp_success_rate']:.0f} % (target "
-                        f"≥ {100 * ts:.0f} %), declutter {100 * s['declutter_rate']:.0f} % "
-                        f"(target ≥ {100 * td:.0f} %): {'met' if ok else 'NOT met'}")
+                        f"≥ {100 * ts:.0f} %: {met[s['grasp_success_rate'] >= ts]}), declutter "
+                        f"{100 * s['declutter_rate']:.0f} % (target ≥ {100 * td:.0f} %: "
+                        f"{met[s['declutter_rate'] >= td]})")
     lines += ["", "Targets (part): " + "; ".join(verdicts) + ". For reference, single-view "
               "figures in simulation from the literature (other objects, grippers and "
               "simulators): VGN 74.5 / 79.2 % (packed), 60.7 / 44.0 % (pile); GIGA-HR "
@@ -565,7 +570,9 @@ def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = N
     if screenshot:
         lines += [f"![A packed scene being cleared (partgrasp demo --clutter)]({screenshot})",
                   "", "*`partgrasp demo --clutter` writes the Meshcat replay of one scene "
-                  "being cleared (`clutter.html`); a frame of it, rendered headless.*", ""]
+                  "being cleared (`clutter.html`, every attempt one after the other); its first "
+                  "frame, rendered by headless Chromium: the packed scene before the first "
+                  "attempt.*", ""]
     lines += [CLUTTER_END, ""]
 
 
