@@ -14,6 +14,9 @@
    the hand-designed ceilings (``examples/novel/ceilings.json``).
 6. The paper's Fig. 1 measured (success against ROI scale, on the novel set and on
    training objects), and success against dictionary size and number of demonstrations.
+7. Clutter: clearing packed and piled tables of 5 objects, part against antipodal
+   (``examples/clutter/objects.yaml``; ``--splice --only clutter`` rewrites just that
+   section of the page).
 
 Trial records go to ``out/results/`` and are resumed when present (same parameters
 only), so a re-run after an interruption costs only what is missing. What the numbers
@@ -535,6 +538,106 @@ def curves_section(lines, trials: int, workers: int):
               "(figures/fig1_curves.png)", ""]
 
 
+CLUTTER = ROOT / "examples" / "clutter" / "objects.yaml"
+CLUTTER_BEGIN, CLUTTER_END = "<!-- clutter:begin -->", "<!-- clutter:end -->"
+
+
+def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = None):
+    """Clearing cluttered tables (issue 12): packed and pile, part against antipodal."""
+    from partgrasp_drake.sim.clutter_eval import CLUTTER_OPTIONS, evaluate_clutter
+
+    rows = []
+    for layout in ("packed", "pile"):
+        for method in ("part", "antipodal"):
+            out = OUT / f"clutter_{layout}_{method}.jsonl"
+            s = evaluate_clutter(CLUTTER, layout, scenes, 5, seed=0, planner=method,
+                                 output=out, resume=True, workers=workers)
+            rows.append((layout, method, s))
+    lines += [CLUTTER_BEGIN, "## Clutter", "",
+              f"`partgrasp evaluate-clutter --objects examples/clutter/objects.yaml --layout "
+              f"packed|pile --scenes {scenes} --objects-per-scene 5 --method part|antipodal "
+              "--resume` (seed 0): scenes of 5 objects drawn from the novel set's 20 easy and "
+              "irregular objects, in a 30 x 30 cm area; `packed`: upright, side by side, "
+              "5-30 mm apart; `pile`: dropped one by one from 20-30 cm in random orientations "
+              "into a box around the area, which is then taken away. Per attempt one depth "
+              "snapshot from a random camera (azimuth 0-360°, elevation 30-55°, 0.5-0.8 m, "
+              "aimed at the area's centre), pads at friction 0.5, the default dictionary; a "
+              "scene ends when clear, after 2 failures in a row or when the planner returns "
+              "no grasp (such a snapshot executes nothing: it is not an attempt, and is "
+              "counted apart, after the failures). Both planners segment the cloud themselves (no labels), plan on the "
+              "object with most clearance first (all other points and their unseen space are "
+              "obstacles), try last an object where a grasp already failed, and put last the "
+              "grasps whose contacts tilt more than "
+              f"{CLUTTER_OPTIONS['filtering']['max_contact_angle_deg']:.0f}° from the closing "
+              "direction or whose pads would be on the object over less than "
+              f"{100 * CLUTTER_OPTIONS['filtering']['min_pad_coverage']:.0f} % of their "
+              "length (`sim/clutter_eval.CLUTTER_OPTIONS`). Redraws: "
+              "draws thrown away, in brackets those that did not come to rest within 2 s or "
+              "lost an object off the table (the others did not fit the area).", "",
+              "| layout | planner | scenes | attempts | grasp success | declutter | failures "
+              "| redraws (unsettled) | plan ms (median) |", "|---|---|---|---|---|---|---|---|---|"]
+    for layout, method, s in rows:
+        lo, hi = s["grasp_success_rate_wilson_95"]
+        dlo, dhi = s["declutter_rate_wilson_95"]
+        fails = ", ".join(f"{k} {v}" for k, v in sorted(s["failures"].items(),
+                                                        key=lambda kv: -kv[1]))
+        if s["no_grasp"]:
+            fails = "; ".join(x for x in (fails, f"no grasp found {s['no_grasp']}") if x)
+        ms = "-" if s["planning_ms_median"] is None else f"{s['planning_ms_median']:.0f}"
+        lines.append(
+            f"| {layout} | {method} | {s['scenes']} | {s['attempts']} | "
+            f"{s['successes']}/{s['attempts']} ({100 * s['grasp_success_rate']:.0f} %, "
+            f"[{100 * lo:.0f}, {100 * hi:.0f}]) | {s['objects_removed']}/{s['objects']} "
+            f"({100 * s['declutter_rate']:.0f} %, [{100 * dlo:.0f}, {100 * dhi:.0f}]) | "
+            f"{fails or '-'} | {s['redraws']} ({s['redraws_unsettled']}) | {ms} |")
+    targets = {"packed": (0.90, 0.90), "pile": (0.75, 0.65)}
+    verdicts = []
+    for layout, method, s in rows:
+        if method != "part":
+            continue
+        ts, td = targets[layout]
+        met = {True: "met", False: "NOT met"}
+        verdicts.append(f"`{layout}` success {100 * s['grasp_success_rate']:.0f} % (target "
+                        f"≥ {100 * ts:.0f} %: {met[s['grasp_success_rate'] >= ts]}), declutter "
+                        f"{100 * s['declutter_rate']:.0f} % (target ≥ {100 * td:.0f} %: "
+                        f"{met[s['declutter_rate'] >= td]})")
+    lines += ["", "Targets (part): " + "; ".join(verdicts) + ". For reference, single-view "
+              "figures in simulation from the literature (other objects, grippers and "
+              "simulators): VGN 74.5 / 79.2 % (packed), 60.7 / 44.0 % (pile); GIGA-HR "
+              "87.9 / 86.0 % and 69.8 / 51.1 %.", ""]
+    if screenshot:
+        lines += [f"![A packed scene being cleared (partgrasp demo --clutter)]({screenshot})",
+                  "", "*`partgrasp demo --clutter` writes the Meshcat replay of one scene "
+                  "being cleared (`clutter.html`, every attempt one after the other); its first "
+                  "frame, rendered by headless Chromium: the packed scene before the first "
+                  "attempt.*", ""]
+    lines += [CLUTTER_END, ""]
+
+
+def splice(text: str, section: list[str], begin: str, end: str) -> str:
+    """``text`` with the block between ``begin`` and ``end`` replaced by ``section`` (or
+    ``section`` appended when there is no such block)."""
+    block = "\n".join(section).strip("\n")
+    if begin in text and end in text:
+        head, rest = text.split(begin, 1)
+        return head + block + rest.split(end, 1)[1]
+    return text.rstrip("\n") + "\n\n" + block + "\n"
+
+
+def _add_note(lines: list[str], section: str) -> None:
+    """Appends the hand-written reading of a section (``docs/results_notes/<section>.md``),
+    if any; inside the clutter block (before its end marker) so that ``--splice`` keeps it."""
+    path = DOCS / "results_notes" / f"{section}.md"
+    if not path.exists():
+        return
+    note = [path.read_text().rstrip(), ""]
+    if section == "clutter" and CLUTTER_END in lines:
+        k = len(lines) - 1 - lines[::-1].index(CLUTTER_END)
+        lines[k:k] = note
+    else:
+        lines += note
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=10, help="trials per novel object")
@@ -552,7 +655,14 @@ def main(argv=None) -> int:
                          "'part (FPFH)'=5 (default: --transfer-trials for all)")
     ap.add_argument("--only", nargs="*", default=None,
                     help="only these sections (library learning success noise transfer "
-                         "curves); the others are left out of the page")
+                         "curves clutter); the others are left out of the page")
+    ap.add_argument("--clutter-scenes", type=int, default=100,
+                    help="scenes per layout and planner of the clutter section")
+    ap.add_argument("--clutter-screenshot", default=None,
+                    help="a picture of the clutter replay to show (path relative to docs/)")
+    ap.add_argument("--splice", action="store_true",
+                    help="with --only clutter: replace only that section of the existing "
+                         "docs/results.md")
     ap.add_argument("--no-check", action="store_true",
                     help="do not require the shipped dictionary to equal the one learned now")
     args = ap.parse_args(argv)
@@ -561,29 +671,38 @@ def main(argv=None) -> int:
              "2-core machine. Every rate has its 95 % Wilson interval.", ""]
     OUT.mkdir(parents=True, exist_ok=True)
     want = (lambda name: args.only is None or name in args.only)
-    if want("library"):
-        library_section(lines)
-    if want("learning"):
-        learning_section(lines, not args.no_check)
     fewer = {}
     for item in args.fewer_trials:
         label, _, n = item.rpartition("=")
         if not label or not n.isdigit() or int(n) < 1:
             ap.error(f"--fewer-trials: expected ROW=N with N >= 1, got {item!r}")
         fewer[label] = int(n)
-    if want("transfer"):
-        transfer_section(lines, args.transfer_trials, args.workers, tuple(args.baselines),
-                         fewer)
-    if want("curves"):
-        curves_section(lines, args.curve_trials, args.workers)
-    if want("success"):
-        success_section(lines, args.trials, args.workers)
-    if want("noise"):
-        noise_section(lines, args.noise_trials, args.workers)
+    from partgrasp_drake._io import write_text_atomic
+    if want("clutter") and args.splice and args.only == ["clutter"]:
+        section = []
+        clutter_section(section, args.clutter_scenes, args.workers, args.clutter_screenshot)
+        _add_note(section, "clutter")
+        old = (DOCS / "results.md").read_text()
+        write_text_atomic(DOCS / "results.md", splice(old, section, CLUTTER_BEGIN, CLUTTER_END))
+        print(f"wrote the clutter section of {DOCS / 'results.md'}")
+        return 0
+    sections = {
+        "library": lambda: library_section(lines),
+        "learning": lambda: learning_section(lines, not args.no_check),
+        "transfer": lambda: transfer_section(lines, args.transfer_trials, args.workers,
+                                             tuple(args.baselines), fewer),
+        "curves": lambda: curves_section(lines, args.curve_trials, args.workers),
+        "clutter": lambda: clutter_section(lines, args.clutter_scenes, args.workers,
+                                           args.clutter_screenshot),
+        "success": lambda: success_section(lines, args.trials, args.workers),
+        "noise": lambda: noise_section(lines, args.noise_trials, args.workers)}
+    for name, run in sections.items():
+        if want(name):
+            run()
+            _add_note(lines, name)
     if (DOCS / "results_earlier.md").exists() and not (want("success") and want("noise")):
         lines += ["Measurements of earlier sessions, on the first novel set: "
                   "[results_earlier.md](results_earlier.md).", ""]
-    from partgrasp_drake._io import write_text_atomic
     write_text_atomic(DOCS / "results.md", "\n".join(lines) + "\n")
     print(f"wrote {DOCS / 'results.md'}")
     return 0

@@ -23,6 +23,7 @@ import numpy as np
 
 from ._config import from_mapping
 from .baselines import BaselineConfig
+from .contacts import contact_angle, pad_coverage
 from .dictionary import PartDictionary
 from .errors import ConfigError
 from .filtering import FilterConfig, GraspFilter, StaticScene
@@ -32,6 +33,7 @@ from .matching import MatchingConfig
 from ._plan_warmup import warm_up
 from .observation import ObservationConfig, ObservedCloud, observe
 from .schedule import SequencerConfig
+from .segmentation import SegmentationConfig, split_observation
 from .transforms import make_pose
 from .unseen import UnseenConfig, guess_view_point, unseen_points
 
@@ -148,6 +150,8 @@ class PlannerConfig:
     #: The guess of the space the cameras could not see (for the filter and the ranking).
     unseen: UnseenConfig = field(default_factory=UnseenConfig)
     ranking: RankingConfig = field(default_factory=RankingConfig)
+    #: Clutter: plan on one segment (object) of the cloud at a time, the rest obstacles.
+    segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 5
     #: Check the gripper's Drake model against the static scene with SceneGraph queries.
@@ -167,7 +171,7 @@ class PlannerConfig:
             raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
         for name, sub in (("gripper", self.gripper), ("motion", self.motion),
                           ("observation", self.observation), ("fallback", self.fallback),
-                          ("ranking", self.ranking)):
+                          ("ranking", self.ranking), ("segmentation", self.segmentation)):
             try:
                 sub.validate(f"{where}.{name}")
             except ValueError as e:
@@ -199,6 +203,11 @@ class PlannerStatus:
     view_source: str = "none"
     #: The generator of the chosen grasp (a method name; "" when none).
     chosen_method: str = ""
+    #: Clutter (segmentation on): segments found, planned on, and the chosen one's
+    #: clearance to its nearest neighbour (m; None: not segmented or alone).
+    n_segments: int = 0
+    segments_planned: int = 0
+    clearance: float | None = None
 
     def to_dict(self) -> dict:
         return {"code": self.code, "message": self.message, "n_points": self.n_points,
@@ -207,7 +216,9 @@ class PlannerStatus:
                 "n_object_points": self.n_object_points,
                 "bounds_min": None if self.bounds_min is None else list(self.bounds_min),
                 "bounds_max": None if self.bounds_max is None else list(self.bounds_max),
-                "view_source": self.view_source, "chosen_method": self.chosen_method}
+                "view_source": self.view_source, "chosen_method": self.chosen_method,
+                "n_segments": self.n_segments, "segments_planned": self.segments_planned,
+                "clearance": self.clearance}
 
 
 def points_array(cloud) -> np.ndarray:
@@ -312,11 +323,12 @@ class GraspPlanner:
             NO_GRASP, f"only {counts['object']} object points above the table in the "
             f"workspace (need {c.observation.min_points})", **base)
 
-    def plan(self, cloud, camera_poses=None):
-        """``(candidates, status)`` for a cloud in W; never raises on a bad cloud."""
+    def plan(self, cloud, camera_poses=None, avoid=None):
+        """``(candidates, status)`` for a cloud in W; never raises on a bad cloud. ``avoid``
+        (M, 3): where grasps already failed (clutter: those objects are tried last)."""
         t0 = time.perf_counter()
         try:
-            cands, status = self._plan(cloud, camera_poses)
+            cands, status = self._plan(cloud, camera_poses, avoid)
         except Exception as e:  # never let a bad cloud take a simulation down
             log.warning("planning failed", exc_info=True)
             cands, status = [], PlannerStatus(INVALID_INPUT, f"planning failed: {e}")
@@ -333,19 +345,76 @@ class GraspPlanner:
                for c, arm in zip(candidates, arms)]
         return sorted(out, key=lambda c: c.rank_key)
 
-    def _plan(self, cloud, camera_poses):
+    def _plan(self, cloud, camera_poses, avoid=None):
         obs, status = self.observe(cloud, camera_poses)
         if obs is None:
             return [], status
+        if self.config.segmentation.enabled:
+            segments = split_observation(obs, self.config.segmentation, avoid)
+            if len(segments) > 1:
+                return self._plan_segments(obs, segments, status)
+        return self._plan_on(obs, obs.points, None, status)
+
+    def _unseen(self, obs):
+        return unseen_points(obs, config=self.config.unseen) \
+            if self.config.filtering.check_unseen else np.zeros((0, 3))
+
+    def _plan_segments(self, obs, segments, status):
+        """Clutter: each segment in turn (most clearance first) is the object, every point
+        and the unseen space behind every segment the obstacles. The first segment whose
+        best grasp fits well is taken; failing that, the best-ranked grasp of any, an
+        object where a grasp already failed only when no other has one."""
+        unseen = [self._unseen(seg) for seg, _, _ in segments]
+        everywhere = np.concatenate(unseen)
+        status = replace(status, n_segments=len(segments))
+        good = self.config.fallback.max_score
+        best = {False: None, True: None}  # per "near a failed grasp"
+        for k, (seg, clear, near) in enumerate(segments):
+            cands, st = self._plan_on(seg, obs.points, everywhere, status, unseen[k])
+            st = replace(st, segments_planned=k + 1,
+                         clearance=None if not np.isfinite(clear) else clear)
+            if cands and (self.config.method not in LEARNED or cands[0].score <= good):
+                return cands, st
+            b = best[near]
+            if b is None or (cands and (not b[0] or cands[0].rank_key < b[0][0].rank_key)):
+                best[near] = (cands, st)
+        chosen = best[False] if best[False] is not None and best[False][0] else (
+            best[True] if best[True] is not None and best[True][0] else
+            best[False] or best[True])
+        return chosen[0], replace(chosen[1], segments_planned=len(segments))
+
+    def _holding_first(self, obs, candidates, obstacles, unseen_all):
+        """The filter's result over more candidates, those whose contacts can hold
+        (``contacts.contact_angle``, ``contacts.pad_coverage``) first, in rank order."""
+        c = self.config
+        result = self.filter.filter(candidates, obstacles, 4 * c.max_candidates, unseen_all)
+        limit, cover = c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage
+
+        def holds(k):
+            if cover is not None and pad_coverage(obs, k.X_WG, k.width, c.gripper) < cover:
+                return False
+            a = None if limit is None else contact_angle(obs, k.X_WG, k.width, c.gripper)
+            return a is None or a <= limit
+
+        ok = [holds(k) for k in result.accepted]
+        order = [k for k, h in zip(result.accepted, ok) if h] + \
+            [k for k, h in zip(result.accepted, ok) if not h]
+        return replace(result, accepted=order[:c.max_candidates])
+
+    def _plan_on(self, obs, obstacles, unseen_all, status, unseen=None):
+        """Candidates on ``obs`` filtered against ``obstacles`` (observed points) and the
+        unseen space (``unseen_all``; default: ``obs``'s own)."""
         c = self.config
         # Space no camera saw behind the object: an obstacle for fingers and palm, and
         # (with what was seen) the estimate of where the mass is.
-        unseen = unseen_points(obs, config=c.unseen) if c.filtering.check_unseen \
-            else np.zeros((0, 3))
-        obs.unseen = unseen
+        if unseen is None:
+            unseen = self._unseen(obs)
+        if unseen_all is None:
+            unseen_all = unseen
+        obs.unseen = unseen  # for generators that reason about thickness (edge-pinch)
         com = np.concatenate([obs.points, unseen]).mean(axis=0)
         candidates = self._rank(self.generator(obs), com)
-        result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
+        result = self.filter.filter(candidates, obstacles, c.max_candidates, unseen_all)
         fb = c.fallback
 
         def poor(k):
@@ -359,10 +428,13 @@ class GraspPlanner:
             extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
             candidates = sorted([replace(k, rank_key=k.rank_key + 1.0) if poor(k) else k
                                  for k in candidates + extra], key=lambda k: k.rank_key)
-            result = self.filter.filter(candidates, obs.points, c.max_candidates, unseen)
+            result = self.filter.filter(candidates, obstacles, c.max_candidates, unseen_all)
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")
+        if result.accepted and (c.filtering.max_contact_angle_deg is not None
+                                or c.filtering.min_pad_coverage is not None):
+            result = self._holding_first(obs, candidates, obstacles, unseen_all)
         n = len(candidates)
         if not result.accepted:
             counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))
