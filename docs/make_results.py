@@ -504,21 +504,25 @@ CLUTTER = ROOT / "examples" / "clutter" / "objects.yaml"
 CLUTTER_BEGIN, CLUTTER_END = "<!-- clutter:begin -->", "<!-- clutter:end -->"
 
 
-def clutter_section(lines, scenes: int, workers: int, screenshot: str | None = None):
-    """Clearing cluttered tables (issue 12): packed and pile, part against antipodal."""
+def clutter_section(lines, scenes, workers: int, screenshot: str | None = None):
+    """Clearing cluttered tables (issue 12): packed and pile, part against antipodal.
+    ``scenes``: per layout (a mapping), or one count for both."""
     from partgrasp_drake.sim.clutter_eval import CLUTTER_OPTIONS, evaluate_clutter
 
+    if not isinstance(scenes, dict):
+        scenes = {"packed": scenes, "pile": scenes}
     rows = []
     for layout in ("packed", "pile"):
         for method in ("part", "antipodal"):
             out = OUT / f"clutter_{layout}_{method}.jsonl"
-            s = evaluate_clutter(CLUTTER, layout, scenes, 5, seed=0, planner=method,
+            s = evaluate_clutter(CLUTTER, layout, scenes[layout], 5, seed=0, planner=method,
                                  output=out, resume=True, workers=workers)
             rows.append((layout, method, s))
     lines += [CLUTTER_BEGIN, "## Clutter", "",
               f"`partgrasp evaluate-clutter --objects examples/clutter/objects.yaml --layout "
-              f"packed|pile --scenes {scenes} --objects-per-scene 5 --method part|antipodal "
-              "--resume` (seed 0): scenes of 5 objects drawn from the novel set's 20 easy and "
+              "packed|pile --scenes N --objects-per-scene 5 --method part|antipodal "
+              f"--resume` (seed 0; N = {scenes['packed']} packed, {scenes['pile']} pile scenes): "
+              "scenes of 5 objects drawn from the novel set's 20 easy and "
               "irregular objects, in a 30 x 30 cm area; `packed`: upright, side by side, "
               "5-30 mm apart; `pile`: dropped one by one from 20-30 cm in random orientations "
               "into a box around the area, which is then taken away. Per attempt one depth "
@@ -603,6 +607,8 @@ def main(argv=None) -> int:
                          "curves clutter); the others are left out of the page")
     ap.add_argument("--clutter-scenes", type=int, default=100,
                     help="scenes per layout and planner of the clutter section")
+    ap.add_argument("--clutter-scenes-pile", type=int, default=None,
+                    help="pile scenes, when not --clutter-scenes")
     ap.add_argument("--clutter-screenshot", default=None,
                     help="a picture of the clutter replay to show (path relative to docs/)")
     ap.add_argument("--splice", action="store_true",
@@ -631,7 +637,9 @@ def main(argv=None) -> int:
     from partgrasp_drake._io import write_text_atomic
     if want("clutter"):
         section = []
-        clutter_section(section, args.clutter_scenes, args.workers, args.clutter_screenshot)
+        counts = {"packed": args.clutter_scenes,
+                  "pile": args.clutter_scenes_pile or args.clutter_scenes}
+        clutter_section(section, counts, args.workers, args.clutter_screenshot)
         if args.splice and args.only == ["clutter"]:
             old = (DOCS / "results.md").read_text()
             write_text_atomic(DOCS / "results.md",
