@@ -211,9 +211,13 @@ def on_table(X_WO, table_z: float = 0.0, half_size: float = 0.5) -> bool:
 
 def draw_scene(objects, layout: str, k: int, seed: int, scene: int, plant_config=None,
                table_model: str | None = None, table_z: float = 0.0,
-               max_draws: int = 20) -> tuple[ClutterScene, "Settler"]:
+               max_draws: int = 100) -> tuple[ClutterScene, "Settler"]:
     """Draws scene ``scene`` of ``k`` objects from ``objects`` (``EvalObject``s) in
-    ``layout``, settled (see the module doc); returns it and its ``Settler``."""
+    ``layout``, settled (see the module doc); returns it and its ``Settler``.
+
+    ``max_draws``: piles of rolling objects settle rarely (Drake's contact has no rolling
+    resistance): with 20, pile scene 42 of seed 0 found none and stopped the run; the
+    draws kept are the same whatever the cap, only a scene that needed more is new."""
     from ..models import TABLE_URI
     from ..objects import load_object
     from ..systems.scene_config import default_plant_config
