@@ -51,10 +51,15 @@ library-demos: install
 	$(BIN)/partgrasp validate-demos examples/library/demos_raw.yaml \
 		-o examples/library/demos.yaml --workers 2
 
-# docs/results.md and its figures (learns the library again, runs the novel-set trials;
-# trial records in out/results/ are resumed).
+# docs/results.md and its figures (learns the library again, runs the novel-set and clutter
+# trials; records in out/results/ are resumed). The counts are those of the committed page:
+# 10 trials per object for the main transfer rows, 5 for three baselines, 2 per curve point,
+# 60 packed and 42 pile clutter scenes. Hours on 2 cores from scratch.
+RESULTS_FLAGS ?= --only library learning transfer curves clutter --transfer-trials 10 \
+	--fewer-trials centroid=5 per-example=5 "part (FPFH)=5" --curve-trials 2 \
+	--clutter-scenes 60 --clutter-scenes-pile 42 --clutter-screenshot figures/clutter_packed.png
 results: install
-	$(BIN)/python docs/make_results.py
+	$(BIN)/python docs/make_results.py $(RESULTS_FLAGS)
 
 bench: install
 	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json
