@@ -35,10 +35,13 @@ class GraspCandidate:
     #: Gravity's lever arm about the closing line (m): the horizontal distance, across
     #: the closing direction, from the grasp to the estimated centre of mass.
     lever_arm: float = 0.0
+    #: How far (m) the planner lowered it toward the widest section under its pads.
+    lowered: float = 0.0
 
     def to_dict(self) -> dict:
         return {"X_WG": np.asarray(self.X_WG).tolist(), "width": self.width,
                 "prototype": self.prototype, "score": self.score, "rank_key": self.rank_key,
                 "n_observed": self.n_observed, "n_visible": self.n_visible,
                 "clearance": self.clearance, "distance_to_centroid": self.distance_to_centroid,
-                "method": self.method, "lever_arm": self.lever_arm}
+                "method": self.method, "lever_arm": self.lever_arm,
+                "lowered": self.lowered}

@@ -6,7 +6,9 @@ from the closing direction by more than the friction cone's half-angle
 This happens in piles: a top-down grasp on a lying bottle centred above its
 axis touches the curved surface high up. ``contact_angle`` estimates, from the
 observed points in the closing region nearest each pad and their normals, how
-far the contact surfaces tilt; ``pad_coverage`` how much of the pads would touch.
+far the contact surfaces tilt; ``pad_coverage`` how much of the pads would touch;
+``widest_section_drop`` how far to lower pads that would touch a body above its
+widest section; ``lever_arms`` gravity's lever arm about the closing line.
 """
 
 from __future__ import annotations
@@ -50,3 +52,92 @@ def pad_coverage(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPE
     if len(z) < 2:
         return 0.0
     return float((z.max() - z.min()) / (2 * region.half_extents[2]))
+
+
+def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
+                        max_drop: float = 0.025, min_gain: float = 0.006,
+                        slice_height: float = 0.004,
+                        max_closing_tilt_deg: float = 30.0) -> float:
+    """How far (m) to lower the grasp (straight down in W) for its pads to reach the widest
+    section, along its closing line, of the points between its fingers; 0.0 when they
+    already do, or nothing below them is more than ``min_gain`` wider than what they
+    touch, or the closing line is tilted more than ``max_closing_tilt_deg`` from level.
+
+    Why: pads that touch a body above its widest section touch where it slopes inward;
+    squeezed, it is pressed down and out between the fingertips (at pad friction 0.5 the
+    low convex blobs of the novel set dropped this way, 1-3 cm above their widest
+    section). ``points`` (N, 3) in W: the seen surface and the guess behind it.
+    """
+    X_WG = np.asarray(X_WG, float)
+    R, t = X_WG[:3, :3], X_WG[:3, 3]
+    x = R[:, 0]
+    if abs(x[2]) > np.sin(np.radians(max_closing_tilt_deg)):
+        return 0.0
+    u = np.array([x[0], x[1], 0.0]) / np.hypot(x[0], x[1])
+    v = np.array([-u[1], u[0], 0.0])
+    hv = 0.5 * (abs(R[:, 2] @ v) * gripper.pad_length_z + abs(R[:, 1] @ v) * gripper.pad_width_y)
+    hz = 0.5 * (abs(R[2, 2]) * gripper.pad_length_z + abs(R[2, 1]) * gripper.pad_width_y)
+    d = np.asarray(points, float).reshape(-1, 3) - t
+    du, dv, dz = d @ u, d @ v, d[:, 2]
+    keep = (np.abs(dv) <= hv) & (np.abs(du) <= width / 2) & (dz <= hz) & \
+        (dz >= -hz - max_drop)
+    du, dz = du[keep], dz[keep]
+    if len(du) < 3:
+        return 0.0
+    # Width per slice: from the pads' top down to max_drop below their bottom.
+    k = np.floor((hz - dz) / slice_height).astype(np.int64)
+    n = int(k.max()) + 1
+    hi = np.full(n, -np.inf)
+    lo = np.full(n, np.inf)
+    np.maximum.at(hi, k, du)
+    np.minimum.at(lo, k, du)
+    w = np.where(np.isfinite(hi), hi - lo, -np.inf)
+    z_top = hz - slice_height * np.arange(n)            # each slice's top, relative to G
+    on_pad = z_top - slice_height >= -hz - 1e-9         # slices wholly within the pads' span
+    if not on_pad.any() or not np.isfinite(w[on_pad]).any():
+        return 0.0
+    touched = w[on_pad].max()
+    below = ~on_pad & np.isfinite(w)
+    if not below.any():
+        return 0.0
+    j = np.flatnonzero(below)[np.argmax(w[below])]
+    if w[j] < touched + min_gain:
+        return 0.0
+    # Lower until the widest slice is inside the pads' span, its middle a slice above the
+    # pads' bottom edge.
+    z_mid = z_top[j] - slice_height / 2
+    return float(min(max_drop, (z_mid - (-hz)) * -1 + slice_height))
+
+
+
+def lowered_pose(X_WG, width: float, body, passes, tip_height: float, table_z,
+                 tip_clearance: float, max_drop: float,
+                 gripper: GripperModel = DEFAULT_GRIPPER):
+    """``(X_WG lowered, drop)``: the grasp moved straight down toward the widest section
+    under its pads (``widest_section_drop`` of ``body``), the whole way or else half of
+    it, as far as the fingertips' clearance above ``table_z`` allows (``tip_height``: the
+    gripper's lowest point now) and ``passes(X)`` (the filter) accepts; None: not lowered
+    (less than 2 mm to go, or no lowered pose passes)."""
+    drop = widest_section_drop(body, X_WG, width, gripper, max_drop=max_drop)
+    if table_z is not None:
+        drop = min(drop, tip_height - table_z - tip_clearance - 1e-4)
+    for d in (drop, drop / 2):
+        if d < 0.002:
+            break
+        X = np.array(X_WG, float)
+        X[2, 3] -= d
+        if passes(X):
+            return X, float(d)
+    return None
+
+def lever_arm(X_WG, com) -> float:
+    """Gravity's lever arm (m) about the closing line x of G through G, for a centre of
+    mass at ``com``: |((com - p_WG) x z_W) . x_G|."""
+    return float(lever_arms(np.asarray(X_WG, float)[None], com)[0])
+
+
+def lever_arms(X_WGs, com) -> np.ndarray:
+    """``lever_arm`` of each pose of X_WGs (K, 4, 4): (r x z_W) . x_G = r_y x_x - r_x x_y."""
+    X = np.asarray(X_WGs, float).reshape(-1, 4, 4)
+    r = np.asarray(com, float) - X[:, :3, 3]
+    return np.abs(r[:, 1] * X[:, 0, 0] - r[:, 0] * X[:, 1, 0])

@@ -78,6 +78,11 @@ class FilterConfig:
     #: ... and so do grasps whose pads would have observed points over less than this
     #: fraction of their length (``contacts.pad_coverage``; None: not checked).
     min_pad_coverage: float | None = None
+    #: Accepted grasps whose pads would touch the object above its widest section (along
+    #: the closing line, seen and unseen points: ``contacts.widest_section_drop``) are
+    #: lowered toward it, by at most this much (m), as far as the fingertips' clearance
+    #: and the checks allow. 0: not lowered.
+    max_lowering: float = 0.025
 
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:

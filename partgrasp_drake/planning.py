@@ -23,7 +23,8 @@ import numpy as np
 
 from ._config import from_mapping
 from .baselines import BaselineConfig
-from .contacts import contact_angle, pad_coverage
+from .contacts import (contact_angle, lever_arm, lever_arms,  # noqa: F401 (lever_arm: API)
+                       lowered_pose, pad_coverage)
 from .dictionary import PartDictionary
 from .errors import ConfigError
 from .filtering import FilterConfig, GraspFilter, StaticScene
@@ -106,19 +107,6 @@ class RankingConfig:
     def validate(self, where: str = "ranking") -> None:
         if not self.torque_weight >= 0:
             raise ValueError(f"{where}.torque_weight: expected >= 0, got {self.torque_weight}")
-
-
-def lever_arm(X_WG, com) -> float:
-    """Gravity's lever arm (m) about the closing line x of G through G, for a centre of
-    mass at ``com``: |((com - p_WG) x z_W) . x_G|."""
-    return float(lever_arms(np.asarray(X_WG, float)[None], com)[0])
-
-
-def lever_arms(X_WGs, com) -> np.ndarray:
-    """``lever_arm`` of each pose of X_WGs (K, 4, 4): (r x z_W) . x_G = r_y x_x - r_x x_y."""
-    X = np.asarray(X_WGs, float).reshape(-1, 4, 4)
-    r = np.asarray(com, float) - X[:, :3, 3]
-    return np.abs(r[:, 1] * X[:, 0, 0] - r[:, 0] * X[:, 1, 0])
 
 
 @dataclass
@@ -383,11 +371,14 @@ class GraspPlanner:
             best[False] or best[True])
         return chosen[0], replace(chosen[1], segments_planned=len(segments))
 
-    def _holding_first(self, obs, candidates, obstacles, unseen_all):
-        """The filter's result over more candidates, those whose contacts can hold
-        (``contacts.contact_angle``, ``contacts.pad_coverage``) first, in rank order."""
+    def _holding_first(self, obs, candidates, obstacles, unseen_all, body):
+        """The filter's result over more candidates (lowered: ``_lower_all``), those whose
+        contacts can hold (``contacts.contact_angle``, ``contacts.pad_coverage``) first, in
+        rank order."""
         c = self.config
         result = self.filter.filter(candidates, obstacles, 4 * c.max_candidates, unseen_all)
+        result = replace(result, accepted=self._lower_all(result.accepted, body, obstacles,
+                                                          unseen_all))
         limit, cover = c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage
 
         def holds(k):
@@ -400,6 +391,21 @@ class GraspPlanner:
         order = [k for k, h in zip(result.accepted, ok) if h] + \
             [k for k, h in zip(result.accepted, ok) if not h]
         return replace(result, accepted=order[:c.max_candidates])
+
+    def _lower_all(self, accepted, body, obstacles, unseen_all):
+        """``accepted`` with each grasp lowered (``_lowered``); learned methods only (the
+        baselines stay as defined)."""
+        if self.config.filtering.max_lowering <= 0 or self.config.method not in LEARNED:
+            return accepted
+        return [self._lowered(k, body, obstacles, unseen_all) for k in accepted]
+
+    def _lowered(self, k, body, obstacles, unseen_all):
+        c, f = self.config, self.filter
+        got = lowered_pose(k.X_WG, k.width, body,
+                           lambda X: f.check(X, k.width, obstacles, unseen_all) is None,
+                           f.tip_height(k.X_WG, k.width), c.table_z,
+                           c.filtering.tip_clearance, c.filtering.max_lowering, c.gripper)
+        return k if got is None else replace(k, X_WG=got[0], lowered=got[1])
 
     def _plan_on(self, obs, obstacles, unseen_all, status, unseen=None):
         """Candidates on ``obs`` filtered against ``obstacles`` (observed points) and the
@@ -432,9 +438,13 @@ class GraspPlanner:
         if not candidates:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")
+        body = np.concatenate([obs.points, unseen])
         if result.accepted and (c.filtering.max_contact_angle_deg is not None
                                 or c.filtering.min_pad_coverage is not None):
-            result = self._holding_first(obs, candidates, obstacles, unseen_all)
+            result = self._holding_first(obs, candidates, obstacles, unseen_all, body)
+        elif result.accepted:
+            result = replace(result, accepted=self._lower_all(result.accepted, body,
+                                                              obstacles, unseen_all))
         n = len(candidates)
         if not result.accepted:
             counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))

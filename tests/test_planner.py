@@ -296,3 +296,31 @@ def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_i
         # Not poor, the part grasp keeps the geometric ones out altogether.
         assert ("edge-pinch" in lever) == (expected == "edge-pinch")
         assert lever.get("edge-pinch", 0.0) < 1e-9
+
+
+def test_grasps_above_a_low_blobs_widest_section_are_lowered_as_far_as_the_tips_allow():
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.filtering import FilterConfig
+
+    blob = "package://partgrasp_drake/objects/novel/blob_slab.sdf"
+    cloud = single_view(blob)[0]
+    views = (tuple(CAMERA),)
+    d = PartDictionary.load(DEFAULT_DICTIONARY)  # its blob grasps sit high (the PoC's do not)
+    lowering = PartGraspPlanner(d, PlannerConfig(view_points=views))
+    kept = PartGraspPlanner(d, PlannerConfig(view_points=views,
+                                             filtering=FilterConfig(max_lowering=0.0)))
+    a, sa = lowering.plan(cloud)
+    b, sb = kept.plan(cloud)
+    assert sa.code == sb.code == PLANNED and len(a) == len(b)
+    assert any(k.lowered > 0.002 for k in a) and all(k.lowered == 0.0 for k in b)
+    filt = lowering._planner.filter
+    for ka, kb in zip(a, b):   # the same grasps, in the same order, some moved down
+        assert ka.prototype == kb.prototype and ka.rank_key == kb.rank_key
+        np.testing.assert_allclose(ka.X_WG[:3, :3], kb.X_WG[:3, :3])
+        np.testing.assert_allclose(ka.X_WG[:3, 3], kb.X_WG[:3, 3] - [0, 0, ka.lowered],
+                                   atol=1e-12)
+        assert filt.tip_height(ka.X_WG, ka.width) >= FilterConfig().tip_clearance
+    # A straight-sided body is not lowered.
+    cyl, _ = lowering.plan(single_view("package://partgrasp_drake/objects/poc/"
+                                       "cylinder_medium.sdf")[0])
+    assert cyl and all(k.lowered == 0.0 for k in cyl)

@@ -1,0 +1,73 @@
+"""Where the pads touch: the widest-section check that lowers grasps (contacts.py)."""
+
+import numpy as np
+import pytest
+
+from partgrasp_drake.contacts import widest_section_drop
+from partgrasp_drake.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.transforms import make_pose
+
+
+def _ellipsoid(a=0.06, b=0.04, c=0.028, cut=0.006, spacing=0.003):
+    """Surface points of an ellipsoid cut flat ``cut`` below its equator, on the table
+    (z = 0): widest ``cut`` above the table, 2b across y."""
+    rng = np.random.default_rng(0)
+    n = int(4 * np.pi * a * b / spacing**2)
+    d = rng.normal(size=(n, 3))
+    p = d / np.linalg.norm(d, axis=1, keepdims=True) * (a, b, c)
+    p = p[p[:, 2] >= -cut]
+    p[:, 2] += cut
+    return p
+
+
+def _cylinder(r=0.035, h=0.12, spacing=0.003):
+    t = np.linspace(0, 2 * np.pi, int(2 * np.pi * r / spacing), endpoint=False)
+    z = np.arange(0, h, spacing)
+    T, Z = np.meshgrid(t, z)
+    return np.c_[r * np.cos(T.ravel()), r * np.sin(T.ravel()), Z.ravel()]
+
+
+def _top_down(z, closing_tilt_deg=0.0):
+    """G pointing down at height z, closing along y of W, the closing line tilted
+    ``closing_tilt_deg`` out of level."""
+    return make_pose((0.0, 0.0, z), rpy=(np.pi, np.radians(closing_tilt_deg), np.pi / 2))
+
+
+def _pad_bottom(X_WG):
+    hz = 0.5 * (abs(X_WG[2, 2]) * DEFAULT_GRIPPER.pad_length_z
+                + abs(X_WG[2, 1]) * DEFAULT_GRIPPER.pad_width_y)
+    return X_WG[2, 3] - hz
+
+
+def test_pads_above_a_blobs_widest_section_are_lowered_to_it():
+    p = _ellipsoid()
+    X = _top_down(0.045)                       # pads 3.0-6.0 cm up: above the equator
+    drop = widest_section_drop(p, X, 0.09)
+    assert 0.01 < drop <= 0.025
+    X[2, 3] -= drop
+    # The widest section (6 mm up) is within the lowered pads' span.
+    assert _pad_bottom(X) <= 0.008
+
+
+def test_pads_at_the_widest_section_stay():
+    assert widest_section_drop(_ellipsoid(), _top_down(0.018), 0.09) == 0.0
+
+
+def test_a_straight_side_or_a_body_narrowing_downward_is_not_lowered():
+    assert widest_section_drop(_cylinder(), _top_down(0.08), 0.09) == 0.0
+    cone = _cylinder()
+    cone[:, :2] *= (0.5 + cone[:, 2:] / 0.12)  # a tumbler: wider at the top
+    assert widest_section_drop(cone, _top_down(0.08), 0.09) == 0.0
+
+
+def test_a_tilted_closing_line_or_nothing_between_the_pads_is_left_alone():
+    p = _ellipsoid()
+    assert widest_section_drop(p, _top_down(0.045, closing_tilt_deg=45), 0.09) == 0.0
+    far = _top_down(0.045)
+    far[0, 3] = 0.5
+    assert widest_section_drop(p, far, 0.09) == 0.0
+
+
+def test_the_drop_is_bounded():
+    p = _ellipsoid()
+    assert widest_section_drop(p, _top_down(0.045), 0.09, max_drop=0.005) <= 0.005
