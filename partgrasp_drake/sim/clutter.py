@@ -215,7 +215,9 @@ def clear_table(scene, settler, world: ClutterWorld, seed: int, scene_index: int
                "plan_status": plan.get("code"), "plan_message": plan.get("message"),
                "n_segments": plan.get("n_segments"), "clearance": plan.get("clearance"),
                "chosen_method": plan.get("chosen_method"), "prototype": best.get("prototype"),
-               "score": best.get("score"), "lift_height": result.lift_height,
+               "score": best.get("score"), "lowered": best.get("lowered"),
+               "X_WG": None if plan["X_WG"] is None else np.asarray(plan["X_WG"]).tolist(),
+               "width": best.get("width"), "lift_height": result.lift_height,
                "disturbed": result.disturbed, "camera_eye": plan.get("camera_eye"),
                "objects_left": int(n - sum(removed)), "wall_s": 0.0}
         attempt += 1
