@@ -324,3 +324,40 @@ def test_grasps_above_a_low_blobs_widest_section_are_lowered_as_far_as_the_tips_
     cyl, _ = lowering.plan(single_view("package://partgrasp_drake/objects/poc/"
                                        "cylinder_medium.sdf")[0])
     assert cyl and all(k.lowered == 0.0 for k in cyl)
+
+
+@pytest.mark.parametrize("tilt_deg, band, expected", [
+    (45.0, (25.0, 65.0), "top-down"),   # oblique: the level geometric grasp goes first
+    (10.0, (25.0, 65.0), "part"),       # near level: the part grasp stays first
+    (80.0, (25.0, 65.0), "part"),       # near vertical (an edge pinch): stays first
+    (45.0, None, "part")])              # no band: tilt does not matter
+def test_a_part_grasp_closing_obliquely_lets_level_grasps_in(poc_learner, tilt_deg, band,
+                                                              expected):
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.planning import FallbackConfig
+    from partgrasp_drake.transforms import make_pose
+
+    cloud = single_view(BOX)[0]
+    p = GraspPlanner(poc_learner.dictionary_,
+                     PlannerConfig(view_points=(tuple(CAMERA),),
+                                   fallback=FallbackConfig(oblique_band_deg=band)))
+    p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(list(cands[:k]), [])
+    obs, _ = p.observe(cloud)
+    com = obs.points.mean(axis=0)
+    # Both above the centre of mass: no lever arm either way.
+    tilted = make_pose(com, rpy=(np.pi, np.radians(tilt_deg), 0.0))
+    level = make_pose(com, rpy=(np.pi, 0.0, 0.0))
+    p.generator = lambda o: [GraspCandidate(tilted, 0.05, 0, 0.1, 0.1, method="part")]
+    p.fallbacks = [lambda o: [GraspCandidate(level, 0.05, -1, 0.0, 0.0, method="top-down")]]
+    cands, status = p.plan(cloud)
+    assert status.chosen_method == expected, status
+    # The level grasp is only asked for when the part grasp is poor.
+    assert ("top-down" in [c.method for c in cands]) == (expected == "top-down")
+
+
+def test_the_oblique_band_is_validated():
+    from partgrasp_drake.planning import FallbackConfig
+
+    with pytest.raises(ConfigError, match="fallback.oblique_band_deg"):
+        PlannerConfig(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
