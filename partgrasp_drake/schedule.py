@@ -250,6 +250,43 @@ class GraspMotion:
         last = self.segments[-1]
         return Phase.DONE, last.q1.copy(), np.zeros(6), last.wsg
 
+    def sample_many(self, times) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``sample`` at every time of ``times`` (1-d), as arrays ``(phase[n], q[n, 6],
+        q_dot[n, 6], finger command[n])``: equal to ``sample(t)`` bit for bit (the same
+        floating-point operations, element by element; tested)."""
+        cfg = self.config
+        t = np.asarray(times, float)
+        n = len(t)
+        phase = np.full(n, int(Phase.WAIT), np.int64)
+        q = np.tile(cfg.home_q(), (n, 1))
+        q_dot = np.zeros((n, 6))
+        wsg = np.full(n, float(cfg.open_width))
+        after = t >= cfg.latch_time
+        if self.aborted:
+            phase[after] = int(Phase.ABORTED)
+            return phase, q, q_dot, wsg
+        if not self.segments:
+            return phase, q, q_dot, wsg
+        todo = after.copy()
+        for seg in self.segments:
+            k = np.flatnonzero(todo & (t < seg.t1))
+            todo[k] = False
+            # _quintic, vectorised: the powers as Python's float power (libm pow, which
+            # differs from numpy's square in the last bit now and then), the rest the same
+            # operations in the same order.
+            tau = np.minimum(np.maximum((t[k] - seg.t0) / (seg.t1 - seg.t0), 0.0), 1.0)
+            tl = tau.tolist()
+            s = np.array([x ** 3 for x in tl]) * (10 - 15 * tau + 6 * tau * tau)
+            ds = 30 * tau * tau * np.array([(1 - x) ** 2 for x in tl])
+            dq = seg.q1 - seg.q0
+            phase[k] = int(seg.phase)
+            q[k] = seg.q0 + s[:, None] * dq
+            q_dot[k] = dq * ds[:, None] / (seg.t1 - seg.t0)
+            wsg[k] = seg.wsg
+        last = self.segments[-1]
+        phase[todo], q[todo], q_dot[todo], wsg[todo] = int(Phase.DONE), last.q1, 0.0, last.wsg
+        return phase, q, q_dot, wsg
+
 
 def plan_grasp_motion(X_WG, width: float, config: SequencerConfig,
                       aborted: bool = False) -> GraspMotion:

@@ -134,9 +134,9 @@ def test_bad_sequencer_config():
 
 # --- the LeafSystem ------------------------------------------------------------------------
 
-def _sequencer_sim(config, X_WG, width, ok=None):
+def _sequencer_sim(config, X_WG, width, ok=None, step=None):
     builder = DiagramBuilder()
-    seq = builder.AddSystem(GraspSequencer(config))
+    seq = builder.AddSystem(GraspSequencer(config, step=step))
     for name in ("X_WG", "grasp_width", "grasp_ok"):
         builder.ExportInput(seq.GetInputPort(name), name)
     diagram = builder.Build()
@@ -270,3 +270,54 @@ def test_gantry_desired_state_is_the_pose_command_as_joint_state(X_WG):
         ref = direct[[5, 4, 3]]
         # (rates to 1e-5: the controller inverts the rate map with a 1e-6 damping)
         np.testing.assert_allclose(direct, gantry_state_from_pose(X, V, ref), atol=1e-5)
+
+
+@pytest.mark.parametrize("aborted", [False, True])
+def test_sample_many_is_sample_bit_for_bit(aborted):
+    # The sequencer's table is sample_many on the step times: the very numbers of sample.
+    cfg = SequencerConfig()
+    rng = np.random.default_rng(3)
+    times = np.concatenate([np.arange(2100) * 0.002, rng.uniform(-0.1, 5.0, 300),
+                            [t for ts in cfg.phase_times().values() for t in ts]])
+    for _ in range(5):
+        X_WG = make_pose(rng.uniform(-0.1, 0.1, 3) + [0, 0, 0.1], rpy=rng.uniform(-3, 3, 3))
+        m = plan_grasp_motion(X_WG, 0.07, cfg, aborted=aborted)
+        phase, q, q_dot, wsg = m.sample_many(times)
+        for i, t in enumerate(times):
+            ph, q1, q_dot1, w = m.sample(float(t))
+            assert phase[i] == int(ph) and wsg[i] == w, t
+            assert np.array_equal(q[i], q1) and np.array_equal(q_dot[i], q_dot1), t
+
+
+@pytest.mark.parametrize("ok", [1.0, 0.0])
+def test_stepped_sequencer_outputs_equal_the_live_ones(ok):
+    """With ``step`` the step-time outputs come from the latch's table: equal, bit for bit,
+    to the live evaluation, on the step times and between them (where the table is not used)."""
+    cfg = SequencerConfig()
+    step = 0.002
+    sims = [_sequencer_sim(cfg, X_WG_SIDE, 0.07, ok=ok, step=s) for s in (None, step)]
+    ports = ("gantry_desired_state", "wsg_position", "phase")
+    times = np.concatenate([np.arange(int(cfg.end_time() / step) + 60) * step,
+                            np.arange(0.0, cfg.end_time() + 0.1, 0.0137)])
+    stepped = sims[1][2]
+    ctx = stepped.GetMyContextFromRoot(sims[1][0].get_context())
+    for sim, _, seq in sims:
+        sim.AdvanceTo(cfg.latch_time + 1e-3)
+    latched = ctx.get_abstract_state(0).get_value()
+    assert len(latched.times) > 0.9 * cfg.end_time() / step  # the table is there
+    hits = 0
+    for t in sorted(times):
+        out = []
+        for sim, _, seq in sims:
+            sim.get_mutable_context().SetTime(float(t))
+            c = seq.GetMyContextFromRoot(sim.get_context())
+            out.append([np.array(seq.GetOutputPort(p).Eval(c)) for p in ports])
+        for a, b in zip(*out):
+            assert np.array_equal(a, b), t
+        hits += latched.index(float(t)) >= 0
+    assert hits >= len(latched.times) - 1  # every step time after the latch was looked up
+
+
+def test_sequencer_step_must_be_positive():
+    with pytest.raises(ValueError, match="step"):
+        GraspSequencer(SequencerConfig(), step=0.0)

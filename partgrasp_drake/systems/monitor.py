@@ -118,39 +118,64 @@ class TrialMonitor(LeafSystem):
         self._gripper_state = self.DeclareVectorInputPort("gripper_state", 4)
         self._phase = self.DeclareVectorInputPort("phase", 1)
         self.DeclareVectorOutputPort("sample", SAMPLE_SIZE, self._calc)
+        # What each body is, by plain int index (hashing BodyIndex objects per contact, per
+        # sample, was most of the monitor's cost): _LEFT, _RIGHT, _PALM, _TABLE, _OBJECT or 0.
+        self._kind = [0] * plant.num_bodies()
+        for b in self._table:
+            self._kind[int(b)] = _TABLE
+        for b in self._object:
+            self._kind[int(b)] = _OBJECT
+        for b, k in ((self._palm, _PALM), (self._left, _LEFT), (self._right, _RIGHT)):
+            self._kind[int(b)] = k
+        self._geometry_kind = {g: self._kind[int(b)] for g, b in self._geometry_body.items()}
+        self._i_object, self._i_palm = int(self._object_body), int(self._palm)
 
-    def _pairs(self, contacts: ContactResults):
-        """(body A, body B, a contact point in W) of every contact."""
+    def _kinds(self, contacts: ContactResults):
+        """(kind of A, kind of B, a contact point in W) of every contact."""
+        kind = self._kind
         for i in range(contacts.num_point_pair_contacts()):
             info = contacts.point_pair_contact_info(i)
-            yield info.bodyA_index(), info.bodyB_index(), info.contact_point
+            yield kind[int(info.bodyA_index())], kind[int(info.bodyB_index())], info.contact_point
         for i in range(contacts.num_hydroelastic_contacts()):
             surface = contacts.hydroelastic_contact_info(i).contact_surface()
-            yield (self._geometry_body.get(surface.id_M()),
-                   self._geometry_body.get(surface.id_N()), surface.centroid)
+            yield (self._geometry_kind.get(surface.id_M(), 0),
+                   self._geometry_kind.get(surface.id_N(), 0), surface.centroid)
 
     def _calc(self, context, output: BasicVector):
-        poses = self._poses.Eval(context)
-        flags = dict.fromkeys(_FLAGS, False)
+        # The same flags as classifying each contact both ways round (x touches y):
+        # y the object: x a finger, the palm or the table; y the table: x the gripper.
+        left = right = palm = gripper_table = object_table = False
         touch = None
-        for a, b, point in self._pairs(self._contacts.Eval(context)):
+        for a, b, point in self._kinds(self._contacts.Eval(context)):
             for x, y in ((a, b), (b, a)):
-                if y in self._object:
-                    flags["left_touches_object"] |= x == self._left
-                    flags["right_touches_object"] |= x == self._right
-                    flags["palm_touches_object"] |= x == self._palm
-                    flags["object_touches_table"] |= x in self._table
-                    if touch is None and x in self._gripper:
+                if y == _OBJECT:
+                    if x == _LEFT:
+                        left = True
+                    elif x == _RIGHT:
+                        right = True
+                    elif x == _PALM:
+                        palm = True
+                    elif x == _TABLE:
+                        object_table = True
+                    if touch is None and x in _GRIPPER:
                         touch = point  # a bound method: called only for the one kept
-                elif y in self._table and x in self._gripper:
-                    flags["gripper_touches_table"] = True
+                elif y == _TABLE and x in _GRIPPER:
+                    gripper_table = True
+        poses = self._poses.Eval(context)
         q = self._gripper_state.Eval(context)
-        output.SetFromVector(np.concatenate([
-            [self._phase.Eval(context)[0]],
-            poses[int(self._object_body)].GetAsMatrix4().ravel(),
-            poses[int(self._palm)].GetAsMatrix4().ravel(),
-            [q[1] - q[0]], [float(flags[f]) for f in _FLAGS],
-            np.full(3, np.nan) if touch is None else np.asarray(touch(), float)]))
+        v = np.empty(SAMPLE_SIZE)
+        v[0] = self._phase.Eval(context)[0]
+        v[1:17] = poses[self._i_object].GetAsMatrix4().ravel()
+        v[17:33] = poses[self._i_palm].GetAsMatrix4().ravel()
+        v[33] = q[1] - q[0]
+        v[34:34 + len(_FLAGS)] = (left, right, palm, gripper_table, object_table)
+        v[34 + len(_FLAGS):] = np.nan if touch is None else touch()
+        output.SetFromVector(v)
+
+
+# Body kinds of TrialMonitor._kind (0: anything else).
+_LEFT, _RIGHT, _PALM, _TABLE, _OBJECT = 1, 2, 3, 4, 5
+_GRIPPER = (_LEFT, _RIGHT, _PALM)
 
 
 def add_trial_monitor(builder, plant, *, gripper_instance, object_instance, table_instance,

@@ -312,7 +312,9 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
         if not base.is_floating_base_body():
             raise ModelError(f"{model}: the object's first link must be free (not welded)")
 
-    sequencer = builder.AddNamedSystem("grasp_sequencer", GraspSequencer(config.sequencer))
+    # The sequencer's commands are read once per plant step: precomputed on those times.
+    sequencer = builder.AddNamedSystem("grasp_sequencer", GraspSequencer(
+        config.sequencer, step=config.plant.time_step))
     # The sequencer's joint trajectory drives the gantry directly (GantryPoseController
     # would turn its pose command back into the same joint state, at a cost every step).
     builder.Connect(sequencer.GetOutputPort("gantry_desired_state"),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -59,10 +60,20 @@ class GraspSequencer(LeafSystem):
     ``plant.get_desired_state_input_port(gantry)`` directly: the planned joint
     trajectory itself, without the pose round trip of ``GantryPoseController``
     (which stays for pose commands from elsewhere).
+
+    ``step`` (seconds, optional): the period at which ``gantry_desired_state``,
+    ``wsg_position`` and ``phase`` will be read, the plant's time step. The latch
+    then samples the whole motion at the times ``k * step`` at once
+    (``GraspMotion.sample_many``, equal to ``sample`` bit for bit) and those
+    outputs are looked up at those times, instead of three Python evaluations of
+    the motion per step; at any other time they are computed as without it.
     """
 
-    def __init__(self, config: SequencerConfig | None = None):
+    def __init__(self, config: SequencerConfig | None = None, step: float | None = None):
         super().__init__()
+        if step is not None and not step > 0:
+            raise ValueError(f"GraspSequencer: step must be > 0 s, got {step}")
+        self._step = step
         self._config = config or SequencerConfig()
         self._config.validate()
         if not self._config.latch_time > 0:
@@ -97,7 +108,7 @@ class GraspSequencer(LeafSystem):
     def latched_motion(self, context) -> GraspMotion | None:
         """The latched grasp motion (None before the latch)."""
         m = context.get_abstract_state(self._motion).get_value()
-        return None if isinstance(m, _Unlatched) else m
+        return None if isinstance(m, _Unlatched) else m.motion
 
     def _latch(self, context, state):
         X_WG = self._X_WG.Eval(context).GetAsMatrix4()
@@ -112,11 +123,17 @@ class GraspSequencer(LeafSystem):
                         "not finite): aborting")
             abort = True
         motion = plan_grasp_motion(X_WG, width, self._config, aborted=abort)
-        state.get_mutable_abstract_state(int(self._motion)).set_value(motion)
+        state.get_mutable_abstract_state(int(self._motion)).set_value(
+            _Latched(motion, self._step, context.get_time()))
 
     def _calc_commands(self, context, value):
         motion = context.get_abstract_state(self._motion).get_value()
         value.set_value(motion.sample(context.get_time()))
+
+    def _row(self, context):
+        """The index of now in the latched table (``_Unlatched``: any index), or -1."""
+        m = context.get_abstract_state(self._motion).get_value()
+        return m, m.index(context.get_time())
 
     def _sample(self, context):
         """``(phase, q, q_dot, finger command)`` now (see ``GraspMotion.sample``)."""
@@ -133,25 +150,67 @@ class GraspSequencer(LeafSystem):
         output.set_value(SpatialVelocity(w, q_dot[:3]))
 
     def _calc_gantry(self, context, output: BasicVector):
+        m, k = self._row(context)
+        if k >= 0:
+            output.SetFromVector(m.gantry[k])
+            return
         _, q, q_dot, _ = self._sample(context)
-        # q = [x, y, z, roll, pitch, yaw]; the chain is x, y, z, yaw, pitch, roll.
-        output.SetFromVector(np.concatenate([q[_CHAIN], q_dot[_CHAIN]]))
+        output.SetFromVector(_gantry_state(q, q_dot))
 
     def _calc_wsg(self, context, output: BasicVector):
-        output.SetAtIndex(0, self._sample(context)[3])
+        m, k = self._row(context)
+        output.SetAtIndex(0, m.wsg[k] if k >= 0 else self._sample(context)[3])
 
     def _calc_phase(self, context, output: BasicVector):
-        output.SetAtIndex(0, float(self._sample(context)[0]))
+        m, k = self._row(context)
+        output.SetAtIndex(0, m.phase[k] if k >= 0 else float(self._sample(context)[0]))
+
+
+def _gantry_state(q, q_dot) -> np.ndarray:
+    # q = [x, y, z, roll, pitch, yaw]; the chain is x, y, z, yaw, pitch, roll.
+    return np.concatenate([q[..., _CHAIN], q_dot[..., _CHAIN]], axis=-1)
+
+
+class _Latched:
+    """Abstract state after the latch: the motion and, with a step, its commands
+    precomputed at the times ``k * step`` from the latch to past the end."""
+
+    def __init__(self, motion: GraspMotion, step: float | None, t_latch: float):
+        self.motion, self.step = motion, step
+        self.first, self.times = 0, np.zeros(0)
+        if step is None:
+            return
+        # The simulator's periodic times are k * step (k an integer): sampled at exactly those.
+        end = motion.config.end_time() + 0.1
+        self.first = int(math.floor(t_latch / step))
+        self.times = np.arange(self.first, int(math.ceil(end / step)) + 1) * step
+        phase, q, q_dot, wsg = motion.sample_many(self.times)
+        self.gantry = _gantry_state(q, q_dot)
+        self.wsg, self.phase = wsg.tolist(), phase.astype(float).tolist()
+
+    def sample(self, t):
+        return self.motion.sample(t)
+
+    def index(self, t: float) -> int:
+        if self.step is None:
+            return -1
+        k = int(round(t / self.step)) - self.first
+        return k if 0 <= k < len(self.times) and self.times[k] == t else -1
 
 
 class _Unlatched:
-    """Abstract-state placeholder before the latch: at home, fingers open."""
+    """Abstract-state placeholder before the latch: at home, fingers open (at any time)."""
 
     def __init__(self, config: SequencerConfig):
         self.config = config
+        self.gantry = [_gantry_state(config.home_q(), np.zeros(6))]
+        self.wsg, self.phase = [float(config.open_width)], [float(Phase.WAIT)]
 
     def sample(self, t):
         return Phase.WAIT, self.config.home_q(), np.zeros(6), self.config.open_width
+
+    def index(self, t: float) -> int:
+        return 0
 
 
 __all__ = ["GraspSequencer", "Phase", "phase_name", "SequencerConfig"]
