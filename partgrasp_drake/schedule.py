@@ -64,10 +64,16 @@ def phase_name(code) -> str:
 
 @dataclass
 class PhaseDurations:
-    """Seconds spent in each moving phase."""
+    """Seconds spent in each moving phase.
 
-    to_safe_height: float = 0.8
-    to_pregrasp: float = 0.5
+    The two free-space phases were 0.8 and 0.5 s; at 0.45 and 0.3 s the gantry's PD loops
+    settle at the pre-grasp within tens of milliseconds, long before the approach ends, and a
+    trial simulates 3.35 s instead of 3.9 (issue 10; the novel set before and after:
+    docs/performance.md). Approach, close, lift and hold are unchanged.
+    """
+
+    to_safe_height: float = 0.45
+    to_pregrasp: float = 0.3
     approach: float = 0.5
     close: float = 0.4
     lift: float = 0.6
