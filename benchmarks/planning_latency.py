@@ -24,7 +24,9 @@ Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal) and ``p
 ``peak_traced_mb`` (tracemalloc's peak during one more plan: Python and numpy
 allocations) and ``peak_rss_mb`` (the process's resident-memory high-water mark during
 that plan over its size before, Linux; null elsewhere), and on the 1280x960 rows
-``over_640x480`` (their median over the 640x480 one's).
+``over_640x480`` (their median over the 640x480 one's) and ``over_640x480_interleaved``
+(the same ratio with the two clouds' plans alternating: the rows themselves are minutes
+apart, and the load of a shared machine moves between them).
 """
 
 from __future__ import annotations
@@ -111,6 +113,26 @@ def peak_memory(plan):
     return round(peak / 1e6, 1), (round(hwm - rss0, 1) if hwm is not None else None)
 
 
+def interleaved_ratio(a, b, dictionary, repeats: int) -> float:
+    """Median plan time on cloud ``a`` over that on ``b`` (each a (cloud, view points)),
+    their plans alternating so that both see the same machine."""
+    from partgrasp_drake import PartGraspPlanner
+    from partgrasp_drake.systems.planner import PlannerConfig
+
+    planners = [(c, PartGraspPlanner(dictionary, PlannerConfig(method="part",
+                                                               view_points=tuple(v))))
+                for c, v in (a, b)]
+    times = [[], []]
+    for c, p in planners:
+        p.plan(c)
+    for _ in range(repeats):
+        for k, (c, p) in enumerate(planners):
+            t0 = time.perf_counter()
+            p.plan(c)
+            times[k].append(time.perf_counter() - t0)
+    return round(float(np.median(times[0]) / np.median(times[1])), 2)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=15)
@@ -173,7 +195,14 @@ def main(argv=None):
                 base = next(r for r in rows if r["object"] == row["object"]
                             and r["resolution"] == "640x480" and r["dictionary"] == name)
                 row["over_640x480"] = round(row["median_ms"] / base["median_ms"], 2)
-                print(f"  1280x960 / 640x480: {row['over_640x480']:.2f}x")
+                # The two rows are minutes apart, and the machine's load moves between them
+                # more than the plans differ: the ratio again with the plans alternating.
+                c640, v640 = next((c, v) for m, r, c, v in clouds
+                                  if m == model and r == (640, 480))
+                row["over_640x480_interleaved"] = interleaved_ratio(
+                    (cloud, views), (c640, v640), d, args.repeats)
+                print(f"  1280x960 / 640x480: {row['over_640x480']:.2f}x (interleaved: "
+                      f"{row['over_640x480_interleaved']:.2f}x)")
         if res == (640, 480):
             a = measure(model, res, cloud, views, "antipodal", "-", None)
             part = next(r for r in rows if r["object"] == a["object"]
