@@ -177,16 +177,18 @@ class _Latched:
 
     def __init__(self, motion: GraspMotion, step: float | None, t_latch: float):
         self.motion, self.step = motion, step
-        self.first, self.times = 0, np.zeros(0)
+        self.first, self.times = 0, []
         if step is None:
             return
         # The simulator's periodic times are k * step (k an integer): sampled at exactly those.
         end = motion.config.end_time() + 0.1
         self.first = int(math.floor(t_latch / step))
-        self.times = np.arange(self.first, int(math.ceil(end / step)) + 1) * step
-        phase, q, q_dot, wsg = motion.sample_many(self.times)
+        times = np.arange(self.first, int(math.ceil(end / step)) + 1) * step
+        phase, q, q_dot, wsg = motion.sample_many(times)
         self.gantry = _gantry_state(q, q_dot)
-        self.wsg, self.phase = wsg.tolist(), phase.astype(float).tolist()
+        # Python floats: the per-step lookup compares and returns them without numpy.
+        self.times, self.wsg = times.tolist(), wsg.tolist()
+        self.phase = phase.astype(float).tolist()
 
     def sample(self, t):
         return self.motion.sample(t)
