@@ -2,10 +2,11 @@
 """cProfile of planning: 10 plans of one object's 640x480 snapshot (the table lamp by default)
 with the proof-of-concept dictionary of 10 prototypes, after a warm-up plan.
 
-    python benchmarks/profile_planning.py [MODEL_URL] [SORT] [N]
+    python benchmarks/profile_planning.py [MODEL_URL] [SORT] [N] [WIDTHxHEIGHT]
 
 Prints the median time of 5 plans, then the top N (default 45) entries sorted by SORT
-(default cumtime; tottime shows where the time itself goes).
+(default cumtime; tottime shows where the time itself goes); WIDTHxHEIGHT: the camera's
+resolution (default 640x480).
 """
 
 import cProfile
@@ -31,8 +32,9 @@ def main():
         "package://partgrasp_drake/objects/novel/table_lamp.sdf"
     sort = sys.argv[2] if len(sys.argv) > 2 else "cumtime"
     top = int(sys.argv[3]) if len(sys.argv) > 3 else 45
+    width, height = map(int, (sys.argv[4] if len(sys.argv) > 4 else "640x480").split("x"))
     d = PartDictionaryLearner(n_clusters=10).fit(poc_demos_path()).dictionary_
-    cloud, views = snapshot(model, 640, 480)
+    cloud, views = snapshot(model, width, height)
     planner = PartGraspPlanner(d, PlannerConfig(method="part", view_points=tuple(views)))
     planner.plan(cloud)
     ts = []
