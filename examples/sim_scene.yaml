@@ -22,7 +22,7 @@ sequencer:
   latch_time: 0.1
   safe_height: 0.40
   lift_height: 0.15
-  durations: {to_safe_height: 0.45, to_pregrasp: 0.3, approach: 0.5, close: 0.4, lift: 0.6,
+  durations: {to_safe_height: 0.45, to_pregrasp: 0.5, approach: 0.5, close: 0.4, lift: 0.6,
               hold: 1.0}
 cameras:                           # two depth cameras, fused into one cloud
   - name: front                    # at (0.45, 0, 0.45) looking at (0, 0, 0.05)

@@ -66,14 +66,15 @@ def phase_name(code) -> str:
 class PhaseDurations:
     """Seconds spent in each moving phase.
 
-    The two free-space phases were 0.8 and 0.5 s; at 0.45 and 0.3 s the gantry's PD loops
-    settle at the pre-grasp within tens of milliseconds, long before the approach ends, and a
-    trial simulates 3.35 s instead of 3.9 (issue 10; the novel set before and after:
-    docs/performance.md). Approach, close, lift and hold are unchanged.
+    ``to_safe_height`` was 0.8 s: at 0.45 s the gantry's PD loops still settle above the
+    pre-grasp, and a trial simulates 3.55 s instead of 3.9 (issue 10; the novel set before
+    and after: docs/performance.md). ``to_pregrasp`` stays at 0.5 s: at 0.3 s the faster
+    descent to low pre-grasps hit the table in 3 of 66 novel-set trials. Approach, close,
+    lift and hold are unchanged.
     """
 
     to_safe_height: float = 0.45
-    to_pregrasp: float = 0.3
+    to_pregrasp: float = 0.5
     approach: float = 0.5
     close: float = 0.4
     lift: float = 0.6

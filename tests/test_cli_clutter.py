@@ -120,7 +120,7 @@ def test_the_clutter_demo_records_every_attempt_in_one_replay(tmp_path):
     assert "set_animation" in html and len(rows) >= 1
     seconds = float(re.search(r"\(([0-9.]+) s of simulation", text).group(1))
     # Attempts follow each other in the replay: a full attempt lasts the sequencer's end time
-    # (3.35 s), an aborted 0.1 s.
+    # (3.55 s), an aborted 0.1 s.
     from partgrasp_drake.schedule import SequencerConfig
 
     full = sum(1 for r in rows if r["failure_reason"] != "no_grasp")

@@ -131,7 +131,7 @@ class GraspSequencer(LeafSystem):
         value.set_value(motion.sample(context.get_time()))
 
     def _row(self, context):
-        """The index of now in the latched table (``_Unlatched``: any index), or -1."""
+        """(the abstract state, the index of now in its table or -1; ``_Unlatched``: 0)."""
         m = context.get_abstract_state(self._motion).get_value()
         return m, m.index(context.get_time())
 
