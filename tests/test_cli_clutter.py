@@ -124,4 +124,5 @@ def test_the_clutter_demo_records_every_attempt_in_one_replay(tmp_path):
     from partgrasp_drake.schedule import SequencerConfig
 
     full = sum(1 for r in rows if r["failure_reason"] != "no_grasp")
-    assert seconds >= SequencerConfig().end_time() * full and f"removed {rows[-1]['objects_removed']}/2" in text
+    assert seconds >= SequencerConfig().end_time() * full
+    assert f"removed {rows[-1]['objects_removed']}/2" in text
