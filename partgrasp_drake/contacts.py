@@ -103,10 +103,10 @@ def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFA
     j = np.flatnonzero(below)[np.argmax(w[below])]
     if w[j] < touched + min_gain:
         return 0.0
-    # Lower until the widest slice is inside the pads' span, its middle a slice above the
-    # pads' bottom edge.
+    # Lower until the widest slice's middle is one slice above the pads' bottom edge
+    # (heights relative to G: lowering G by d raises the slice by d relative to it).
     z_mid = z_top[j] - slice_height / 2
-    return float(min(max_drop, (z_mid - (-hz)) * -1 + slice_height))
+    return float(min(max_drop, slice_height - (z_mid + hz)))
 
 
 
