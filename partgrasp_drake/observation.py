@@ -40,9 +40,11 @@ class ObservationConfig:
     #: points (itself included) within ``outlier_radius`` is a stray return, not surface.
     outlier_radius: float = 0.012
     outlier_min_points: int = 3
-    #: Background removal: a plane holding points spread wider than this (a wall, a
-    #: floor, a shelf board: no gripper takes it) is not the object; its points within
-    #: ``plane_tolerance`` are dropped (up to ``max_planes`` of them). 0: keep all.
+    #: Background removal: a plane holding points spread wider than this in both of its
+    #: directions (a wall, a floor, a shelf board: no gripper takes it) is not the
+    #: object; its points within ``plane_tolerance`` are dropped (up to ``max_planes``
+    #: of them). Wide in one direction only is an object: a pan's top and its long
+    #: handle, a board, a broom. 0: keep all.
     max_plane_extent: float = 0.35
     plane_tolerance: float = 0.005
     max_planes: int = 3
@@ -282,8 +284,9 @@ def crop_and_voxelize(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0, h=
 
 
 def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, seed: int = 0):
-    """``p`` without the inliers of planes wider than ``config.max_plane_extent``: the
-    points left and how many were dropped. RANSAC, seeded: the same cloud, the same result."""
+    """``p`` without the inliers of planes wider than ``config.max_plane_extent`` in both
+    directions: the points left and how many were dropped. RANSAC, seeded: the same
+    cloud, the same result."""
     rng = np.random.default_rng(seed)
     dropped = 0
     for _ in range(config.max_planes):
@@ -308,8 +311,8 @@ def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, s
         _, _, vt = np.linalg.svd(q[:: max(1, len(q) // 2000)], full_matrices=False)
         lo_q, hi_q = np.percentile(q @ vt[:2].T, [2, 98], axis=0)
         span = hi_q - lo_q
-        if span.max() <= config.max_plane_extent:
-            break  # the largest plane left is small enough to be (part of) an object
+        if span.min() <= config.max_plane_extent:
+            break  # the largest plane left is narrow enough to be (part of) an object
         p, dropped = p[~inl], dropped + int(inl.sum())
     return p, dropped
 

@@ -189,7 +189,8 @@ def voxel_downsample(p, h):
     return out / cnt[:, None]
 
 
-# --- partgrasp_drake/observation.py: remove_large_planes (as at d6ef519)
+# --- partgrasp_drake/observation.py: remove_large_planes (as at d6ef519; wide in both
+# directions since the frying pan's top and handle were taken for a wall)
 def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, seed: int = 0):
     """``p`` without the inliers of planes wider than ``config.max_plane_extent``: the
     points left and how many were dropped. RANSAC, seeded: the same cloud, the same result."""
@@ -216,8 +217,8 @@ def remove_large_planes(p, config: ObservationConfig, n_hypotheses: int = 256, s
             break
         _, _, vt = np.linalg.svd(q[:: max(1, len(q) // 2000)], full_matrices=False)
         span = np.percentile(q @ vt[:2].T, 98, axis=0) - np.percentile(q @ vt[:2].T, 2, axis=0)
-        if span.max() <= config.max_plane_extent:
-            break  # the largest plane left is small enough to be (part of) an object
+        if span.min() <= config.max_plane_extent:
+            break  # the largest plane left is narrow enough to be (part of) an object
         p, dropped = p[~inl], dropped + int(inl.sum())
     return p, dropped
 

@@ -98,6 +98,33 @@ def test_far_points_change_nothing_but_the_counts(planner):
         np.testing.assert_allclose(cands[0].X_WG, base_c[0].X_WG, atol=1e-9, err_msg=name)
 
 
+def _flat_pan(rng):
+    """A pan's top seen from above: a disc of radius 0.12 m and a 0.23 x 0.028 m handle
+    3 mm lower, 0.465 m long in all (like ``objects/novel/frying_pan.sdf``)."""
+    disc = rng.uniform(-0.12, 0.12, (6000, 2))
+    disc = disc[np.linalg.norm(disc, axis=1) <= 0.12]
+    handle = np.column_stack([rng.uniform(0.12, 0.345, 1500), rng.uniform(-0.014, 0.014, 1500)])
+    return np.vstack([np.column_stack([disc, np.full(len(disc), 0.045)]),
+                      np.column_stack([handle, np.full(len(handle), 0.042)])]) - [0.11, 0, 0]
+
+
+def test_background_removal_takes_walls_but_not_a_wide_flat_object():
+    """A plane wide in both directions is background; one wide in a single direction (a
+    pan's top and its long handle: 0.465 x 0.24 m) is the object and is kept whole."""
+    from partgrasp_drake.observation import ObservationConfig, observe
+
+    rng = np.random.default_rng(11)
+    pan = _flat_pan(rng)
+    obs, counts = observe(pan, ObservationConfig(), table_z=0.0)
+    assert counts.get("background", 0) == 0
+    assert np.ptp(obs.points[:, 0]) > 0.44
+    wall = np.column_stack([np.full(20000, -0.5), rng.uniform(-0.5, 0.5, 20000),
+                            rng.uniform(0.01, 0.6, 20000)])
+    obs, counts = observe(np.vstack([pan, wall]), ObservationConfig(), table_z=0.0)
+    assert counts["background"] > 0 and obs.points[:, 0].min() > -0.45
+    assert np.ptp(obs.points[:, 0]) > 0.44
+
+
 def test_a_simulation_fed_a_hostile_cloud_keeps_running(planner):
     """The cloud of every step is junk: the diagram advances and the plan stays a status."""
     from pydrake.systems.analysis import Simulator
