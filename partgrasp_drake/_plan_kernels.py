@@ -1,5 +1,6 @@
 """Compiled inner loops of planning (numba): the loops over points of ``observation``,
-``scoring``, ``refinement``, ``matching`` and ``filtering``, in five parts by concern:
+``scoring``, ``refinement``, ``matching``, ``filtering`` and the geometric generators, in six
+parts by concern:
 
 - ``_plan_grid_kernels``: the raw cloud cropped and voxel-averaged in one pass; point
   grids (the other kernels' KD-tree: exact neighbours within a radius);
@@ -8,7 +9,8 @@
 - ``_plan_scoring_kernels``: the coarse view's neighbourhoods, the pre-score, the
   matcher's collision check, the exact score with the grasp contacts;
 - ``_plan_matching_kernels``: many templates at once (a bank of their arrays) and ICP;
-- ``_plan_filter_kernels``: the filter's point counts and the scene's box pre-check.
+- ``_plan_filter_kernels``: the filter's point counts and the scene's box pre-check;
+- ``_plan_generator_kernels``: the raised runs of height profiles (``bar_pinch``).
 
 Callers import this module (``import partgrasp_drake._plan_kernels as K``) and call
 ``K.<kernel>``.
@@ -62,6 +64,7 @@ def _drop_stale_caches() -> None:
 _drop_stale_caches()
 
 import partgrasp_drake._plan_filter_kernels as _F  # noqa: E402
+import partgrasp_drake._plan_generator_kernels as _Gen  # noqa: E402
 import partgrasp_drake._plan_grid_kernels as _G  # noqa: E402
 import partgrasp_drake._plan_matching_kernels as _M  # noqa: E402
 import partgrasp_drake._plan_observation_kernels as _O  # noqa: E402
@@ -87,3 +90,5 @@ refine_templates, refine_icp = _M.refine_templates, _M.refine_icp
 # Filtering.
 count_in_boxes, count_in_swept_boxes, boxes_clear = (_F.count_in_boxes, _F.count_in_swept_boxes,
                                                      _F.boxes_clear)
+# Geometric generators.
+bar_runs = _Gen.bar_runs

@@ -84,3 +84,7 @@ def warm_up() -> None:
     from .filtering import StaticScene
 
     StaticScene().collides(X, 0.07)
+    # The geometric generators' loops.
+    from .bar_pinch import bar_pinch_grasps
+
+    bar_pinch_grasps(obs)

@@ -11,6 +11,8 @@ filter and the executor with the part planner:
 - ``top-down``: top-down grasps across the cloud's horizontal minor axis at
   several places along its major axis, each a little below the local top,
   opened to the local width plus clearance (the planner's fallback).
+- ``bar-pinch`` (``bar_pinch``): top-down pinches across narrow raised features
+  (handles beside a body, rims, bars) in several directions, on height profiles.
 - ``edge-pinch``: thin horizontal parts (handles, rims, flat lips) pinched from
   the side with a vertical closing line: gravity then has no lever arm about the
   closing line, which is what pads at low friction need on a long handle.
@@ -73,6 +75,18 @@ class BaselineConfig:
     #: The space where the lower finger goes must have been seen free: at most this
     #: fraction of it hidden from every camera (under a body's far rim it all is).
     edge_max_hidden_below: float = 0.5
+    #: Bar pinch (``bar_pinch``): closing directions tried, evenly over 180 deg from the
+    #: cloud's major axis; height-profile bins; a local top is the highest bin within
+    #: ``bar_peak_window`` bins; a run is higher than the tips + ``bar_margin``; runs
+    #: narrower than ``bar_min_span`` are noise.
+    bar_yaws: int = 8
+    bar_bin: float = 0.002
+    bar_peak_window: int = 5
+    bar_margin: float = 0.002
+    bar_min_span: float = 0.004
+    #: ... opened this much wider than the run, per side; tips this far above the table.
+    bar_finger_clearance: float = 0.01
+    bar_tip_clearance: float = 0.006
     seed: int = 0
 
 

@@ -11,6 +11,7 @@ Every generator is a callable ``ObservedCloud -> list[GraspCandidate]``
 ``centroid``       ``baselines.centroid_grasps``: top-down at the bounding box's centre
 ``top-down``       ``baselines.topdown_grasps``: top-down across the minor axis, along the major
 ``edge-pinch``     ``baselines.edge_pinch_grasps``: thin horizontal parts pinched vertically
+``bar-pinch``      ``bar_pinch.bar_pinch_grasps``: top-down across narrow raised features
 =================  ======================================================================
 """
 
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 from functools import partial
 
+from .bar_pinch import bar_pinch_grasps
 from .baselines import (BaselineConfig, antipodal_grasps, centroid_grasps, edge_pinch_grasps,
                         topdown_grasps)
 from .gripper import DEFAULT_GRIPPER, GripperModel
@@ -28,9 +30,10 @@ from .templates import per_example_templates, prototype_templates, whole_object_
 _TEMPLATES = {"part": prototype_templates, "per-example": per_example_templates,
               "whole-object": whole_object_templates}
 _GEOMETRIC = {"antipodal": antipodal_grasps, "centroid": centroid_grasps,
-              "top-down": topdown_grasps, "edge-pinch": edge_pinch_grasps}
+              "top-down": topdown_grasps, "edge-pinch": edge_pinch_grasps,
+              "bar-pinch": bar_pinch_grasps}
 METHODS = ("part", "antipodal", "whole-object", "per-example", "centroid", "top-down",
-           "edge-pinch")
+           "edge-pinch", "bar-pinch")
 #: The methods that need a dictionary.
 LEARNED = tuple(_TEMPLATES)
 

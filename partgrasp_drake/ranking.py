@@ -19,7 +19,7 @@ class FallbackConfig:
     #: or has gravity's lever arm about its closing line longer than ``max_lever_arm``,
     #: or none is accepted. On the novel set no grasp of fit cost above 0.3 succeeded,
     #: and handle grasps closing across a lever of 7-12 cm slipped at pad friction 0.5.
-    methods: tuple[str, ...] = ("antipodal", "top-down", "edge-pinch")
+    methods: tuple[str, ...] = ("antipodal", "top-down", "edge-pinch", "bar-pinch")
     max_score: float = 0.3
     max_lever_arm: float = 0.05
     #: ... or closes along a line tilted from level by an angle in this band (degrees;
@@ -46,7 +46,7 @@ class FallbackConfig:
         bad = [m for m in self.methods if m in LEARNED or m not in METHODS]
         if bad:
             raise ValueError(f"{where}.methods: expected geometric methods (antipodal, "
-                             f"centroid, top-down, edge-pinch), got {bad}")
+                             f"centroid, top-down, edge-pinch, bar-pinch), got {bad}")
         if not self.max_lever_arm > 0:
             raise ValueError(f"{where}.max_lever_arm: expected > 0 m, got {self.max_lever_arm}")
         band = self.oblique_band_deg

@@ -792,3 +792,36 @@ def check_unseen(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> st
             if self.scene.collides(top, width):
                 return "collision_with_scene"
     return None
+
+
+# --- partgrasp_drake/bar_pinch.py: the runs of a height profile (written as plain loops,
+# the kernel's specification)
+def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max_bins):
+    R, C = rows.shape
+    out, gs = [], []
+    for r in range(1, R - m):
+        h = rows[r:r + m].max(axis=0)
+        for c in range(C):
+            top = h[c]
+            if not np.isfinite(top) or (c > 0 and h[c - 1] >= top):
+                continue
+            if h[max(0, c - window):c + window + 1].max() > top:
+                continue
+            g = max(top - depth, g_min)
+            if g >= top:
+                continue
+            tip = g - tip_z + margin
+            lo, hi = c, c
+            while lo > 0 and h[lo - 1] > tip:
+                lo -= 1
+            while hi < C - 1 and h[hi + 1] > tip:
+                hi += 1
+            if not (min_bins <= hi - lo + 1 <= max_bins) or lo < n_slot or hi + n_slot >= C:
+                continue
+            beside = np.r_[lo - n_slot:lo, hi + 1:hi + 1 + n_slot]
+            if any((p[beside] > tip).any() for p in (h, rows[r - 1], rows[r + m])):
+                continue
+            if (rows[r - 1, lo:hi + 1] > tip).any() and (rows[r + m, lo:hi + 1] > tip).any():
+                out.append((r, lo, hi))
+                gs.append(g)
+    return np.array(out, np.int64).reshape(-1, 3), np.array(gs, float)
