@@ -1,5 +1,6 @@
 """Compiled planning kernels (numba), part 6: the geometric generators' loops: the runs
-of a height profile around its local tops (``bar_pinch``).
+of a height profile around its local tops (``bar_pinch``), the antipodal pair search and
+the edge pinch's columns (``baselines``).
 
 ``_plan_kernels`` says what the kernels promise and lists the other parts.
 """
@@ -80,3 +81,62 @@ def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max
                 out[k, 0], out[k, 1], out[k, 2], gs[k] = r, lo, hi, g
                 k += 1
     return out[:k].copy(), gs[:k].copy()
+
+
+@njit(**_JIT)
+def antipodal_pairs(p, n, idx, radius, min_span, cos_max):
+    """Per sample i of ``idx``: its most antipodal partner q among the points within
+    ``radius`` (squared distance <= radius**2) farther than ``min_span``, both normals
+    within ``cos_max`` of the closing line (c1 = -axis . n_i, c2 = axis . n_q, the
+    first q in index order of the largest c1 + c2), or -1. Returns (j, c1, c2, dist)."""
+    S, N = idx.shape[0], p.shape[0]
+    r2 = radius * radius
+    js = np.full(S, -1, np.int64)
+    c1s, c2s, ds = np.zeros(S), np.zeros(S), np.zeros(S)
+    for s in range(S):
+        i = idx[s]
+        best = -np.inf
+        for q in range(N):
+            d0, d1, d2 = p[q, 0] - p[i, 0], p[q, 1] - p[i, 1], p[q, 2] - p[i, 2]
+            dd = d0 * d0 + d1 * d1 + d2 * d2
+            if dd > r2:
+                continue
+            dist = np.sqrt(dd)
+            if not dist > min_span:
+                continue
+            a0, a1, a2 = d0 / dist, d1 / dist, d2 / dist
+            c1 = -(a0 * n[i, 0] + a1 * n[i, 1] + a2 * n[i, 2])
+            c2 = a0 * n[q, 0] + a1 * n[q, 1] + a2 * n[q, 2]
+            if c1 > cos_max and c2 > cos_max and c1 + c2 > best:
+                best = c1 + c2
+                js[s], c1s[s], c2s[s], ds[s] = q, c1, c2, dist
+    return js, c1s, c2s, ds
+
+
+@njit(**_JIT)
+def column_extents(solid, centres, radius):
+    """Per centre, the highest and lowest z of the points of ``solid`` within ``radius``
+    horizontally (dx*dx + dy*dy <= radius**2); -inf and inf where there are none."""
+    S, N = centres.shape[0], solid.shape[0]
+    r2 = radius * radius
+    top, bottom = np.full(S, -np.inf), np.full(S, np.inf)
+    for s in range(S):
+        for q in range(N):
+            dx, dy = solid[q, 0] - centres[s, 0], solid[q, 1] - centres[s, 1]
+            if dx * dx + dy * dy <= r2:
+                z = solid[q, 2]
+                top[s] = max(top[s], z)
+                bottom[s] = min(bottom[s], z)
+    return top, bottom
+
+
+@njit(**_JIT)
+def spread_max(grid, row, col, z, kr, kc):
+    """``grid`` (R, C) raised in place to each point's z over the cells within ``kr[k]``
+    rows and ``kc[k]`` columns of its own (``row[k]``, ``col[k]``), clipped to the grid."""
+    R, C = grid.shape
+    for k in range(row.shape[0]):
+        for r in range(max(0, row[k] - kr[k]), min(R, row[k] + kr[k] + 1)):
+            for c in range(max(0, col[k] - kc[k]), min(C, col[k] + kc[k] + 1)):
+                if z[k] > grid[r, c]:
+                    grid[r, c] = z[k]

@@ -10,7 +10,8 @@ parts by concern:
   matcher's collision check, the exact score with the grasp contacts;
 - ``_plan_matching_kernels``: many templates at once (a bank of their arrays) and ICP;
 - ``_plan_filter_kernels``: the filter's point counts and the scene's box pre-check;
-- ``_plan_generator_kernels``: the raised runs of height profiles (``bar_pinch``).
+- ``_plan_generator_kernels``: the raised runs of height profiles (``bar_pinch``), the
+  antipodal pair search and the edge pinch's columns (``baselines``).
 
 Callers import this module (``import partgrasp_drake._plan_kernels as K``) and call
 ``K.<kernel>``.
@@ -91,4 +92,5 @@ refine_templates, refine_icp = _M.refine_templates, _M.refine_icp
 count_in_boxes, count_in_swept_boxes, boxes_clear = (_F.count_in_boxes, _F.count_in_swept_boxes,
                                                      _F.boxes_clear)
 # Geometric generators.
-bar_runs = _Gen.bar_runs
+bar_runs, spread_max = _Gen.bar_runs, _Gen.spread_max
+antipodal_pairs, column_extents = _Gen.antipodal_pairs, _Gen.column_extents

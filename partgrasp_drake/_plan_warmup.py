@@ -86,5 +86,8 @@ def warm_up() -> None:
     StaticScene().collides(X, 0.07)
     # The geometric generators' loops.
     from .bar_pinch import bar_pinch_grasps
+    from .baselines import antipodal_grasps, edge_pinch_grasps
 
     bar_pinch_grasps(obs)
+    antipodal_grasps(obs)
+    edge_pinch_grasps(obs)

@@ -39,6 +39,7 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     # spacing, so that sampling holes in a surface are not slots for a finger.
     radius = np.concatenate([np.full(len(pts), _spacing(pts) / 2),
                              np.full(len(hidden), _spacing(hidden) / 2)])
+    z = np.ascontiguousarray(solid[:, 2], float)
     table = obs.table_z if obs.table_z is not None else -np.inf
     # G sits centroid_depth below the feature's top, but keeps the tips clear of the table.
     g_min = table + cfg.bar_tip_clearance - gripper.tip_z
@@ -53,6 +54,8 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     major = np.arctan2(vecs[1, 1], vecs[0, 1])
     m = 4  # rows per finger depth
     row_w = gripper.finger_depth_y / m
+    kr = np.rint(radius / row_w).astype(np.int64)
+    kc = np.rint(radius / b).astype(np.int64)
     max_bins = int(np.floor((gripper.stroke - 2 * clear) / b + 1e-9))
     out = []
     for yaw in major + np.pi * np.arange(cfg.bar_yaws) / cfg.bar_yaws:
@@ -64,8 +67,7 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
         s0 = s.min() - 3 * row_w  # empty rows on both sides (beyond the spread)
         row = ((s - s0) / row_w).astype(np.int64)
         rows = np.full((int(row.max()) + 4, int(col.max()) + pad + 1), -np.inf)
-        for dr, dc, ok in _spread(radius, b, row_w):
-            np.maximum.at(rows, (row[ok] + dr, col[ok] + dc), solid[ok, 2])
+        K.spread_max(rows, row, col, z, kr, kc)
         runs, g_z = K.bar_runs(rows, m, cfg.bar_peak_window, cfg.centroid_depth, g_min,
                                gripper.tip_z, cfg.bar_margin, n_slot,
                                int(np.ceil(cfg.bar_min_span / b)), max_bins)
@@ -98,12 +100,3 @@ def _spacing(p, n: int = 400) -> float:
     d, _ = cKDTree(p).query(sample, k=2)
     return float(np.median(d[:, 1]))
 
-
-def _spread(radius, b, row_w):
-    """(row offset, column offset, which points) covering each point's ``radius``."""
-    out = []
-    for r in np.unique(radius):
-        ok = radius == r
-        kc, kr = int(round(r / b)), int(round(r / row_w))
-        out += [(dr, dc, ok) for dr in range(-kr, kr + 1) for dc in range(-kc, kc + 1)]
-    return out

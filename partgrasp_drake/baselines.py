@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import partgrasp_drake._plan_kernels as K
 from .candidates import GraspCandidate
 from .gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud
@@ -154,6 +155,7 @@ def antipodal_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     enough for the opening. Each pair gives two approaches perpendicular to the
     closing axis: the one closest to straight down, and the horizontal one from
     the camera's side. Ranked by antipodality, then by distance to the centroid.
+    Each sample's partner is searched by a compiled kernel (``_plan_kernels``).
     """
     config = config or BaselineConfig()
     rng = np.random.default_rng(config.seed)
@@ -164,27 +166,18 @@ def antipodal_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     views = obs.view_points
     toward = (obs.centroid - views.mean(axis=0)) if len(views) else np.array([1.0, 0, 0])
     idx = rng.choice(len(pts), min(config.antipodal_samples, len(pts)), replace=False)
+    js, c1s, c2s, dists = K.antipodal_pairs(np.ascontiguousarray(pts, float),
+                                            np.ascontiguousarray(nrm, float), idx,
+                                            gripper.stroke - pad, config.antipodal_min_span,
+                                            cos_max)
     out = []
-    for i in idx:
-        p, n = pts[i], nrm[i]
-        cand = np.asarray(obs.tree.query_ball_point(p, gripper.stroke - pad))
-        if len(cand) < 2:
+    for i, j, c1, c2, dist in zip(idx, js, c1s, c2s, dists):
+        if j < 0:
             continue
-        d = pts[cand] - p
-        dist = np.linalg.norm(d, axis=1)
-        ok = dist > config.antipodal_min_span
-        cand, d, dist = cand[ok], d[ok], dist[ok]
-        axis = d / dist[:, None]
-        # Both contacts' normals must point out of the part, along the closing axis.
-        c1 = -(axis @ n)
-        c2 = np.einsum("ij,ij->i", axis, nrm[cand])
-        good = (c1 > cos_max) & (c2 > cos_max)
-        if not good.any():
-            continue
-        j = np.argmax((c1 + c2) * good)
-        q, x_axis = pts[cand[j]], axis[j]
-        width = min(gripper.stroke, float(dist[j]) + pad)
-        cost = float(1 - (c1[j] + c2[j]) / 2)
+        p, q = pts[i], pts[j]
+        x_axis = (q - p) / dist
+        width = min(gripper.stroke, float(dist) + pad)
+        cost = float(1 - (c1 + c2) / 2)
         down = np.array([0.0, 0.0, -1.0])
         side = np.cross(x_axis, [0.0, 0.0, 1.0])
         if np.linalg.norm(side) >= config.min_approach_sin:
@@ -255,11 +248,11 @@ def edge_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     toward = (obs.centroid - views.mean(axis=0)) if len(views) else np.array([1.0, 0, 0])
     x_axis = np.array([0.0, 0.0, 1.0])
     idx = rng.choice(len(pts), min(config.edge_samples, len(pts)), replace=False)
+    tops, bottoms = K.column_extents(np.ascontiguousarray(solid, float),
+                                     np.ascontiguousarray(pts[idx], float), config.edge_radius)
     out = []
-    for i in idx:
+    for i, top, bottom in zip(idx, tops, bottoms):
         p = pts[i]
-        z = solid[np.sum((solid[:, :2] - p[:2]) ** 2, axis=1) <= config.edge_radius ** 2, 2]
-        top, bottom = z.max(), z.min()
         if (p[2] < top - config.edge_radius or top - bottom > config.edge_max_thickness
                 or bottom - table < config.edge_min_bottom_gap):
             continue

@@ -825,3 +825,135 @@ def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max
                 out.append((r, lo, hi))
                 gs.append(g)
     return np.array(out, np.int64).reshape(-1, 3), np.array(gs, float)
+
+
+# --- partgrasp_drake/baselines.py: antipodal_grasps (as at 9f2e9b1, one sample at a time;
+# neighbours in index order and the cosines summed term by term, as the kernel does)
+def _baseline_helpers():
+    from partgrasp_drake.baselines import (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate,
+                                           _dedupe, _horizontal_approaches, look_at_rotation)
+    return (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate, _dedupe, _horizontal_approaches,
+            look_at_rotation)
+
+
+def antipodal_grasps(obs, config=None, gripper=None):
+    """Normal-based antipodal sampling on the observed cloud (one sample at a time).
+
+    A grasp is a pair (p, q) of observed points with the segment between them
+    along both (outward) normals within ``antipodal_max_angle_deg`` and short
+    enough for the opening. Each pair gives two approaches perpendicular to the
+    closing axis: the one closest to straight down, and the horizontal one from
+    the camera's side. Ranked by antipodality, then by distance to the centroid.
+    """
+    (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate, _dedupe, _horizontal_approaches,
+     look_at_rotation) = _baseline_helpers()
+    gripper = gripper or DEFAULT_GRIPPER
+    config = config or BaselineConfig()
+    rng = np.random.default_rng(config.seed)
+    pts = obs.points
+    nrm, _ = obs.local_frames()
+    cos_max = np.cos(np.radians(config.antipodal_max_angle_deg))
+    pad = 2 * config.antipodal_finger_clearance
+    views = obs.view_points
+    toward = (obs.centroid - views.mean(axis=0)) if len(views) else np.array([1.0, 0, 0])
+    idx = rng.choice(len(pts), min(config.antipodal_samples, len(pts)), replace=False)
+    out = []
+    for i in idx:
+        p, n = pts[i], nrm[i]
+        cand = np.asarray(obs.tree.query_ball_point(p, gripper.stroke - pad,
+                                                    return_sorted=True))
+        if len(cand) < 2:
+            continue
+        d = pts[cand] - p
+        dist = np.linalg.norm(d, axis=1)
+        ok = dist > config.antipodal_min_span
+        cand, d, dist = cand[ok], d[ok], dist[ok]
+        axis = d / dist[:, None]
+        # Both contacts' normals must point out of the part, along the closing axis.
+        c1 = -(axis[:, 0] * n[0] + axis[:, 1] * n[1] + axis[:, 2] * n[2])
+        m = nrm[cand]
+        c2 = axis[:, 0] * m[:, 0] + axis[:, 1] * m[:, 1] + axis[:, 2] * m[:, 2]
+        good = (c1 > cos_max) & (c2 > cos_max)
+        if not good.any():
+            continue
+        j = np.argmax((c1 + c2) * good)
+        q, x_axis = pts[cand[j]], axis[j]
+        width = min(gripper.stroke, float(dist[j]) + pad)
+        cost = float(1 - (c1[j] + c2[j]) / 2)
+        down = np.array([0.0, 0.0, -1.0])
+        side = np.cross(x_axis, [0.0, 0.0, 1.0])
+        if np.linalg.norm(side) >= config.min_approach_sin:
+            side = side if np.dot(side, toward) >= 0 else -side
+            approaches = (down - np.dot(down, x_axis) * x_axis, side)
+        else:  # closing line (near) vertical: horizontal approaches only
+            approaches = _horizontal_approaches(x_axis, (p + q) / 2, obs.centroid, toward)
+        for z in approaches:
+            if np.linalg.norm(z) < config.min_approach_sin:
+                continue  # approach (near) along the closing axis: not a grasp
+            R = look_at_rotation(z, x_axis)
+            X = np.eye(4)
+            X[:3, :3], X[:3, 3] = R, (p + q) / 2
+            off = obs.centroid - X[:3, 3]
+            dc = float(np.linalg.norm(off - np.dot(off, R[:, 2]) * R[:, 2]))
+            out.append(GraspCandidate(X, width, -1, cost,
+                                      cost + config.centroid_weight * dc / 0.1,
+                                      distance_to_centroid=dc, method="antipodal"))
+    out.sort(key=lambda c: c.rank_key)
+    return _dedupe(out, config)  # so the list offers real alternatives
+
+
+# --- partgrasp_drake/baselines.py: edge_pinch_grasps (as at 9f2e9b1, one column at a time)
+def edge_pinch_grasps(obs, config=None, gripper=None):
+    """Side pinches of thin horizontal parts, closing vertically (see the module doc).
+
+    A part's column at an observed point is what lies within ``edge_radius`` of
+    it horizontally: the observed points and the guessed unseen space behind them
+    (``obs.unseen``, else ``unseen_points``). A point at the top of a thin column
+    (``edge_max_thickness``) that stands clear of the table (``edge_min_bottom_gap``)
+    is the top of a thin part, a handle or a lip whose camera-facing side shows
+    its thickness; a lid or a body's wall is not thin (the space under a lid is
+    unseen, a wall runs down to the table). The gripper closes on the column's
+    middle along the vertical, opened to its thickness plus clearance,
+    approaching horizontally (``_horizontal_approaches``). Ranked by the
+    distance to the centroid (``centroid_weight``); near-duplicates dropped.
+    """
+    (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate, _dedupe, _horizontal_approaches,
+     look_at_rotation) = _baseline_helpers()
+    from partgrasp_drake.baselines import _BELOW_OFFSETS
+    from partgrasp_drake.unseen import unseen_points
+    gripper = gripper or DEFAULT_GRIPPER
+    config = config or BaselineConfig()
+    rng = np.random.default_rng(config.seed)
+    pts = obs.points
+    hidden = obs.unseen if obs.unseen is not None else unseen_points(obs)
+    solid = np.concatenate([pts, hidden]) if len(hidden) else pts
+    table = obs.table_z if obs.table_z is not None else -np.inf
+    pad = 2 * config.edge_finger_clearance
+    views = obs.view_points
+    toward = (obs.centroid - views.mean(axis=0)) if len(views) else np.array([1.0, 0, 0])
+    x_axis = np.array([0.0, 0.0, 1.0])
+    idx = rng.choice(len(pts), min(config.edge_samples, len(pts)), replace=False)
+    out = []
+    for i in idx:
+        p = pts[i]
+        z = solid[np.sum((solid[:, :2] - p[:2]) ** 2, axis=1) <= config.edge_radius ** 2, 2]
+        top, bottom = z.max(), z.min()
+        if (p[2] < top - config.edge_radius or top - bottom > config.edge_max_thickness
+                or bottom - table < config.edge_min_bottom_gap):
+            continue
+        width = min(gripper.stroke, top - bottom + pad)
+        below = p + _BELOW_OFFSETS * [config.edge_radius, config.edge_radius,
+                                      config.edge_finger_clearance]
+        below[:, 2] += bottom - p[2]
+        if obs.occluded(below).mean() > config.edge_max_hidden_below:
+            continue
+        centre = np.array([p[0], p[1], (top + bottom) / 2])
+        dc = float(np.linalg.norm((obs.centroid - centre)[:2]))
+        for zdir in _horizontal_approaches(x_axis, centre, obs.centroid, toward):
+            X = np.eye(4)
+            X[:3, :3], X[:3, 3] = look_at_rotation(zdir, x_axis), centre
+            out.append(GraspCandidate(X, width, -1, 0.0, config.centroid_weight * dc / 0.1,
+                                      distance_to_centroid=dc, method="edge-pinch"))
+    out.sort(key=lambda c: c.rank_key)
+    return _dedupe(out, config)
+

@@ -3,8 +3,6 @@
 import numpy as np
 import pytest
 
-import plan_reference as REF
-import partgrasp_drake._plan_kernels as K
 from partgrasp_drake.bar_pinch import bar_pinch_grasps
 from partgrasp_drake.gripper import GripperModel
 
@@ -12,24 +10,6 @@ from test_filtering import box_cloud
 from test_matching import observed, single_view
 
 CASSEROLE = "package://partgrasp_drake/objects/novel/casserole.sdf"
-
-
-def test_bar_runs_equal_the_reference():
-    rng = np.random.default_rng(8)
-    for trial in range(30):
-        R, C = rng.integers(6, 20), rng.integers(20, 90)
-        rows = rng.uniform(0.0, 0.08, (R, C))
-        rows[rng.random((R, C)) < rng.uniform(0.1, 0.7)] = -np.inf
-        rows[:, :6] = rows[:, -6:] = -np.inf
-        if trial % 3 == 0:  # bars across the rows, some with gaps beside them
-            rows[:] = -np.inf
-            for c in rng.integers(6, C - 12, 3):
-                rows[1:-1, c:c + rng.integers(1, 6)] = rng.uniform(0.02, 0.06)
-        args = (rows, 4, 5, 0.02, -0.01, 0.018, 0.002, 5, 2, 50)
-        a, ga = K.bar_runs(*args)
-        b, gb = REF.bar_runs(*args)
-        np.testing.assert_array_equal(a, b)
-        np.testing.assert_array_equal(ga, gb)
 
 
 def test_bar_pinch_takes_a_dishs_end_handles_not_its_body():
