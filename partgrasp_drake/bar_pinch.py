@@ -9,8 +9,11 @@ unseen space, ``obs.unseen``) into bands as deep as a finger, and takes each
 band's height profile along the closing direction. Around each local top, the
 run of bins standing higher than the fingertips would reach is the feature;
 it is a candidate when it fits the stroke with ``bar_finger_clearance`` per
-side and the finger's slot beside it on both sides is lower than the tips.
-Pure numpy; the collision filter checks every candidate in 3-D afterwards.
+side, the finger's slot beside it on both sides is lower than the tips, and the
+feature continues past the finger on both sides (a bar, not a corner); the narrowest
+crossing at each place is kept. The profiles and their runs are compiled loops
+(``_plan_kernels``: ``spread_max``, ``bar_runs``); the collision filter checks every
+candidate in 3-D afterwards.
 """
 
 from __future__ import annotations

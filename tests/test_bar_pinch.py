@@ -1,7 +1,6 @@
 """The ``bar-pinch`` generator: top-down pinches across narrow raised features."""
 
 import numpy as np
-import pytest
 
 from partgrasp_drake.bar_pinch import bar_pinch_grasps
 from partgrasp_drake.gripper import GripperModel
