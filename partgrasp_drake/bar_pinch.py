@@ -40,7 +40,7 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     solid = np.concatenate([pts, hidden]) if len(hidden) else pts
     # Each point stands for the cell it was averaged over: spread it over half its
     # spacing, so that sampling holes in a surface are not slots for a finger.
-    radius = np.concatenate([np.full(len(pts), _spacing(pts) / 2),
+    radius = np.concatenate([np.full(len(pts), _spacing(pts, obs.tree) / 2),
                              np.full(len(hidden), _spacing(hidden) / 2)])
     z = np.ascontiguousarray(solid[:, 2], float)
     table = obs.table_z if obs.table_z is not None else -np.inf
@@ -64,6 +64,7 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     for yaw in major + np.pi * np.arange(cfg.bar_yaws) / cfg.bar_yaws:
         d = np.array([np.cos(yaw), np.sin(yaw)])
         e = np.array([-d[1], d[0]])
+        R = look_at_rotation([0, 0, -1], [d[0], d[1], 0.0])
         t, s = xy @ d, xy @ e
         t0 = t.min() - pad * b
         col = ((t - t0) / b).astype(np.int64)
@@ -78,8 +79,7 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
             span = (hi - lo + 1) * b
             centre = mean + d * (t0 + (lo + hi + 1) * b / 2) + e * (s0 + (r + m / 2) * row_w)
             X = np.eye(4)
-            X[:3, :3] = look_at_rotation([0, 0, -1], [d[0], d[1], 0.0])
-            X[:3, 3] = [centre[0], centre[1], g]
+            X[:3, :3], X[:3, 3] = R, [centre[0], centre[1], g]
             dc = float(np.linalg.norm(centre - obs.centroid[:2]))
             out.append(GraspCandidate(X, span + 2 * clear, -1, 0.0,
                                       cfg.centroid_weight * dc / 0.1, distance_to_centroid=dc,
@@ -95,11 +95,12 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     return kept[:cfg.antipodal_n_best]
 
 
-def _spacing(p, n: int = 400) -> float:
-    """The median distance from a point of ``p`` to its nearest neighbour (0: < 2 points)."""
+def _spacing(p, tree: cKDTree | None = None, n: int = 400) -> float:
+    """The median distance from a point of ``p`` to its nearest neighbour (0: < 2 points);
+    ``tree``: a KD-tree of ``p`` already built."""
     if len(p) < 2:
         return 0.0
     sample = p[np.linspace(0, len(p) - 1, min(n, len(p))).astype(int)]
-    d, _ = cKDTree(p).query(sample, k=2)
+    d, _ = (tree if tree is not None else cKDTree(p)).query(sample, k=2)
     return float(np.median(d[:, 1]))
 

@@ -45,8 +45,9 @@ class FallbackConfig:
     def validate(self, where: str = "fallback") -> None:
         bad = [m for m in self.methods if m in LEARNED or m not in METHODS]
         if bad:
-            raise ValueError(f"{where}.methods: expected geometric methods (antipodal, "
-                             f"centroid, top-down, edge-pinch, bar-pinch), got {bad}")
+            geometric = ", ".join(m for m in METHODS if m not in LEARNED)
+            raise ValueError(f"{where}.methods: expected geometric methods ({geometric}), "
+                             f"got {bad}")
         if not self.max_lever_arm > 0:
             raise ValueError(f"{where}.max_lever_arm: expected > 0 m, got {self.max_lever_arm}")
         band = self.oblique_band_deg

@@ -15,13 +15,17 @@ import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+from partgrasp_drake.baselines import (_BELOW_OFFSETS, BaselineConfig, _dedupe,
+                                       _horizontal_approaches)
 from partgrasp_drake.candidates import GraspCandidate
 from partgrasp_drake.filtering import _count_in_boxes, _swept_box_mask
-from partgrasp_drake.gripper import GripperModel
+from partgrasp_drake.gripper import DEFAULT_GRIPPER, GripperModel
 from partgrasp_drake.matching import PartMatcher, _rot_z
 from partgrasp_drake.observation import DistanceGrid, ObservationConfig, ObservedCloud
 from partgrasp_drake.scoring import Fit, Neighbourhoods, TemplateStack, upright_penalty
 from partgrasp_drake.templates import PreparedTemplate
+from partgrasp_drake.transforms import look_at_rotation
+from partgrasp_drake.unseen import unseen_points as package_unseen_points
 
 
 def normals_at(obs, idx):
@@ -829,13 +833,6 @@ def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max
 
 # --- partgrasp_drake/baselines.py: antipodal_grasps (as at 9f2e9b1, one sample at a time;
 # neighbours in index order and the cosines summed term by term, as the kernel does)
-def _baseline_helpers():
-    from partgrasp_drake.baselines import (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate,
-                                           _dedupe, _horizontal_approaches, look_at_rotation)
-    return (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate, _dedupe, _horizontal_approaches,
-            look_at_rotation)
-
-
 def antipodal_grasps(obs, config=None, gripper=None):
     """Normal-based antipodal sampling on the observed cloud (one sample at a time).
 
@@ -845,8 +842,6 @@ def antipodal_grasps(obs, config=None, gripper=None):
     closing axis: the one closest to straight down, and the horizontal one from
     the camera's side. Ranked by antipodality, then by distance to the centroid.
     """
-    (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate, _dedupe, _horizontal_approaches,
-     look_at_rotation) = _baseline_helpers()
     gripper = gripper or DEFAULT_GRIPPER
     config = config or BaselineConfig()
     rng = np.random.default_rng(config.seed)
@@ -917,15 +912,11 @@ def edge_pinch_grasps(obs, config=None, gripper=None):
     approaching horizontally (``_horizontal_approaches``). Ranked by the
     distance to the centroid (``centroid_weight``); near-duplicates dropped.
     """
-    (DEFAULT_GRIPPER, BaselineConfig, GraspCandidate, _dedupe, _horizontal_approaches,
-     look_at_rotation) = _baseline_helpers()
-    from partgrasp_drake.baselines import _BELOW_OFFSETS
-    from partgrasp_drake.unseen import unseen_points
     gripper = gripper or DEFAULT_GRIPPER
     config = config or BaselineConfig()
     rng = np.random.default_rng(config.seed)
     pts = obs.points
-    hidden = obs.unseen if obs.unseen is not None else unseen_points(obs)
+    hidden = obs.unseen if obs.unseen is not None else package_unseen_points(obs)
     solid = np.concatenate([pts, hidden]) if len(hidden) else pts
     table = obs.table_z if obs.table_z is not None else -np.inf
     pad = 2 * config.edge_finger_clearance
