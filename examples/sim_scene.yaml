@@ -7,6 +7,7 @@ plant:
   time_step: 0.002                 # 5 ms drops grasps; 10 ms fails most side grasps
   contact_model: point
   discrete_contact_approximation: sap   # or similar/lagged: TAMSI ignores the gantry's gains
+  use_sampled_output_ports: false  # outputs from the current state: a discrete step, ~10 % faster
 table:
   model: package://partgrasp_drake/scene/table.sdf   # static; top surface at z = 0 of M
   top_z: 0.0                       # world height of the table top

@@ -46,6 +46,20 @@ def test_world_key_ignores_only_what_the_context_holds():
         world.run(c, X_OG=SIDE, grasp_width=0.09)
 
 
+def test_a_config_changed_after_it_was_accepted_is_checked_again():
+    # ``accepts`` remembers the last config object it accepted: a change to that same
+    # object must not slip through the memo.
+    a = _config(0.0, 0.0, 0.0)
+    world = TrialWorld(a)
+    assert world.accepts(a) and world.accepts(a)
+    a.object.x = 0.02            # placement: still the same world
+    assert world.accepts(a)
+    a.pad_friction = 0.5         # physics: another world
+    assert not world.accepts(a)
+    a.pad_friction = None
+    assert world.accepts(a)
+
+
 @pytest.mark.sim
 def test_scripted_trials_in_one_world_equal_fresh_builds():
     configs = [_config(0.0, 0.0, 0.0), _config(0.03, -0.02, 75.0), _config(-0.02, 0.01, 200.0)]

@@ -62,6 +62,7 @@ class TrialWorld:
         config = config or SceneConfig()
         t0 = time.perf_counter()
         self.key = world_key(config)
+        self._accepted = None  # (config, repr) last accepted: see ``accepts``
         self.scene = build_scene(config, grasp_source=grasp_source,
                                  give_camera_poses=give_camera_poses, meshcat=meshcat)
         self.simulator = Simulator(self.scene.diagram)
@@ -73,7 +74,15 @@ class TrialWorld:
         self.trials_run = 0
 
     def accepts(self, config) -> bool:
-        return world_key(config) == self.key
+        # ``world_key`` is a YAML dump (about 4 ms); ``shared_world`` and ``run`` ask about
+        # the same config object one after the other, so the last answer is kept with the
+        # config's repr (a tenth of the cost), which a change to the config would alter.
+        memo = self._accepted
+        if memo is not None and memo[0] is config and memo[1] == repr(config):
+            return True
+        ok = world_key(config) == self.key
+        self._accepted = (config, repr(config)) if ok else None
+        return ok
 
     def _reset(self, config, X_OG, grasp_width):
         from pydrake.math import RigidTransform
@@ -199,9 +208,9 @@ def shared_world(config, grasp_source=None, give_camera_poses: bool = True) -> T
     """This process's ``TrialWorld`` for ``config`` (and ``grasp_source``: a planner whose
     clone the world holds), built when the last one does not fit. One world at a time:
     evaluations run trial after trial of one object, so a world serves them all."""
-    key = (world_key(config), None if grasp_source is None else id(grasp_source),
-           give_camera_poses)
-    if _SHARED.get("key") != key:
+    key = (None if grasp_source is None else id(grasp_source), give_camera_poses)
+    world = _SHARED.get("world")
+    if world is None or _SHARED.get("key") != key or not world.accepts(config):
         _SHARED.clear()
         _SHARED["world"] = TrialWorld(
             config, grasp_source=None if grasp_source is None else grasp_source.clone(),

@@ -38,10 +38,17 @@ _APPROXIMATIONS = ("sap", "similar", "lagged")  # those that honour actuator PD 
 
 def default_plant_config() -> MultibodyPlantConfig:
     """Our plant: 2 ms steps (point contact with SAP lifts every PoC object; 10 ms lets
-    grasps fail), point contact, SAP (TAMSI ignores the gantry's PD gains)."""
+    grasps fail), point contact, SAP (TAMSI ignores the gantry's PD gains), output ports
+    computed from the current state rather than sampled at each step
+    (``use_sampled_output_ports=False``): the plant then steps with a discrete update
+    instead of an unrestricted one, which spared about a tenth of a trial's time
+    (issue 10: the trial-cost grasps and the novel set gave the same successes,
+    docs/performance.md). Nothing of ours reads a plant output between two steps where
+    the two would differ."""
     return MultibodyPlantConfig(time_step=0.002, contact_model="point",
                                 discrete_contact_approximation="sap",
-                                penetration_allowance=0.001)
+                                penetration_allowance=0.001,
+                                use_sampled_output_ports=False)
 
 
 def validate_plant_config(config: MultibodyPlantConfig, where: str = "plant") -> None:
