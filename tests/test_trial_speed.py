@@ -94,3 +94,21 @@ def test_stepped_sequencer_gives_the_same_trial(monkeypatch, model, width):
     np.testing.assert_array_equal(logs[0][1], logs[1][1])
     assert results[0].success == results[1].success
     assert results[0].failure_reason == results[1].failure_reason
+
+
+@pytest.mark.sim
+def test_the_default_plant_steps_by_a_discrete_update_and_judges_as_the_sampled_one():
+    # Sampled output ports live in an abstract state that the step updates (an
+    # unrestricted update, followed by the simulator's witness-function search); the
+    # default plant computes its outputs from the current state instead (issue 10).
+    fast = _config()
+    world = TrialWorld(fast)
+    plant_context = world.scene.plant.GetMyContextFromRoot(world.simulator.get_context())
+    assert plant_context.num_abstract_states() == 0
+    sampled = _config()
+    sampled.plant.use_sampled_output_ports = True
+    a = world.run(fast, X_OG=SIDE, grasp_width=0.09)
+    b = TrialWorld(sampled).run(sampled, X_OG=SIDE, grasp_width=0.09)
+    assert a.success and b.success
+    assert a.lift_height == pytest.approx(b.lift_height, abs=1e-3)
+    assert a.slip_distance == pytest.approx(b.slip_distance, abs=1e-3)
