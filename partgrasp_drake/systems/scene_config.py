@@ -42,9 +42,8 @@ def default_plant_config() -> MultibodyPlantConfig:
     computed from the current state rather than sampled at each step
     (``use_sampled_output_ports=False``): the plant then steps with a discrete update
     instead of an unrestricted one, which spared about a tenth of a trial's time
-    (issue 10: the trial-cost grasps and the novel set gave the same successes,
-    docs/performance.md). Nothing of ours reads a plant output between two steps where
-    the two would differ."""
+    (issue 10: the trial-cost grasps gave the same successes, and 329 of the 330
+    novel-set trials the same outcome; docs/performance.md)."""
     return MultibodyPlantConfig(time_step=0.002, contact_model="point",
                                 discrete_contact_approximation="sap",
                                 penetration_allowance=0.001,
