@@ -25,9 +25,10 @@ def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max
     a plateau), G stands at g = max(top - depth, g_min) (none if g >= top), the tips at
     g - tip_z; the run is the bins around c higher than the tips + ``margin``. Kept when
     it is ``min_bins`` .. ``max_bins`` long, and the rows on either side of the band
-    (r - 1 and r + 2) are higher than that somewhere within it while the ``n_slot`` bins
+    (r - 1 and r + m) are higher than that somewhere within it while the ``n_slot`` bins
     beside it, on both sides, are not, in the band and in those rows: a bar crossing
-    the band with room for the fingers, not a corner nor a tip. Returns rows (r, lo, hi) and G's heights, band by band, top by top.
+    the band with room for the fingers, not a corner nor a tip. Returns rows (r, lo, hi)
+    and G's heights, band by band, top by top.
     """
     R, C = rows.shape
     out = np.empty((R * C, 3), np.int64)  # at most one run per top

@@ -103,4 +103,3 @@ def _spacing(p, tree: cKDTree | None = None, n: int = 400) -> float:
     sample = p[np.linspace(0, len(p) - 1, min(n, len(p))).astype(int)]
     d, _ = (tree if tree is not None else cKDTree(p)).query(sample, k=2)
     return float(np.median(d[:, 1]))
-
