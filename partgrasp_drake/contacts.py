@@ -5,8 +5,8 @@ from the closing direction by more than the friction cone's half-angle
 (atan(mu): 27 deg at mu = 0.5) squeezes the object out instead of holding it.
 This happens in piles: a top-down grasp on a lying bottle centred above its
 axis touches the curved surface high up. ``contact_angle`` estimates, from the
-observed points in the closing region nearest each pad and their normals, how
-far the contact surfaces tilt; ``pad_coverage`` how much of the pads would touch;
+observed points in the closing region nearest each pad (of those that face it)
+and their normals, how far the contact surfaces tilt; ``pad_coverage`` how much of the pads would touch;
 ``widest_section_drop`` how far to lower pads that would touch a body above its
 widest section; ``lever_arms`` gravity's lever arm about the closing line.
 """
@@ -19,25 +19,30 @@ from .gripper import DEFAULT_GRIPPER, GripperModel
 
 
 def contact_angle(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
-                  band: float = 0.004) -> float | None:
+                  band: float = 0.004, max_facing_deg: float = 75.0) -> float | None:
     """The larger over the two pads of the median angle (degrees) between the closing
     direction and the surface normals of the observed points within ``band`` of the
-    pad's first contact (the outermost points of the closing region on its side); None
-    when the closing region holds too few points to say."""
+    pad's first contact: the outermost points of the closing region on its side, among
+    those facing the pads (normals within ``max_facing_deg`` of the closing direction).
+    A side with none is not judged: a surface seen edge-on to the pads (a top face whose
+    sides the camera did not see) is not where a pad presses. None when fewer than 6
+    points in the closing region face the pads: it cannot say."""
     X_WG = np.asarray(X_WG, float)
     R, t = X_WG[:3, :3], X_WG[:3, 3]
     p_G = (obs.points - t) @ R
     idx = np.flatnonzero(gripper.closing_region(width).contains(p_G))
     if len(idx) < 6:
         return None
-    x = p_G[idx, 0]
-    worst = 0.0
-    for near in (x <= x.min() + band, x >= x.max() - band):
-        if near.sum() < 3:
-            continue
-        n_G = obs.normals_at(idx[near]) @ R
-        angles = np.degrees(np.arccos(np.clip(np.abs(n_G[:, 0]), 0.0, 1.0)))
-        worst = max(worst, float(np.median(angles)))
+    n_x = np.abs(obs.normals_at(idx) @ R[:, 0])
+    facing = n_x >= np.cos(np.radians(max_facing_deg))
+    if facing.sum() < 6:
+        return None
+    x, n_x = p_G[idx[facing], 0], n_x[facing]
+    worst = None
+    for near in (x <= min(x.min(), 0.0) + band, x >= max(x.max(), 0.0) - band):
+        if near.sum() >= 3:
+            angles = np.degrees(np.arccos(np.clip(n_x[near], 0.0, 1.0)))
+            worst = max(worst or 0.0, float(np.median(angles)))
     return worst
 
 
@@ -57,11 +62,15 @@ def pad_coverage(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPE
 def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
                         max_drop: float = 0.025, min_gain: float = 0.006,
                         slice_height: float = 0.004,
-                        max_closing_tilt_deg: float = 30.0) -> float:
+                        max_closing_tilt_deg: float = 30.0,
+                        edge_margin: float = 0.005) -> float:
     """How far (m) to lower the grasp (straight down in W) for its pads to reach the widest
     section, along its closing line, of the points between its fingers; 0.0 when they
     already do, or nothing below them is more than ``min_gain`` wider than what they
     touch, or the closing line is tilted more than ``max_closing_tilt_deg`` from level.
+    "Below" starts ``edge_margin`` above the pads' bottom edge: a section touched by that
+    edge alone is held by it alone (a lying hexagonal tin, its corners at the pads' edge,
+    was pressed out from between them), so the widest section is brought that far inside.
 
     Why: pads that touch a body above its widest section touch where it slopes inward;
     squeezed, it is pressed down and out between the fingertips (at pad friction 0.5 the
@@ -93,20 +102,23 @@ def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFA
     np.minimum.at(lo, k, du)
     w = np.where(np.isfinite(hi), hi - lo, -np.inf)
     z_top = hz - slice_height * np.arange(n)            # each slice's top, relative to G
-    on_pad = z_top - slice_height >= -hz - 1e-9         # slices wholly within the pads' span
-    if not on_pad.any() or not np.isfinite(w[on_pad]).any():
+    # Slices wholly within the pads' span, ``edge_margin`` clear of its bottom edge: a
+    # widest section right at the edge is touched by the edge alone (a tilt drops it).
+    on_pad = z_top - slice_height >= -hz + edge_margin - 1e-9
+    if not on_pad.any():
         return 0.0
-    touched = w[on_pad].max()
+    # (Nothing there: the pads would touch with their bottom edge alone, if at all.)
+    touched = w[on_pad].max() if np.isfinite(w[on_pad]).any() else 0.0
     below = ~on_pad & np.isfinite(w)
     if not below.any():
         return 0.0
     j = np.flatnonzero(below)[np.argmax(w[below])]
     if w[j] < touched + min_gain:
         return 0.0
-    # Lower until the widest slice's middle is one slice above the pads' bottom edge
-    # (heights relative to G: lowering G by d raises the slice by d relative to it).
+    # Lower until the widest slice's middle is one slice and edge_margin above the pads'
+    # bottom edge (heights relative to G: lowering G by d raises the slice by d).
     z_mid = z_top[j] - slice_height / 2
-    return float(min(max_drop, slice_height - (z_mid + hz)))
+    return float(min(max_drop, slice_height + edge_margin - (z_mid + hz)))
 
 
 

@@ -333,25 +333,30 @@ class GraspPlanner:
             best[False] or best[True])
         return chosen[0], replace(chosen[1], segments_planned=len(segments))
 
+    def _holds(self, obs, k) -> int:
+        """Whether ``k``'s contacts can hold: 0 yes (``contacts.pad_coverage`` and
+        ``contacts.contact_angle`` within limits, or not checked), 1 cannot say (too few
+        observed points face the pads), 2 no."""
+        c = self.config
+        limit, cover = c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage
+        if cover is not None and pad_coverage(obs, k.X_WG, k.width, c.gripper) < cover:
+            return 2
+        a = None if limit is None else contact_angle(obs, k.X_WG, k.width, c.gripper)
+        if a is None:
+            return 0 if limit is None else 1
+        return 0 if a <= limit else 2
+
     def _holding_first(self, obs, candidates, obstacles, unseen_all, body):
         """The filter's result over more candidates (lowered: ``_lower_all``), those whose
-        contacts can hold (``contacts.contact_angle``, ``contacts.pad_coverage``) first, in
-        rank order."""
+        contacts can hold (``_holds``) first, then those it cannot say, then the others,
+        each in rank order."""
         c = self.config
         result = self.filter.filter(candidates, obstacles, 4 * c.max_candidates, unseen_all)
         result = replace(result, accepted=self._lower_all(result.accepted, body, obstacles,
                                                           unseen_all))
-        limit, cover = c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage
-
-        def holds(k):
-            if cover is not None and pad_coverage(obs, k.X_WG, k.width, c.gripper) < cover:
-                return False
-            a = None if limit is None else contact_angle(obs, k.X_WG, k.width, c.gripper)
-            return a is None or a <= limit
-
-        ok = [holds(k) for k in result.accepted]
-        order = [k for k, h in zip(result.accepted, ok) if h] + \
-            [k for k, h in zip(result.accepted, ok) if not h]
+        tier = [self._holds(obs, k) for k in result.accepted]
+        order = [k for _, _, k in sorted(zip(tier, range(len(tier)), result.accepted),
+                                         key=lambda e: e[:2])]
         return replace(result, accepted=order[:c.max_candidates])
 
     def _lower_all(self, accepted, body, obstacles, unseen_all):
@@ -386,14 +391,20 @@ class GraspPlanner:
         fb = c.fallback
 
         poor = fb.poor
-        if self.fallbacks and (not result.accepted or poor(result.accepted[0])):
-            # No part fits well, the best one levers the object about the pads, or every
-            # part grasp collides: geometric grasps join in, ranked behind the good part
-            # fits, all through the same filter.
+
+        def join(candidates):
+            # Geometric grasps join in, ranked behind the good part fits, all through the
+            # same filter.
             extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
             extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
-            candidates = sorted([replace(k, rank_key=k.rank_key + 1.0) if poor(k) else k
-                                 for k in candidates + extra], key=lambda k: k.rank_key)
+            return sorted([replace(k, rank_key=k.rank_key + 1.0) if poor(k) else k
+                           for k in candidates + extra], key=lambda k: k.rank_key)
+
+        joined = False
+        if self.fallbacks and (not result.accepted or poor(result.accepted[0])):
+            # No part fits well, the best one levers the object about the pads, or every
+            # part grasp collides.
+            candidates, joined = join(candidates), True
             result = self.filter.filter(candidates, obstacles, c.max_candidates, unseen_all)
         if not candidates:
             return [], replace(status, code=NO_GRASP,
@@ -402,6 +413,12 @@ class GraspPlanner:
         if result.accepted and (c.filtering.max_contact_angle_deg is not None
                                 or c.filtering.min_pad_coverage is not None):
             result = self._holding_first(obs, candidates, obstacles, unseen_all, body)
+            if self.fallbacks and not joined and result.accepted and \
+                    self._holds(obs, result.accepted[0]) == 2:
+                # No part grasp's contacts can hold (objects lying in a pile, met by
+                # prototypes of upright ones): the geometric grasps join in too.
+                candidates = join(candidates)
+                result = self._holding_first(obs, candidates, obstacles, unseen_all, body)
         elif result.accepted:
             result = replace(result, accepted=self._lower_all(result.accepted, body,
                                                               obstacles, unseen_all))

@@ -2,6 +2,7 @@
 the resume bookkeeping and the summary."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -306,3 +307,87 @@ def test_the_part_planner_also_leaves_a_failed_object_for_last():
     again, status = planner.plan(cloud, avoid=[where])
     assert status.code == "planned"
     assert np.linalg.norm(again[0].X_WG[:3, 3][:2] - where[:2]) > 0.1
+
+
+def _box_seen_from_the_side(step=0.003):
+    """The top (z = 0.08) and the +x face (x = 0.03) of a 6 x 10 x 8 cm box: what a camera
+    at +x, above, sees of it (its -x face is hidden)."""
+    from partgrasp_drake.observation import ObservedCloud
+
+    xs = np.arange(-0.03, 0.03 + 1e-9, step)
+    ys = np.arange(-0.05, 0.05 + 1e-9, step)
+    zs = np.arange(0.0, 0.08, step)
+    top = np.array([(x, y, 0.08) for x in xs for y in ys])
+    side = np.array([(0.03, y, z) for y in ys for z in zs])
+    return ObservedCloud.from_points(np.vstack([top, side]), [(0.6, 0.0, 0.5)], 0.0)
+
+
+def test_a_top_face_seen_edge_on_is_not_taken_for_a_pads_contact():
+    from partgrasp_drake.contacts import contact_angle
+
+    obs = _box_seen_from_the_side()
+    # Closing across the box, pads 5.5-8.5 cm up: on the hidden side the outermost points
+    # seen are the top face's edge (normals up, 90 deg from the closing line); the pad will
+    # press the hidden -x face, not them. The seen +x face is square to the closing line.
+    assert contact_angle(obs, _top_down(0.07), 0.09) < 5
+    # Yawed 20 deg, the seen face is 20 deg off the closing line.
+    assert abs(contact_angle(obs, _yawed(_top_down(0.07), 20), 0.11) - 20) < 2
+    # Only the middle of the top face between the pads: nothing faces them, it cannot say.
+    assert contact_angle(obs, _top_down(0.094), 0.04) is None
+
+
+def _yawed(X, deg):
+    from partgrasp_drake.transforms import make_pose
+
+    return make_pose((0.0, 0.0, 0.0), rpy=(0.0, 0.0, np.radians(deg))) @ X
+
+
+def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+
+    c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
+    c.filtering.max_contact_angle_deg = 10.0
+    c.filtering.max_lowering = 0.0
+    planner = GraspPlanner(None, c)
+    # The collision filter's verdict aside (the top-only grasp would put its fingertips
+    # into the box): only the contacts' order is tested here.
+    planner.filter.filter = lambda cands, *args: FilterResult(list(cands), [], {})
+    obs = _box_seen_from_the_side()
+    # Ranked: closing 20 deg off the box's faces (beyond the limit), then over the middle
+    # of the top only, then square across the box.
+    k = {"oblique": GraspCandidate(_yawed(_top_down(0.07), 20), 0.11, 0, 0.1, 0.1),
+         "unknown": GraspCandidate(_top_down(0.094), 0.04, 0, 0.1, 0.2),
+         "holds": GraspCandidate(_top_down(0.07), 0.09, 0, 0.1, 0.3)}
+    assert [planner._holds(obs, k[n]) for n in ("holds", "unknown", "oblique")] == [0, 1, 2]
+    empty = np.zeros((0, 3))
+    got = planner._holding_first(obs, list(k.values()), empty, empty, obs.points)
+    assert [g.rank_key for g in got.accepted] == [0.3, 0.2, 0.1]
+
+
+def test_when_no_part_grasp_can_hold_the_geometric_grasps_join_in():
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+
+    c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
+    c.filtering.max_contact_angle_deg = 10.0
+    c.filtering.max_lowering = 0.0
+    c.filtering.check_unseen = False
+    planner = GraspPlanner(None, c)
+    planner.filter.filter = lambda cands, *args: FilterResult(list(cands), [], {})
+    box = _box_seen_from_the_side().points
+    # A well-fitting part grasp whose pads would slide (20 deg off the faces), and a
+    # geometric grasp square across the box.
+    oblique = GraspCandidate(_yawed(_top_down(0.07), 20), 0.11, 0, 0.05, 0.05, method="part")
+    square = GraspCandidate(_top_down(0.07), 0.09, -1, 0.0, 0.1, method="top-down")
+    planner.generator = lambda obs: [oblique]
+    planner.fallbacks = [lambda obs: [square]]
+    got, status = planner.plan(box)
+    assert status.code == "planned" and got[0].method == "top-down"
+    assert [k.method for k in got] == ["top-down", "part"]
+    # Part grasps that can hold keep their place ahead of the geometric ones.
+    planner.generator = lambda obs: [replace(oblique, X_WG=_top_down(0.07, x=0.001))]
+    got, _ = planner.plan(box)
+    assert [k.method for k in got] == ["part"]

@@ -71,3 +71,35 @@ def test_a_tilted_closing_line_or_nothing_between_the_pads_is_left_alone():
 def test_the_drop_is_bounded():
     p = _ellipsoid()
     assert widest_section_drop(p, _top_down(0.045), 0.09, max_drop=0.005) <= 0.005
+
+
+def _lying_hex_prism(flats=0.072, length=0.12, spacing=0.003):
+    """Surface points of a hexagonal prism lying on a flat face along x of W (its
+    corners at mid-height, ``flats / 2`` up): its cross-section is widest at the corners."""
+    a = flats / 2
+    r = a / np.cos(np.pi / 6)                      # circumradius: the corners
+    corners = [(r * np.cos(t), a + r * np.sin(t)) for t in np.radians(np.arange(0, 360, 60))]
+    ring = []
+    for (y0, z0), (y1, z1) in zip(corners, corners[1:] + corners[:1]):
+        s = np.linspace(0, 1, int(np.hypot(y1 - y0, z1 - z0) / spacing), endpoint=False)
+        ring += list(zip(y0 + s * (y1 - y0), z0 + s * (z1 - z0)))
+    ring = np.array(ring)
+    xs = np.arange(-length / 2, length / 2, spacing)
+    return np.c_[np.repeat(xs, len(ring)), np.tile(ring[:, 0], len(xs)),
+                 np.tile(ring[:, 1], len(xs))], a
+
+
+def test_a_widest_section_at_the_pads_bottom_edge_is_brought_inside_them():
+    p, corner_z = _lying_hex_prism()
+    X = _top_down(corner_z + 0.015)           # the pads' bottom edge at the corners
+    # Without the margin the pads count as touching the widest section already: the
+    # corners are pressed by the pads' bottom edge alone (how lying tins dropped).
+    assert widest_section_drop(p, X, 0.09, edge_margin=0.0) == 0.0
+    drop = widest_section_drop(p, X, 0.09)
+    X[2, 3] -= drop
+    assert corner_z - _pad_bottom(X) >= 0.005   # the corners inside the pads, with margin
+
+
+def test_a_body_already_held_across_its_widest_section_stays_with_the_margin():
+    p, corner_z = _lying_hex_prism()
+    assert widest_section_drop(p, _top_down(corner_z), 0.09) == 0.0
