@@ -6,8 +6,8 @@ from the closing direction by more than the friction cone's half-angle
 This happens in piles: a top-down grasp on a lying bottle centred above its
 axis touches the curved surface high up. ``contact_angle`` estimates, from the
 observed points in the closing region nearest each pad (of those that face it)
-and their normals, how far the contact surfaces tilt; ``pad_coverage`` how much of the pads would touch;
-``widest_section_drop`` how far to lower pads that would touch a body above its
+and their normals, how far the contact surfaces tilt; ``pad_coverage`` how much
+of the pads would touch; ``widest_section_drop`` how far to lower pads that would touch a body above its
 widest section; ``lever_arms`` gravity's lever arm about the closing line.
 """
 
@@ -37,13 +37,10 @@ def contact_angle(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPP
     facing = n_x >= np.cos(np.radians(max_facing_deg))
     if facing.sum() < 6:
         return None
-    x, n_x = p_G[idx[facing], 0], n_x[facing]
-    worst = None
-    for near in (x <= min(x.min(), 0.0) + band, x >= max(x.max(), 0.0) - band):
-        if near.sum() >= 3:
-            angles = np.degrees(np.arccos(np.clip(n_x[near], 0.0, 1.0)))
-            worst = max(worst or 0.0, float(np.median(angles)))
-    return worst
+    x, angles = p_G[idx[facing], 0], np.degrees(np.arccos(np.clip(n_x[facing], 0.0, 1.0)))
+    sides = [angles[near] for near in (x <= min(x.min(), 0.0) + band,
+                                       x >= max(x.max(), 0.0) - band) if near.sum() >= 3]
+    return max(float(np.median(a)) for a in sides) if sides else None
 
 
 def pad_coverage(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER) -> float:
@@ -119,7 +116,6 @@ def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFA
     # bottom edge (heights relative to G: lowering G by d raises the slice by d).
     z_mid = z_top[j] - slice_height / 2
     return float(min(max_drop, slice_height + edge_margin - (z_mid + hz)))
-
 
 
 def lowered_pose(X_WG, width: float, body, passes, tip_height: float, table_z,

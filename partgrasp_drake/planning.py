@@ -349,15 +349,15 @@ class GraspPlanner:
     def _holding_first(self, obs, candidates, obstacles, unseen_all, body):
         """The filter's result over more candidates (lowered: ``_lower_all``), those whose
         contacts can hold (``_holds``) first, then those it cannot say, then the others,
-        each in rank order."""
+        each in rank order; and the first one's ``_holds`` (None: none accepted)."""
         c = self.config
         result = self.filter.filter(candidates, obstacles, 4 * c.max_candidates, unseen_all)
         result = replace(result, accepted=self._lower_all(result.accepted, body, obstacles,
                                                           unseen_all))
         tier = [self._holds(obs, k) for k in result.accepted]
-        order = [k for _, _, k in sorted(zip(tier, range(len(tier)), result.accepted),
-                                         key=lambda e: e[:2])]
-        return replace(result, accepted=order[:c.max_candidates])
+        ranked = sorted(zip(tier, range(len(tier)), result.accepted), key=lambda e: e[:2])
+        return (replace(result, accepted=[k for _, _, k in ranked][:c.max_candidates]),
+                ranked[0][0] if ranked else None)
 
     def _lower_all(self, accepted, body, obstacles, unseen_all):
         """``accepted`` with each grasp lowered (``_lowered``); learned methods only (the
@@ -412,13 +412,12 @@ class GraspPlanner:
         body = np.concatenate([obs.points, unseen])
         if result.accepted and (c.filtering.max_contact_angle_deg is not None
                                 or c.filtering.min_pad_coverage is not None):
-            result = self._holding_first(obs, candidates, obstacles, unseen_all, body)
-            if self.fallbacks and not joined and result.accepted and \
-                    self._holds(obs, result.accepted[0]) == 2:
+            result, first = self._holding_first(obs, candidates, obstacles, unseen_all, body)
+            if self.fallbacks and not joined and first == 2:
                 # No part grasp's contacts can hold (objects lying in a pile, met by
                 # prototypes of upright ones): the geometric grasps join in too.
                 candidates = join(candidates)
-                result = self._holding_first(obs, candidates, obstacles, unseen_all, body)
+                result, _ = self._holding_first(obs, candidates, obstacles, unseen_all, body)
         elif result.accepted:
             result = replace(result, accepted=self._lower_all(result.accepted, body,
                                                               obstacles, unseen_all))

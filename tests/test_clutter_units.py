@@ -362,8 +362,8 @@ def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
          "holds": GraspCandidate(_top_down(0.07), 0.09, 0, 0.1, 0.3)}
     assert [planner._holds(obs, k[n]) for n in ("holds", "unknown", "oblique")] == [0, 1, 2]
     empty = np.zeros((0, 3))
-    got = planner._holding_first(obs, list(k.values()), empty, empty, obs.points)
-    assert [g.rank_key for g in got.accepted] == [0.3, 0.2, 0.1]
+    got, first = planner._holding_first(obs, list(k.values()), empty, empty, obs.points)
+    assert [g.rank_key for g in got.accepted] == [0.3, 0.2, 0.1] and first == 0
 
 
 def test_when_no_part_grasp_can_hold_the_geometric_grasps_join_in():
