@@ -38,8 +38,9 @@ fuzz: install
 demo: install
 	$(BIN)/partgrasp demo --output out/demo
 
-# The default dictionary shipped in the package, rebuilt byte-identical from the checked-in
-# (already validated) training demonstrations.
+# The default dictionary shipped in the package, rebuilt from the checked-in (already
+# validated) training demonstrations: byte-identical on the machine that made it (see
+# tests/test_default_dictionary.py for another CPU).
 DEFAULT_DICT := partgrasp_drake/data/default_dictionary.npz
 dictionary: install
 	$(BIN)/partgrasp learn examples/library/demos.yaml -o $(DEFAULT_DICT) --compact --seed 0

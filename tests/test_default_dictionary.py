@@ -38,13 +38,32 @@ def test_a_planner_without_arguments_plans_with_it(default):
 
 
 @pytest.mark.slow
-def test_make_dictionary_rebuilds_it_byte_identical(tmp_path):
-    """What `make dictionary` runs, from the checked-in demonstrations (about a minute)."""
+def test_make_dictionary_rebuilds_it(tmp_path):
+    """What `make dictionary` runs, from the checked-in demonstrations (about a minute).
+
+    The part candidates are cut bit for bit as shipped. The kernel-PCA embedding comes
+    from LAPACK, whose OpenBLAS kernels are picked per CPU: on another processor it
+    differs by ~1e-12, and the normalized cut's k-means over 126 clusters can settle
+    differently from there (adjusted Rand index 0.96 between an AMD EPYC and the
+    machine that made the shipped file). On the machine that made it, the rebuild is
+    byte-identical; anywhere, the same data, the same number of prototypes and nearly
+    the same clusters."""
+    from sklearn.metrics import adjusted_rand_score
+
     from partgrasp_drake.learning import learn_dictionary
 
     out = tmp_path / "default.npz"
     learner, _ = learn_dictionary(ROOT / "examples/library/demos.yaml", out, seed=0,
                                   compact=True)
-    assert out.read_bytes() == DEFAULT_DICTIONARY.read_bytes()
     assert learner.timings_["distance_matrix"] + learner.timings_["clustering"] < 300
-    np.testing.assert_array_equal(learner.dictionary_.labels, PartDictionary.default().labels)
+    built, shipped = np.load(out), np.load(DEFAULT_DICTIONARY)
+    assert sorted(built.files) == sorted(shipped.files)
+    for key in ("object_points", "object_normals", "object_offsets",
+                "candidate_point_indices", "candidate_offsets"):
+        np.testing.assert_array_equal(built[key], shipped[key], err_msg=key)
+    np.testing.assert_allclose(built["embedding"], shipped["embedding"], rtol=0, atol=1e-8)
+    labels, default = learner.dictionary_.labels, PartDictionary.default()
+    assert len(learner.dictionary_) == len(default)
+    assert adjusted_rand_score(labels, default.labels) > 0.9
+    if np.array_equal(labels, default.labels):
+        assert out.read_bytes() == DEFAULT_DICTIONARY.read_bytes()

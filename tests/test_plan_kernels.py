@@ -124,7 +124,9 @@ def test_observe_equals_the_reference(clouds):
             np.testing.assert_array_equal(a.points, b.points)
             assert a.n_raw == b.n_raw and len(a.buffers) == len(b.buffers)
             for x, y in zip(a.buffers, b.buffers):
-                np.testing.assert_array_equal(x.lo, y.lo)
+                # The compiled kernel may fuse a multiply-add where numpy rounds twice
+                # (CPU-dependent): the buffer's origin agrees to an ulp, its cells exactly.
+                np.testing.assert_allclose(x.lo, y.lo, rtol=1e-15, atol=0)
                 assert x.shape == y.shape
                 np.testing.assert_array_equal(x.buffer, y.buffer)
 
