@@ -37,6 +37,12 @@ class GraspCandidate:
     lever_arm: float = 0.0
     #: How far (m) the planner lowered it toward the widest section under its pads.
     lowered: float = 0.0
+    #: How far (m) the planner moved it along its closing line to centre the fingers on
+    #: the body seen and guessed between them (``contacts.centred_opening``).
+    centred: float = 0.0
+    #: Accepted only without the guessed unseen space (``FallbackConfig.second_look``):
+    #: every grasp that passed with it was poor.
+    unseen_ignored: bool = False
 
     def to_dict(self) -> dict:
         return {"X_WG": np.asarray(self.X_WG).tolist(), "width": self.width,
@@ -44,4 +50,5 @@ class GraspCandidate:
                 "n_observed": self.n_observed, "n_visible": self.n_visible,
                 "clearance": self.clearance, "distance_to_centroid": self.distance_to_centroid,
                 "method": self.method, "lever_arm": self.lever_arm,
-                "lowered": self.lowered}
+                "lowered": self.lowered, "centred": self.centred,
+                "unseen_ignored": self.unseen_ignored}

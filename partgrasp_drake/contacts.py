@@ -8,7 +8,8 @@ axis touches the curved surface high up. ``contact_angle`` estimates, from the
 observed points in the closing region nearest each pad (of those that face it)
 and their normals, how far the contact surfaces tilt; ``pad_coverage`` how much
 of the pads would touch; ``widest_section_drop`` how far to lower pads that would touch a body above its
-widest section; ``lever_arms`` gravity's lever arm about the closing line.
+widest section; ``centred_opening`` how to open and centre them on the body seen and
+guessed between them; ``lever_arms`` gravity's lever arm about the closing line.
 """
 
 from __future__ import annotations
@@ -137,6 +138,38 @@ def lowered_pose(X_WG, width: float, body, passes, tip_height: float, table_z,
         if passes(X):
             return X, float(d)
     return None
+
+def centred_opening(points, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
+                    clearance: float = 0.01, max_shift: float = 0.01,
+                    min_points: int = 3) -> tuple[float, float] | None:
+    """``(shift, opening)``: move the grasp by ``shift`` (m) along its closing line x of G
+    and open it to ``opening`` so the fingers pass ``clearance`` clear of both ends of
+    the body between them; None when nothing would change by 1 mm or more.
+
+    Why: a grasp is placed on what the camera saw, but the body between the fingers
+    is often wider behind than in front (a hexagonal tin's far corner, a jug's hidden
+    side): a finger opened for the seen surface alone hits it on the way in and pushes
+    the object off. ``points`` (N, 3) in W are the seen surface and the guess behind it
+    (``unseen.unseen_points``); those within the fingers' depth (y of G) and length (z
+    of G), up to the stroke either side, count. The shift is at most ``max_shift`` (the
+    guess behind is coarse) and the opening at most the stroke.
+    """
+    X_WG = np.asarray(X_WG, float)
+    p_G = (np.asarray(points, float).reshape(-1, 3) - X_WG[:3, 3]) @ X_WG[:3, :3]
+    half = gripper.stroke / 2
+    keep = (np.abs(p_G[:, 1]) <= gripper.finger_depth_y / 2) & \
+        (p_G[:, 2] >= gripper.finger_base_z) & (p_G[:, 2] <= gripper.tip_z) & \
+        (np.abs(p_G[:, 0]) <= half)
+    if keep.sum() < min_points:
+        return None
+    lo, hi = float(p_G[keep, 0].min()), float(p_G[keep, 0].max())
+    shift = float(np.clip((lo + hi) / 2, -max_shift, max_shift))
+    opening = float(min(gripper.stroke, max(width, 2 * (max(hi - shift, shift - lo)
+                                                        + clearance))))
+    if abs(shift) < 1e-3 and opening < width + 1e-3:
+        return None
+    return shift, opening
+
 
 def lever_arm(X_WG, com) -> float:
     """Gravity's lever arm (m) about the closing line x of G through G, for a centre of

@@ -83,6 +83,12 @@ class FilterConfig:
     #: lowered toward it, by at most this much (m), as far as the fingertips' clearance
     #: and the checks allow. 0: not lowered.
     max_lowering: float = 0.025
+    #: Accepted grasps are moved along their closing line (by at most ``max_centring``, m)
+    #: and opened (up to the stroke) so that both fingers pass this far clear of the
+    #: body seen and guessed between them (``contacts.centred_opening``), as far as the
+    #: checks allow; before any lowering. None: not.
+    centring_clearance: float | None = 0.01
+    max_centring: float = 0.01
 
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:

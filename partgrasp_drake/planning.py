@@ -23,8 +23,8 @@ import numpy as np
 
 from ._config import from_mapping
 from .baselines import BaselineConfig
-from .contacts import (contact_angle, lever_arm, lever_arms,  # noqa: F401 (lever_arm: API)
-                       lowered_pose, pad_coverage)
+from .contacts import (centred_opening, contact_angle, lever_arm,  # noqa: F401 (API)
+                       lever_arms, lowered_pose, pad_coverage)
 from .dictionary import PartDictionary
 from .errors import ConfigError
 from .filtering import FilterConfig, GraspFilter, StaticScene
@@ -359,15 +359,62 @@ class GraspPlanner:
         return (replace(result, accepted=[k for _, _, k in ranked][:c.max_candidates]),
                 ranked[0][0] if ranked else None)
 
-    def _lower_all(self, accepted, body, obstacles, unseen_all):
-        """``accepted`` with each grasp lowered (``_lowered``); learned methods only (the
-        baselines stay as defined)."""
-        if self.config.filtering.max_lowering <= 0 or self.config.method not in LEARNED:
+    def _second_look(self, obs, candidates, obstacles, result, com):
+        """``result`` with the grasps that are not poor and pass the filter without the
+        unseen space put first (``FallbackConfig.second_look``), marked
+        ``unseen_ignored``: ``candidates`` and the geometric generators' grasps proposed
+        again on the seen points alone (a slot beside a handle is found on them)."""
+        c, fb = self.config, self.config.fallback
+        hidden, obs.unseen = obs.unseen, np.zeros((0, 3))
+        try:
+            extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
+        finally:
+            obs.unseen = hidden
+        extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
+        good = sorted((k for k in candidates + extra if not fb.poor(k)),
+                      key=lambda k: k.rank_key)
+        relaxed = self.filter.filter(good, obstacles, c.max_candidates, None) if good else None
+        if relaxed is None or not relaxed.accepted:
+            return result
+        first = [replace(k, unseen_ignored=True) for k in relaxed.accepted]
+        return replace(result, accepted=(first + result.accepted)[:c.max_candidates])
+
+    def _lower_all(self, accepted, body, obstacles, unseen_all, seen=None):
+        """``accepted`` with each grasp centred on the body between its fingers
+        (``_centred``), then lowered (``_lowered``); learned methods only (the baselines
+        stay as defined). Grasps accepted without the unseen space (``unseen_ignored``)
+        are refined against the ``seen`` points alone."""
+        if self.config.method not in LEARNED:
             return accepted
-        return [self._lowered(k, body, obstacles, unseen_all) for k in accepted]
+        out = []
+        for k in accepted:
+            b, u = (seen, None) if k.unseen_ignored and seen is not None else (body, unseen_all)
+            out.append(self._lowered(self._centred(k, b, obstacles, u), b, obstacles, u))
+        return out
+
+    def _centred(self, k, body, obstacles, unseen_all):
+        """``k`` moved along its closing line and opened to clear both ends of ``body``
+        between its fingers (``contacts.centred_opening``), if the filter passes it there;
+        failing that opened alone; else ``k``."""
+        c, f = self.config.filtering, self.filter
+        if c.centring_clearance is None:
+            return k
+        for max_shift in (c.max_centring, 0.0):
+            got = centred_opening(body, k.X_WG, k.width, self.config.gripper,
+                                  c.centring_clearance, max_shift)
+            if got is None:
+                continue
+            shift, width = got
+            X = np.array(k.X_WG, float)
+            X[:3, 3] += shift * X[:3, 0]
+            if f.check(X, width, obstacles, unseen_all) is None:
+                return replace(k, X_WG=X, width=width, centred=shift)
+        return k
 
     def _lowered(self, k, body, obstacles, unseen_all):
         c, f = self.config, self.filter
+        if c.filtering.max_lowering <= 0:
+            return k
         got = lowered_pose(k.X_WG, k.width, body,
                            lambda X: f.check(X, k.width, obstacles, unseen_all) is None,
                            f.tip_height(k.X_WG, k.width), c.table_z,
@@ -382,7 +429,8 @@ class GraspPlanner:
         # (with what was seen) the estimate of where the mass is.
         if unseen is None:
             unseen = self._unseen(obs)
-        if unseen_all is None:
+        alone = unseen_all is None  # one object, not a segment among others
+        if alone:
             unseen_all = unseen
         obs.unseen = unseen  # for generators that reason about thickness (edge-pinch)
         com = np.concatenate([obs.points, unseen]).mean(axis=0)
@@ -410,8 +458,12 @@ class GraspPlanner:
             return [], replace(status, code=NO_GRASP,
                                 message="no grasp hypothesis fits the cloud")
         body = np.concatenate([obs.points, unseen])
-        if result.accepted and (c.filtering.max_contact_angle_deg is not None
-                                or c.filtering.min_pad_coverage is not None):
+        judged = (c.filtering.max_contact_angle_deg is not None
+                  or c.filtering.min_pad_coverage is not None)
+        if self.fallbacks and fb.second_look and alone and not judged and len(unseen) and \
+                (not result.accepted or poor(result.accepted[0])):
+            result = self._second_look(obs, candidates, obstacles, result, com)
+        if result.accepted and judged:
             result, first = self._holding_first(obs, candidates, obstacles, unseen_all, body)
             if self.fallbacks and not joined and first == 2:
                 # No part grasp's contacts can hold (objects lying in a pile, met by
@@ -420,7 +472,8 @@ class GraspPlanner:
                 result, _ = self._holding_first(obs, candidates, obstacles, unseen_all, body)
         elif result.accepted:
             result = replace(result, accepted=self._lower_all(result.accepted, body,
-                                                              obstacles, unseen_all))
+                                                              obstacles, unseen_all,
+                                                              obs.points))
         n = len(candidates)
         if not result.accepted:
             counts = ", ".join(f"{k} {v}" for k, v in sorted(result.counts.items()))

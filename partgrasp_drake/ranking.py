@@ -32,6 +32,14 @@ class FallbackConfig:
     #: geometric) that fits worse than ``max_score``, levers longer than
     #: ``max_lever_arm`` or closes obliquely is ranked behind all those that do not.
     weight: float = 0.5
+    #: When every grasp that passes the filter is poor (or none passes), the grasps that
+    #: are not poor and were refused only for the guessed unseen space go first (their
+    #: centring and lowering see the observed points alone). The guess is deliberately
+    #: generous ("as deep as it is wide"): it fills the gap behind a thin handle seen
+    #: from the side, and a grasp known to be poor is the worse bet. A single object
+    #: only, without the contact judgement: not in clutter, where the unseen space
+    #: stands for the neighbours' hidden sides too.
+    second_look: bool = True
 
     def poor(self, k) -> bool:
         """Whether candidate ``k`` fits badly, levers too long or closes obliquely."""

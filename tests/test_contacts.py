@@ -1,9 +1,10 @@
-"""Where the pads touch: the widest-section check that lowers grasps (contacts.py)."""
+"""Where the pads touch: lowering grasps to the widest section, and centring the
+fingers on the body between them (contacts.py)."""
 
 import numpy as np
 import pytest
 
-from partgrasp_drake.contacts import widest_section_drop
+from partgrasp_drake.contacts import centred_opening, widest_section_drop
 from partgrasp_drake.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.transforms import make_pose
 
@@ -103,3 +104,44 @@ def test_a_widest_section_at_the_pads_bottom_edge_is_brought_inside_them():
 def test_a_body_already_held_across_its_widest_section_stays_with_the_margin():
     p, corner_z = _lying_hex_prism()
     assert widest_section_drop(p, _top_down(corner_z), 0.09) == 0.0
+
+
+def _side_on(x=0.0):
+    """G at (x, 0, 0.05) approaching along +y of W, closing along x of W."""
+    return make_pose((x, 0.0, 0.05), rpy=(-np.pi / 2, 0.0, 0.0))
+
+
+def _slab(x0, x1, spacing=0.003):
+    """Points filling x in [x0, x1] of a slab 4 cm deep (y) and 10 cm tall (z)."""
+    g = np.mgrid[x0:x1 + 1e-9:spacing, -0.02:0.02:spacing, 0.0:0.1:spacing]
+    return g.reshape(3, -1).T
+
+
+def test_fingers_open_and_centre_on_a_body_wider_behind_than_seen():
+    # Seen 2-4 cm to the right of G, guessed behind down to 5 cm to the left: the left
+    # finger, opened for what was seen (7 cm), would hit the hidden side.
+    X = _side_on()
+    assert abs(X[:3, 0] @ [1, 0, 0]) == pytest.approx(1.0)
+    sign = X[0, 0]                               # x of G along +x or -x of W
+    body = _slab(-0.05, 0.03) * [sign, 1, 1]
+    shift, opening = centred_opening(body, X, 0.07, clearance=0.01, max_shift=0.01)
+    assert shift == pytest.approx(-0.01, abs=1e-3)  # toward the hidden side, bounded
+    assert opening == pytest.approx(2 * (0.04 + 0.01), abs=4e-3)
+    # Moved and opened so, both fingers clear the body by the clearance.
+    lo, hi = -0.05 - shift, 0.03 - shift
+    assert opening / 2 >= max(-lo, hi) + 0.01 - 4e-3
+
+
+def test_a_body_already_centred_between_open_fingers_is_left_alone():
+    X = _side_on()
+    assert centred_opening(_slab(-0.03, 0.03), X, 0.09) is None
+
+
+def test_the_opening_stays_within_the_stroke_and_far_points_do_not_count():
+    X = _side_on()
+    wide = _slab(-0.06, 0.06)
+    shift, opening = centred_opening(wide, X, 0.08)
+    assert opening == pytest.approx(DEFAULT_GRIPPER.stroke) and abs(shift) < 2e-3
+    # Points beyond the fingers' depth (y of G: a neighbour beside them) do not count.
+    behind = _slab(-0.05, 0.0) + [0, 0.0, 0.15]
+    assert centred_opening(np.r_[_slab(-0.02, 0.02), behind], X, 0.07) is None

@@ -361,3 +361,74 @@ def test_the_oblique_band_is_validated():
 
     with pytest.raises(ConfigError, match="fallback.oblique_band_deg"):
         PlannerConfig(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
+
+
+def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_fingers():
+    """A side grasp across the box's depth (5 cm along the camera's line of sight), set
+    1.5 cm toward the seen face: the planner moves it back toward the middle of the seen
+    face and the space guessed behind it (by at most ``max_centring``); not when off."""
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.filtering import FilterConfig
+
+    d = PartDictionary.load(DEFAULT_DICTIONARY)
+    cloud = single_view(BOX)[0]        # the +x face and the top of a 5 x 8 x 12 cm box
+    X = np.eye(4)
+    X[:3, 0], X[:3, 2] = [1.0, 0, 0], [0, 1.0, 0]    # closing along x, approaching along +y
+    X[:3, 1] = np.cross(X[:3, 2], X[:3, 0])
+    X[:3, 3] = [0.015, 0.0, 0.06]
+    got = {}
+    for clearance in (0.01, None):
+        p = GraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),),
+                                          filtering=FilterConfig(centring_clearance=clearance)))
+        p.generator = lambda o: [GraspCandidate(X, 0.09, 0, 0.1, 0.1, method="part")]
+        p.fallbacks = []
+        cands, status = p.plan(cloud)
+        assert status.code == PLANNED and len(cands) == 1
+        got[clearance] = cands[0]
+    moved, kept = got[0.01], got[None]
+    np.testing.assert_allclose(kept.X_WG, X)
+    assert kept.centred == 0.0 and kept.width == 0.09
+    assert moved.centred == pytest.approx(-0.01)     # toward the middle, bounded
+    np.testing.assert_allclose(moved.X_WG[:3, 3], X[:3, 3] + [-0.01, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(moved.X_WG[:3, :3], X[:3, :3])
+    assert moved.width >= 0.09
+
+
+@pytest.mark.parametrize("second_look, expected", [(True, "bar-pinch"), (False, "part")])
+def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess_go_first(
+        poc_learner, second_look, expected):
+    """A poor part grasp (fit 0.35) passes; a geometric grasp is found only on the seen
+    points (like a bar pinch whose slot beside a handle the unseen guess fills) and
+    collides only with that guess. With the second look it goes first, marked."""
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.planning import FallbackConfig
+
+    cloud = single_view(BOX)[0]
+    p = GraspPlanner(poc_learner.dictionary_,
+                     PlannerConfig(view_points=(tuple(CAMERA),),
+                                   fallback=FallbackConfig(second_look=second_look)))
+    X = np.eye(4)
+    X[:3, :3] = np.diag([1.0, -1.0, -1.0])     # top-down
+    X[:3, 3] = [0.0, 0.0, 0.1]
+    seen_unseen = []
+
+    def filt(cands, pts, k, unseen=None):       # the geometric grasp hits the guess only
+        return FilterResult([c for c in cands if unseen is None or c.method == "part"][:k],
+                            [])
+
+    def slot_finder(obs):
+        seen_unseen.append(len(obs.unseen))
+        return [] if len(obs.unseen) else [GraspCandidate(X, 0.05, -1, 0.0, 0.0,
+                                                          method="bar-pinch")]
+
+    p.filter.filter = filt
+    p.generator = lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")]
+    p.fallbacks = [slot_finder]
+    cands, status = p.plan(cloud)
+    assert status.code == PLANNED and status.chosen_method == expected
+    assert cands[0].unseen_ignored == (expected == "bar-pinch")
+    assert all(not k.unseen_ignored for k in cands if k.method == "part")
+    # The generators saw the guess first; the second look asked them again without it.
+    assert seen_unseen[0] > 0 and (seen_unseen[1:] == [0]) == second_look

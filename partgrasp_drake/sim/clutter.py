@@ -216,6 +216,7 @@ def clear_table(scene, settler, world: ClutterWorld, seed: int, scene_index: int
                "n_segments": plan.get("n_segments"), "clearance": plan.get("clearance"),
                "chosen_method": plan.get("chosen_method"), "prototype": best.get("prototype"),
                "score": best.get("score"), "lowered": best.get("lowered"),
+               "centred": best.get("centred"), "unseen_ignored": best.get("unseen_ignored"),
                "X_WG": None if plan["X_WG"] is None else np.asarray(plan["X_WG"]).tolist(),
                "width": best.get("width"), "lift_height": result.lift_height,
                "disturbed": result.disturbed, "camera_eye": plan.get("camera_eye"),
