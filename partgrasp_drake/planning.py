@@ -7,9 +7,9 @@ voxel averaging, what each camera saw), runs the configured generator
 (``filtering``) against the same observation and the static scene.
 ``systems.planner.PartGraspPlanner`` is this in a Drake ``LeafSystem``.
 
-Facts about the world come in the ``PlannerConfig`` (the table, the
-gripper, the executor's motion, the workspace) or, for the cameras, with
-each plan; ``systems.planner.planner_config_for`` derives them from a
+Facts about the world come in the ``PlannerConfig`` (``planner_config``: the
+table, the gripper, the executor's motion, the workspace) or, for the cameras,
+with each plan; ``systems.planner.planner_config_for`` derives them from a
 ``SceneConfig``.
 """
 
@@ -17,158 +17,25 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 
 import numpy as np
 
-from ._config import from_mapping
-from .baselines import BaselineConfig
 from .contacts import (centred_opening, contact_angle, lever_arm,  # noqa: F401 (API)
                        lever_arms, lowered_pose, pad_coverage)
 from .dictionary import PartDictionary
-from .errors import ConfigError
-from .filtering import FilterConfig, GraspFilter, StaticScene
-from .generators import LEARNED, METHODS, make_generator
+from .filtering import GraspFilter, StaticScene
+from .generators import LEARNED, make_generator
 from .ranking import FallbackConfig, RankingConfig  # noqa: F401 (re-exported)
-from .gripper import DEFAULT_GRIPPER, GripperModel
-from .matching import MatchingConfig
 from ._plan_warmup import warm_up
-from .observation import ObservationConfig, ObservedCloud, observe
-from .schedule import SequencerConfig
-from .segmentation import SegmentationConfig, split_observation
-from .transforms import make_pose
-from .unseen import UnseenConfig, guess_view_point, unseen_points
+from .observation import ObservedCloud, observe
+from .planner_config import (INVALID_INPUT, NO_GRASP, PLANNED,  # noqa: F401 (re-exported)
+                             PlannerConfig, PlannerStatus, StaticModel, Workspace,
+                             planner_config_from_mapping)
+from .segmentation import split_observation
+from .unseen import guess_view_point, unseen_points
 
 log = logging.getLogger(__name__)
-
-PLANNED, NO_GRASP, INVALID_INPUT = "planned", "no_grasp", "invalid_input"
-
-
-@dataclass
-class Workspace:
-    """The box of W in which the object may be; points outside it are ignored (metres)."""
-
-    #: Centre of the box; None: above the table's centre, (0, 0, table_z) (0 without a table).
-    center: tuple[float, float, float] | None = None
-    half_extents: tuple[float, float, float] = (0.6, 0.6, 0.6)
-
-    def box(self, table_z: float | None) -> tuple[np.ndarray, np.ndarray]:
-        c = np.asarray(self.center if self.center is not None
-                       else (0.0, 0.0, table_z or 0.0), float)
-        h = np.asarray(self.half_extents, float)
-        return c - h, c + h
-
-
-@dataclass
-class StaticModel:
-    """A model of the static scene, welded to W at ``translation`` and ``rpy_deg``."""
-
-    model: str
-    translation: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    rpy_deg: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-    def X_WM(self) -> np.ndarray:
-        return make_pose(self.translation, rpy=np.radians(self.rpy_deg))
-
-
-@dataclass
-class PlannerConfig:
-    """How the planner plans (lengths in metres), and what it knows of the world."""
-
-    #: part (the dictionary's prototypes) | per-example | whole-object | antipodal | centroid
-    method: str = "part"
-    # -- the world -------------------------------------------------------------------------
-    #: The gripper that executes the grasps.
-    gripper: GripperModel = DEFAULT_GRIPPER
-    #: The executor's motion: safe height and pre-grasp distance are checked for collisions.
-    motion: SequencerConfig = field(default_factory=SequencerConfig)
-    #: World height of the table top: points at or below it are not the object (None: no
-    #: table).
-    table_z: float | None = 0.0
-    #: The static scene for the gripper's collision check (e.g. the table model); empty:
-    #: a slab with its top at ``table_z``.
-    static_models: list[StaticModel] = field(default_factory=list)
-    workspace: Workspace = field(default_factory=Workspace)
-    #: Camera positions in W, used when the camera poses do not come with the cloud.
-    view_points: tuple[tuple[float, float, float], ...] = ()
-    # -- the method ------------------------------------------------------------------------
-    observation: ObservationConfig = field(default_factory=ObservationConfig)
-    matching: MatchingConfig = field(default_factory=MatchingConfig)
-    baselines: BaselineConfig = field(default_factory=BaselineConfig)
-    filtering: FilterConfig = field(default_factory=FilterConfig)
-    fallback: FallbackConfig = field(default_factory=FallbackConfig)
-    #: The guess of the space the cameras could not see (for the filter and the ranking).
-    unseen: UnseenConfig = field(default_factory=UnseenConfig)
-    ranking: RankingConfig = field(default_factory=RankingConfig)
-    #: Clutter: plan on one segment (object) of the cloud at a time, the rest obstacles.
-    segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
-    #: Length of the ranked, filtered candidate list.
-    max_candidates: int = 5
-    #: Check the gripper's Drake model against the static scene with SceneGraph queries.
-    check_static_scene: bool = True
-
-    def validate(self, where: str = "planner") -> None:
-        """Raises ``ConfigError`` naming the field when a value is out of range."""
-        if self.method not in METHODS:
-            raise ConfigError(f"{where}.method: expected one of {list(METHODS)}, "
-                              f"got {self.method!r}")
-        if self.max_candidates < 1:
-            raise ConfigError(f"{where}.max_candidates: expected >= 1, got {self.max_candidates}")
-        views = np.asarray(self.view_points, float)
-        if views.size and (views.ndim != 2 or views.shape[1] != 3):
-            raise ConfigError(f"{where}.view_points: expected a list of [x, y, z]")
-        if not np.all(np.asarray(self.workspace.half_extents, float) > 0):
-            raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
-        for name, sub in (("gripper", self.gripper), ("motion", self.motion),
-                          ("observation", self.observation), ("fallback", self.fallback),
-                          ("ranking", self.ranking), ("segmentation", self.segmentation)):
-            try:
-                sub.validate(f"{where}.{name}")
-            except ValueError as e:
-                raise ConfigError(str(e)) from None
-
-
-def planner_config_from_mapping(data, where: str = "planner") -> PlannerConfig:
-    """A ``PlannerConfig`` from a mapping (e.g. YAML), with errors naming the field."""
-    return from_mapping(PlannerConfig, data, where)
-
-
-@dataclass(frozen=True)
-class PlannerStatus:
-    """What the planner did: ``code`` is planned, no_grasp or invalid_input."""
-
-    code: str
-    message: str
-    n_points: int = 0                   # observed object points, voxel-averaged
-    n_candidates: int = 0               # before filtering
-    rejections: dict = field(default_factory=dict)   # reason -> count
-    planning_ms: float = 0.0
-    n_input: int = 0                    # points in the cloud as given
-    n_object_points: int = 0            # finite, in the workspace, above the table
-    #: Lowest and highest corner of the observed object points' box (None: none seen).
-    bounds_min: tuple | None = None
-    bounds_max: tuple | None = None
-    #: Where the camera positions came from: camera_poses (port), config, estimated (blind:
-    #: guessed from the cloud, ``unseen.guess_view_point``) or none.
-    view_source: str = "none"
-    #: The generator of the chosen grasp (a method name; "" when none).
-    chosen_method: str = ""
-    #: Clutter (segmentation on): segments found, planned on, and the chosen one's
-    #: clearance to its nearest neighbour (m; None: not segmented or alone).
-    n_segments: int = 0
-    segments_planned: int = 0
-    clearance: float | None = None
-
-    def to_dict(self) -> dict:
-        return {"code": self.code, "message": self.message, "n_points": self.n_points,
-                "n_candidates": self.n_candidates, "rejections": dict(self.rejections),
-                "planning_ms": self.planning_ms, "n_input": self.n_input,
-                "n_object_points": self.n_object_points,
-                "bounds_min": None if self.bounds_min is None else list(self.bounds_min),
-                "bounds_max": None if self.bounds_max is None else list(self.bounds_max),
-                "view_source": self.view_source, "chosen_method": self.chosen_method,
-                "n_segments": self.n_segments, "segments_planned": self.segments_planned,
-                "clearance": self.clearance}
 
 
 def points_array(cloud) -> np.ndarray:
