@@ -97,9 +97,17 @@ def learning_section(lines, check_shipped: bool):
     OUT.mkdir(parents=True, exist_ok=True)
     fresh = d.save(OUT / "default_dictionary.npz", compact=True)
     same = fresh.read_bytes() == DEFAULT_DICTIONARY.read_bytes()
-    if check_shipped and not same:
-        sys.exit("the shipped default dictionary differs from the one learned now: "
-                 "run `make dictionary`")
+    # On another CPU (other OpenBLAS kernels) the rebuild agrees closely, not bit for bit
+    # (tests/test_default_dictionary.py); the figures then show the shipped dictionary.
+    from sklearn.metrics import adjusted_rand_score
+
+    from partgrasp_drake.dictionary import PartDictionary
+    shipped = PartDictionary.load(DEFAULT_DICTIONARY)
+    ari = 1.0 if same else adjusted_rand_score(d.labels, shipped.labels)
+    if check_shipped and not same and (len(shipped) != len(d) or ari < 0.9):
+        sys.exit(f"the shipped default dictionary differs from the one learned now "
+                 f"({len(shipped)} against {len(d)} prototypes, adjusted Rand index "
+                 f"{ari:.2f}): run `make dictionary`")
     t = learner.timings_
     n, k = len(learner.candidates_), len(d)
     types = Counter(p.grasp_type for p in d.prototypes)
@@ -113,7 +121,15 @@ def learning_section(lines, check_shipped: bool):
               f"clustering {t['clustering']:.1f} s (total {total:.0f} s). The shipped "
               f"`partgrasp_drake/data/default_dictionary.npz` "
               f"({DEFAULT_DICTIONARY.stat().st_size / 1e6:.1f} MB) is "
-              f"{'byte-identical to' if same else 'NOT the same as'} this run's.", ""]
+              + ("byte-identical to this run's." if same else
+                 f"not byte-identical to this run's: {len(shipped)} prototypes against "
+                 f"{k}, the clusters agreeing to an adjusted Rand index of {ari:.2f} "
+                 "(OpenBLAS picks its kernels per processor, and the k-means of the "
+                 "normalized cut settles slightly differently from an embedding 1e-12 "
+                 "away). The figures below show the shipped dictionary, the one the "
+                 "planners use."), ""]
+    if not same:
+        d = shipped
     FIGS.mkdir(parents=True, exist_ok=True)
     pages = -(-k // 24)
     names = []
@@ -356,7 +372,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                    - res["whole-object"]["per_group"]["hard"]["success_rate"])
         pe = (f"; `per-example` {_rate(res['per-example']['per_group']['hard'])}"
               if "per-example" in res else "; `per-example` not run in this page's run")
-        lines += ["", f"The paper's claim on the part-only group: `part` is {abs(d):.0f} points "
+        lines += ["", f"The paper's claim on the part-only group: `part` is {abs(d):.1f} points "
                   f"{'above' if d >= 0 else 'below'} `whole-object` (goal ≥ 10 above: "
                   f"{'met' if d >= 10 else 'NOT met'}){pe}."]
     lines += ["", "Failures by reason:", ""]
