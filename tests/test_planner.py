@@ -395,20 +395,24 @@ def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_f
     assert moved.width >= 0.09
 
 
-@pytest.mark.parametrize("second_look, expected", [(True, "bar-pinch"), (False, "part")])
+@pytest.mark.parametrize("second_look, judged, expected", [
+    (True, False, "bar-pinch"), (False, False, "part"),
+    (True, True, "part")])      # contacts judged (clutter's options): no second look
 def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess_go_first(
-        poc_learner, second_look, expected):
+        poc_learner, second_look, judged, expected):
     """A poor part grasp (fit 0.35) passes; a geometric grasp is found only on the seen
     points (like a bar pinch whose slot beside a handle the unseen guess fills) and
     collides only with that guess. With the second look it goes first, marked."""
     from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.filtering import FilterConfig, FilterResult
     from partgrasp_drake.planning import FallbackConfig
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_,
                      PlannerConfig(view_points=(tuple(CAMERA),),
-                                   fallback=FallbackConfig(second_look=second_look)))
+                                   fallback=FallbackConfig(second_look=second_look),
+                                   filtering=FilterConfig(
+                                       max_contact_angle_deg=25.0 if judged else None)))
     X = np.eye(4)
     X[:3, :3] = np.diag([1.0, -1.0, -1.0])     # top-down
     X[:3, 3] = [0.0, 0.0, 0.1]
@@ -431,4 +435,34 @@ def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess
     assert cands[0].unseen_ignored == (expected == "bar-pinch")
     assert all(not k.unseen_ignored for k in cands if k.method == "part")
     # The generators saw the guess first; the second look asked them again without it.
-    assert seen_unseen[0] > 0 and (seen_unseen[1:] == [0]) == second_look
+    assert seen_unseen[0] > 0 and (0 in seen_unseen) == (expected == "bar-pinch")
+
+
+def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
+    """Where the moved grasp fails the filter, it is opened where it is; where that fails
+    too, it stays as planned."""
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+
+    p = GraspPlanner(PartDictionary.load(DEFAULT_DICTIONARY), PlannerConfig())
+    X = np.eye(4)
+    X[:3, 0], X[:3, 2] = [1.0, 0, 0], [0, 1.0, 0]    # closing along x of W, approach +y
+    X[:3, 1] = np.cross(X[:3, 2], X[:3, 0])
+    X[:3, 3] = [0.0, 0.0, 0.05]
+    g = np.mgrid[-0.05:0.03:0.003, -0.02:0.02:0.003, 0.04:0.06:0.003].reshape(3, -1).T
+    k = GraspCandidate(X, 0.07, 0, 0.1, 0.1, method="part")
+    for passes, moved, opened in ((lambda X, w: True, True, True),
+                                  (lambda X, w: abs(X[0, 3]) < 1e-12, False, True),
+                                  (lambda X, w: False, False, False)):
+        p.filter.check = lambda X, w, obstacles, unseen=None, f=passes: None if f(X, w) \
+            else "collision_at_grasp"
+        got = p._centred(k, g, g, None)
+        assert (got.centred != 0.0) == moved and (got.width > k.width) == opened
+        if moved:
+            assert got.centred == pytest.approx(-0.01)
+            np.testing.assert_allclose(got.X_WG[:3, 3], [-0.01, 0.0, 0.05])
+        elif opened:   # opened where it is, for the far end (5 cm) and 1 cm: the stroke
+            np.testing.assert_array_equal(got.X_WG, X)
+            assert got.width == pytest.approx(min(p.config.gripper.stroke, 0.12))
+        else:
+            assert got is k
