@@ -139,6 +139,7 @@ def lowered_pose(X_WG, width: float, body, passes, tip_height: float, table_z,
             return X, float(d)
     return None
 
+
 def centred_opening(points, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
                     clearance: float = 0.01, max_shift: float = 0.01,
                     min_points: int = 3) -> tuple[float, float] | None:
