@@ -90,6 +90,21 @@ class FilterConfig:
     centring_clearance: float | None = 0.01
     max_centring: float = 0.01
 
+    def validate(self, where: str = "filtering") -> None:
+        """Raises ValueError naming the field when a value is out of range."""
+        for name in ("margin", "max_points_in_gripper", "min_points_between_pads",
+                     "max_repairs", "tip_clearance", "max_unseen_in_gripper",
+                     "max_lowering", "max_centring", "centring_clearance"):
+            v = getattr(self, name)
+            if v is not None and not v >= 0:
+                raise ValueError(f"{where}.{name}: expected >= 0, got {v}")
+        a, c = self.max_contact_angle_deg, self.min_pad_coverage
+        if a is not None and not 0 < a <= 90:
+            raise ValueError(f"{where}.max_contact_angle_deg: expected in (0, 90] degrees or "
+                             f"null, got {a}")
+        if c is not None and not 0 <= c <= 1:
+            raise ValueError(f"{where}.min_pad_coverage: expected in [0, 1] or null, got {c}")
+
 
 def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
     """Points inside ``box`` (in G) swept by s * direction, s in [0, length], grown by margin.

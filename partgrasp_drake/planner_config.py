@@ -101,7 +101,8 @@ class PlannerConfig:
         if not np.all(np.asarray(self.workspace.half_extents, float) > 0):
             raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
         for name, sub in (("gripper", self.gripper), ("motion", self.motion),
-                          ("observation", self.observation), ("fallback", self.fallback),
+                          ("observation", self.observation), ("filtering", self.filtering),
+                          ("fallback", self.fallback),
                           ("ranking", self.ranking), ("segmentation", self.segmentation)):
             try:
                 sub.validate(f"{where}.{name}")

@@ -466,3 +466,16 @@ def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
             assert got.width == pytest.approx(min(p.config.gripper.stroke, 0.12))
         else:
             assert got is k
+
+
+@pytest.mark.parametrize("field, value", [
+    ("margin", -0.001), ("max_unseen_in_gripper", -1), ("max_lowering", -0.01),
+    ("centring_clearance", -0.01), ("max_centring", float("nan")),
+    ("max_contact_angle_deg", 0.0), ("max_contact_angle_deg", 120.0),
+    ("min_pad_coverage", 1.5)])
+def test_a_filter_value_out_of_range_is_a_config_error_naming_it(field, value):
+    from partgrasp_drake.filtering import FilterConfig
+
+    PlannerConfig(filtering=FilterConfig(centring_clearance=None)).validate()  # None: off
+    with pytest.raises(ConfigError, match=rf"^planner\.filtering\.{field}: expected"):
+        PlannerConfig(filtering=FilterConfig(**{field: value})).validate()
