@@ -69,6 +69,11 @@ def camera_positions(camera_poses) -> np.ndarray:
     return p
 
 
+def _pose_key(k) -> tuple:
+    """What makes two candidates the same grasp: generator, pose and opening."""
+    return k.method, np.asarray(k.X_WG, float).tobytes(), float(k.width)
+
+
 class GraspPlanner:
     """Plans grasps on clouds with one prepared generator and filter (see the module doc).
 
@@ -226,6 +231,13 @@ class GraspPlanner:
         return (replace(result, accepted=[k for _, _, k in ranked][:c.max_candidates]),
                 ranked[0][0] if ranked else None)
 
+    def _geometric(self, obs, com):
+        """The geometric generators' grasps on ``obs``, ranked (``_rank``) and scaled by
+        ``FallbackConfig.weight`` behind ``max_score``: behind the good part fits."""
+        fb = self.config.fallback
+        extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
+        return [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
+
     def _second_look(self, obs, candidates, obstacles, result, com):
         """``result`` with the grasps that are not poor and pass the filter without the
         unseen space put first (``FallbackConfig.second_look``), marked
@@ -234,12 +246,13 @@ class GraspPlanner:
         c, fb = self.config, self.config.fallback
         hidden, obs.unseen = obs.unseen, np.zeros((0, 3))
         try:
-            extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
+            extra = self._geometric(obs, com)
         finally:
             obs.unseen = hidden
-        extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
-        good = sorted((k for k in candidates + extra if not fb.poor(k)),
-                      key=lambda k: k.rank_key)
+        # A grasp proposed both times is filtered (and listed) once.
+        known = {_pose_key(k) for k in candidates}
+        good = sorted((k for k in candidates + [g for g in extra if _pose_key(g) not in known]
+                       if not fb.poor(k)), key=lambda k: k.rank_key)
         relaxed = self.filter.filter(good, obstacles, c.max_candidates, None) if good else None
         if relaxed is None or not relaxed.accepted:
             return result
@@ -310,10 +323,9 @@ class GraspPlanner:
         def join(candidates):
             # Geometric grasps join in, ranked behind the good part fits, all through the
             # same filter.
-            extra = self._rank([g for gen in self.fallbacks for g in gen(obs)], com)
-            extra = [replace(g, rank_key=fb.max_score + fb.weight * g.rank_key) for g in extra]
             return sorted([replace(k, rank_key=k.rank_key + 1.0) if poor(k) else k
-                           for k in candidates + extra], key=lambda k: k.rank_key)
+                           for k in candidates + self._geometric(obs, com)],
+                          key=lambda k: k.rank_key)
 
         joined = False
         if self.fallbacks and (not result.accepted or poor(result.accepted[0])):

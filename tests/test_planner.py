@@ -479,3 +479,22 @@ def test_a_filter_value_out_of_range_is_a_config_error_naming_it(field, value):
     PlannerConfig(filtering=FilterConfig(centring_clearance=None)).validate()  # None: off
     with pytest.raises(ConfigError, match=rf"^planner\.filtering\.{field}: expected"):
         PlannerConfig(filtering=FilterConfig(**{field: value})).validate()
+
+
+def test_a_grasp_proposed_with_and_without_the_unseen_guess_is_listed_once(poc_learner):
+    """The second look asks the geometric generators again; a grasp they propose both
+    times (the guess did not matter to them) is one candidate, not two."""
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+
+    p = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
+    X = np.eye(4)
+    X[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    X[:3, 3] = [0.0, 0.0, 0.1]
+    p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(
+        [c for c in cands if unseen is None or c.method == "part"][:k], [])
+    p.generator = lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")]
+    p.fallbacks = [lambda o: [GraspCandidate(X, 0.05, -1, 0.0, 0.0, method="top-down")]]
+    cands, status = p.plan(single_view(BOX)[0])
+    assert status.chosen_method == "top-down" and cands[0].unseen_ignored
+    assert [k.method for k in cands] == ["top-down", "part"]
