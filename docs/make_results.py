@@ -254,6 +254,7 @@ HARD = dict(camera="random", pad_friction=0.5)
 #: The baselines of the transfer table (per-example: every training candidate a template).
 BASELINES = ("whole-object", "antipodal", "centroid", "per-example")
 TARGETS = {"easy": 0.97, "hard": 0.90, "irregular": 0.90}
+LEARNED_ONLY = "learned only"   # row label suffix: the geometric fallback off
 
 
 def _rate(s) -> str:
@@ -287,6 +288,39 @@ def _chosen_generators(paths, labels, groups) -> list[str]:
     return out
 
 
+def _paired(path_a, path_b, group: str = "hard") -> tuple[int, int, float]:
+    """Trials of ``group`` only A holds, only B holds, and the two-sided sign test's p."""
+    from scipy.stats import binomtest
+
+    def load(p):
+        rows = [json.loads(x) for x in p.read_text().splitlines() if x.strip()]
+        return {(r["object"], r["trial"]): r["success"] for r in rows
+                if "object" in r and r["group"] == group}
+    a, b = load(path_a), load(path_b)
+    keys = a.keys() & b.keys()
+    only_a = sum(a[k] and not b[k] for k in keys)
+    only_b = sum(b[k] and not a[k] for k in keys)
+    n = only_a + only_b
+    return only_a, only_b, (binomtest(only_a, n).pvalue if n else 1.0)
+
+
+def _paired_claim(paths, res) -> list[str]:
+    """The part-only group, part against whole-object, paired trial by trial, with the
+    geometric fallback and with the dictionaries alone."""
+    out = []
+    for suffix, what in (("", "as planned (geometric fallback on)"),
+                         (f", {LEARNED_ONLY}", "with the dictionaries alone "
+                                               "(`fallback.methods: []` for both)")):
+        a, b = f"part{suffix}", f"whole-object{suffix}"
+        if a in paths and b in paths and "hard" in res[a]["per_group"]:
+            only_a, only_b, p = _paired(paths[a], paths[b])
+            out.append(f"- {what}: `part` {_rate(res[a]['per_group']['hard'])}, "
+                       f"`whole-object` {_rate(res[b]['per_group']['hard'])}; only `part` "
+                       f"held {only_a} trials, only `whole-object` {only_b} (sign test "
+                       f"p = {p:.2f}).")
+    return ["", "Paired on the same part-only trials:", ""] + out if out else []
+
+
 def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                      baseline_trials: dict | None = None):
     """Every method under the hard protocol, pose given and blind, per group.
@@ -299,6 +333,9 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                                                              DEFAULT_DICTIONARY)]
     runs = [(label, method, blind, path, None) for label, method, blind, path in runs]
     runs += [(m, m, False, DEFAULT_DICTIONARY, None) for m in baselines]
+    # The paper's claim with the geometric fallback off for both: the dictionaries alone.
+    runs += [(f"{m}, {LEARNED_ONLY}", m, False, DEFAULT_DICTIONARY,
+              {"fallback": {"methods": []}}) for m in ("part", "whole-object")]
     if _fpfh_available():
         from partgrasp_drake.dictionary import PartDictionary
         from partgrasp_drake.learning import PartDictionaryLearner
@@ -362,6 +399,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                       f"{'met' if r >= 0.8 else 'NOT met'})")
     lines += ["Targets with the camera pose given: " + "; ".join(checks) + ".", ""]
     worse = [(label, g) for label in res if label not in ("part", "part, blind", "part (FPFH)")
+             and LEARNED_ONLY not in label
              for g in groups
              if res[label]["per_group"][g]["success_rate"] > part["per_group"][g]["success_rate"]]
     lines.append("`part` is at least every baseline on every group." if not worse else
@@ -375,6 +413,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
         lines += ["", f"The paper's claim on the part-only group: `part` is {abs(d):.1f} points "
                   f"{'above' if d >= 0 else 'below'} `whole-object` (goal ≥ 10 above: "
                   f"{'met' if d >= 10 else 'NOT met'}){pe}."]
+        lines += _paired_claim(paths, res)
     lines += ["", "Failures by reason:", ""]
     for label, sm in res.items():
         lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in

@@ -155,6 +155,37 @@ def centred_opening(points, X_WG, width: float, gripper: GripperModel = DEFAULT_
     of G), up to the stroke either side, count. The shift is at most ``max_shift`` (the
     guess behind is coarse) and the opening at most the stroke.
     """
+    span = _span_between(points, X_WG, gripper, min_points)
+    if span is None:
+        return None
+    lo, hi = span
+    shift = float(np.clip((lo + hi) / 2, -max_shift, max_shift))
+    opening = float(min(gripper.stroke, max(width, 2 * (max(hi - shift, shift - lo)
+                                                        + clearance))))
+    if abs(shift) < 1e-3 and opening < width + 1e-3:
+        return None
+    return shift, opening
+
+
+def fits_between(points, X_WG, gripper: GripperModel = DEFAULT_GRIPPER,
+                 clearance: float = 0.01, max_shift: float = 0.01,
+                 min_points: int = 3) -> bool:
+    """Whether the fingers, moved by at most ``max_shift`` along the closing line and
+    opened up to the stroke, can pass ``clearance`` clear of both ends of the body
+    ``points`` between them (counted as in ``centred_opening``); True when too few points
+    lie there to say. A body seen reaching the stroke's ends (a 14 cm lip or lamp shade
+    seen from one side) is at least as wide as the hand opens."""
+    span = _span_between(points, X_WG, gripper, min_points)
+    if span is None:
+        return True
+    lo, hi = span
+    shift = float(np.clip((lo + hi) / 2, -max_shift, max_shift))
+    return max(hi - shift, shift - lo) + clearance <= gripper.stroke / 2 + 1e-9
+
+
+def _span_between(points, X_WG, gripper, min_points):
+    """``(lo, hi)``: the extent along x of G of ``points`` within the fingers' depth (y)
+    and length (z), up to the stroke either side; None with fewer than ``min_points``."""
     X_WG = np.asarray(X_WG, float)
     p_G = (np.asarray(points, float).reshape(-1, 3) - X_WG[:3, 3]) @ X_WG[:3, :3]
     half = gripper.stroke / 2
@@ -163,13 +194,7 @@ def centred_opening(points, X_WG, width: float, gripper: GripperModel = DEFAULT_
         (np.abs(p_G[:, 0]) <= half)
     if keep.sum() < min_points:
         return None
-    lo, hi = float(p_G[keep, 0].min()), float(p_G[keep, 0].max())
-    shift = float(np.clip((lo + hi) / 2, -max_shift, max_shift))
-    opening = float(min(gripper.stroke, max(width, 2 * (max(hi - shift, shift - lo)
-                                                        + clearance))))
-    if abs(shift) < 1e-3 and opening < width + 1e-3:
-        return None
-    return shift, opening
+    return float(p_G[keep, 0].min()), float(p_G[keep, 0].max())
 
 
 def lever_arm(X_WG, com) -> float:

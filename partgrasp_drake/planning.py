@@ -21,8 +21,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from .contacts import (centred_opening, contact_angle, lever_arm,  # noqa: F401 (API)
-                       lever_arms, lowered_pose, pad_coverage)
+from .contacts import (centred_opening, contact_angle, fits_between,  # noqa: F401 (API)
+                       lever_arm, lever_arms, lowered_pose, pad_coverage)
 from .dictionary import PartDictionary
 from .filtering import GraspFilter, StaticScene
 from .generators import LEARNED, make_generator
@@ -256,7 +256,14 @@ class GraspPlanner:
         relaxed = self.filter.filter(good, obstacles, c.max_candidates, None) if good else None
         if relaxed is None or not relaxed.accepted:
             return result
-        first = [replace(k, unseen_ignored=True) for k in relaxed.accepted]
+        # Without the guess behind, the body seen between the fingers must at least
+        # leave them room: one seen reaching the stroke's ends continues out of sight.
+        f = c.filtering
+        first = [replace(k, unseen_ignored=True) for k in relaxed.accepted
+                 if fits_between(obs.points, k.X_WG, c.gripper, f.centring_clearance or 0.0,
+                                 f.max_centring)]
+        if not first:
+            return result
         return replace(result, accepted=(first + result.accepted)[:c.max_candidates])
 
     def _lower_all(self, accepted, body, obstacles, unseen_all, seen=None):
@@ -323,7 +330,7 @@ class GraspPlanner:
         def join(candidates):
             # Geometric grasps join in, ranked behind the good part fits, all through the
             # same filter.
-            return sorted([replace(k, rank_key=k.rank_key + 1.0) if poor(k) else k
+            return sorted([replace(k, rank_key=k.rank_key + fb.penalty(k)) if poor(k) else k
                            for k in candidates + self._geometric(obs, com)],
                           key=lambda k: k.rank_key)
 

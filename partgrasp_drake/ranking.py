@@ -40,15 +40,31 @@ class FallbackConfig:
     #: only, without the contact judgement: not in clutter, where the unseen space
     #: stands for the neighbours' hidden sides too.
     second_look: bool = True
+    #: Added to a poor grasp's rank key when geometric grasps join in (1.0 puts it behind
+    #: every grasp that is not), and ``oblique_penalty`` more when it closes obliquely:
+    #: the poor are not equally poor. On the novel set's part-only objects the poor
+    #: grasps chosen held 24 of 26 times when poor for a lever of 5-16 cm or a fit just
+    #: above ``max_score``, and 0 of 3 when they closed obliquely, where an oblique part
+    #: grasp had gone ahead of a level pinch poor only for its lever.
+    poor_penalty: float = 1.0
+    oblique_penalty: float = 1.0
 
-    def poor(self, k) -> bool:
-        """Whether candidate ``k`` fits badly, levers too long or closes obliquely."""
-        if k.score > self.max_score or k.lever_arm > self.max_lever_arm:
-            return True
+    def oblique(self, k) -> bool:
+        """Whether candidate ``k`` closes along a line tilted into ``oblique_band_deg``."""
         if self.oblique_band_deg is None:
             return False
         tilt = np.degrees(np.arcsin(min(1.0, abs(float(np.asarray(k.X_WG)[2, 0])))))
         return self.oblique_band_deg[0] < tilt < self.oblique_band_deg[1]
+
+    def poor(self, k) -> bool:
+        """Whether candidate ``k`` fits badly, levers too long or closes obliquely."""
+        return k.score > self.max_score or k.lever_arm > self.max_lever_arm or self.oblique(k)
+
+    def penalty(self, k) -> float:
+        """What is added to ``k``'s rank key when geometric grasps join in."""
+        if not self.poor(k):
+            return 0.0
+        return self.poor_penalty + (self.oblique_penalty if self.oblique(k) else 0.0)
 
     def validate(self, where: str = "fallback") -> None:
         bad = [m for m in self.methods if m in LEARNED or m not in METHODS]
@@ -58,6 +74,10 @@ class FallbackConfig:
                              f"got {bad}")
         if not self.max_lever_arm > 0:
             raise ValueError(f"{where}.max_lever_arm: expected > 0 m, got {self.max_lever_arm}")
+        for name in ("poor_penalty", "oblique_penalty"):
+            v = getattr(self, name)
+            if not v >= 0:
+                raise ValueError(f"{where}.{name}: expected >= 0, got {v}")
         band = self.oblique_band_deg
         if band is not None and not (len(band) == 2 and 0 <= band[0] <= band[1] <= 90):
             raise ValueError(f"{where}.oblique_band_deg: expected [low, high] degrees with "

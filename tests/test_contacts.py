@@ -4,7 +4,7 @@ fingers on the body between them (contacts.py)."""
 import numpy as np
 import pytest
 
-from partgrasp_drake.contacts import centred_opening, widest_section_drop
+from partgrasp_drake.contacts import centred_opening, fits_between, widest_section_drop
 from partgrasp_drake.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.transforms import make_pose
 
@@ -145,3 +145,17 @@ def test_the_opening_stays_within_the_stroke_and_far_points_do_not_count():
     # Points beyond the fingers' depth (y of G: a neighbour beside them) do not count.
     behind = _slab(-0.05, 0.0) + [0, 0.0, 0.15]
     assert centred_opening(np.r_[_slab(-0.02, 0.02), behind], X, 0.07) is None
+
+
+def test_a_body_leaving_the_fingers_room_fits_between_them_one_filling_the_stroke_does_not():
+    X = _side_on()
+    sign = X[0, 0]
+    assert fits_between(_slab(-0.03, 0.03) * [sign, 1, 1], X)          # 6 cm + 1 cm a side
+    assert not fits_between(_slab(-0.05, 0.05) * [sign, 1, 1], X)      # 10 cm: no room
+    assert not fits_between(_slab(-0.08, 0.08) * [sign, 1, 1], X)      # seen beyond reach
+    # 9 cm, 1 cm off-centre: fits only if the fingers may move that 1 cm.
+    off = _slab(-0.035, 0.055) * [sign, 1, 1]
+    assert fits_between(off, X, max_shift=0.01) and not fits_between(off, X, max_shift=0.0)
+    assert fits_between(off, X, clearance=0.0, max_shift=0.0)
+    # Too few points between the fingers to say: it does not object.
+    assert fits_between(np.zeros((2, 3)) + X[:3, 3], X)

@@ -356,11 +356,45 @@ def test_a_part_grasp_closing_obliquely_lets_level_grasps_in(poc_learner, tilt_d
     assert ("top-down" in [c.method for c in cands]) == (expected == "top-down")
 
 
+@pytest.mark.parametrize("oblique_penalty, expected", [(1.0, "top-down"), (0.0, "part")])
+def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_lever(
+        poc_learner, oblique_penalty, expected):
+    """Both poor: a part grasp tilted 45 deg (fit 0.1) and a level geometric grasp whose
+    closing line passes 8 cm from the centre of mass. The oblique one goes last unless
+    its extra penalty is 0 (then its better rank key wins, as before)."""
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.planning import FallbackConfig
+    from partgrasp_drake.transforms import make_pose
+
+    cloud = single_view(BOX)[0]
+    fb = FallbackConfig(oblique_penalty=oblique_penalty)
+    p = GraspPlanner(poc_learner.dictionary_,
+                     PlannerConfig(view_points=(tuple(CAMERA),), fallback=fb))
+    p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(list(cands[:k]), [])
+    obs, _ = p.observe(cloud)
+    com = obs.points.mean(axis=0)
+    tilted = make_pose(com, rpy=(np.pi, np.radians(45.0), 0.0))
+    levered = make_pose(com + [0.0, 0.08, 0.0], rpy=(np.pi, 0.0, 0.0))  # closing along x
+    p.generator = lambda o: [GraspCandidate(tilted, 0.05, 0, 0.1, 0.1, method="part")]
+    p.fallbacks = [lambda o: [GraspCandidate(levered, 0.05, -1, 0.0, 0.0,
+                                             method="top-down")]]
+    cands, status = p.plan(cloud)
+    assert status.chosen_method == expected, status
+    assert all(fb.poor(k) for k in cands) and {k.method for k in cands} == {"part",
+                                                                             "top-down"}
+    top = next(k for k in cands if k.method == "top-down")
+    assert top.lever_arm > fb.max_lever_arm and not fb.oblique(top)
+
+
 def test_the_oblique_band_is_validated():
     from partgrasp_drake.planning import FallbackConfig
 
     with pytest.raises(ConfigError, match="fallback.oblique_band_deg"):
         PlannerConfig(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
+    for name in ("poor_penalty", "oblique_penalty"):
+        with pytest.raises(ConfigError, match=rf"fallback\.{name}: expected >= 0"):
+            PlannerConfig(fallback=FallbackConfig(**{name: -1.0})).validate()
 
 
 def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_fingers():
@@ -436,6 +470,39 @@ def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess
     assert all(not k.unseen_ignored for k in cands if k.method == "part")
     # The generators saw the guess first; the second look asked them again without it.
     assert seen_unseen[0] > 0 and (0 in seen_unseen) == (expected == "bar-pinch")
+
+
+@pytest.mark.parametrize("vertical", [False, True])
+def test_the_second_look_keeps_out_grasps_whose_seen_body_fills_the_opening(poc_learner,
+                                                                            vertical):
+    """As above, but the grasp found on the seen points alone either closes across the
+    box's 5 cm side from above (room for the fingers: it goes first) or closes vertically
+    across its 12 cm height from the side (the seen face reaches both ends of the stroke:
+    the body goes on out of sight, so the poor part grasp stays first)."""
+    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.contacts import fits_between
+    from partgrasp_drake.filtering import FilterResult
+
+    cloud = single_view(BOX)[0]
+    p = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
+    X = np.eye(4)
+    if vertical:    # closing along z of W, approaching along -x of W (toward the seen face)
+        X[:3, 0], X[:3, 1], X[:3, 2] = [0, 0, 1.0], [0, 1.0, 0], [-1.0, 0, 0]
+        X[:3, 3] = [0.0, 0.0, 0.06]
+    else:           # top-down, closing along x of W
+        X[:3, :3] = np.diag([1.0, -1.0, -1.0])
+        X[:3, 3] = [0.0, 0.0, 0.1]
+    obs, _ = p.observe(cloud)
+    assert fits_between(obs.points, X, p.config.gripper) == (not vertical)
+    p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(
+        [c for c in cands if unseen is None or c.method == "part"][:k], [])
+    p.generator = lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")]
+    p.fallbacks = [lambda o: [] if len(o.unseen) else [
+        GraspCandidate(X, 0.05 if not vertical else 0.11, -1, 0.0, 0.0, method="bar-pinch")]]
+    cands, status = p.plan(cloud)
+    assert status.code == PLANNED
+    assert status.chosen_method == ("part" if vertical else "bar-pinch")
+    assert any(k.unseen_ignored for k in cands) == (not vertical)
 
 
 def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
