@@ -249,21 +249,19 @@ class GraspPlanner:
             extra = self._geometric(obs, com)
         finally:
             obs.unseen = hidden
-        # A grasp proposed both times is filtered (and listed) once.
+        # A grasp proposed both times is filtered (and listed) once. Without the guess
+        # behind, the body seen between the fingers must at least leave them room: one
+        # seen reaching the stroke's ends goes on out of sight (a lip, a lamp shade).
         known = {_pose_key(k) for k in candidates}
+        f = c.filtering
         good = sorted((k for k in candidates + [g for g in extra if _pose_key(g) not in known]
-                       if not fb.poor(k)), key=lambda k: k.rank_key)
+                       if not fb.poor(k) and fits_between(
+                           obs.points, k.X_WG, c.gripper, f.centring_clearance or 0.0,
+                           f.max_centring)), key=lambda k: k.rank_key)
         relaxed = self.filter.filter(good, obstacles, c.max_candidates, None) if good else None
         if relaxed is None or not relaxed.accepted:
             return result
-        # Without the guess behind, the body seen between the fingers must at least
-        # leave them room: one seen reaching the stroke's ends continues out of sight.
-        f = c.filtering
-        first = [replace(k, unseen_ignored=True) for k in relaxed.accepted
-                 if fits_between(obs.points, k.X_WG, c.gripper, f.centring_clearance or 0.0,
-                                 f.max_centring)]
-        if not first:
-            return result
+        first = [replace(k, unseen_ignored=True) for k in relaxed.accepted]
         return replace(result, accepted=(first + result.accepted)[:c.max_candidates])
 
     def _lower_all(self, accepted, body, obstacles, unseen_all, seen=None):
