@@ -327,9 +327,9 @@ class GraspPlanner:
 
         def join(candidates):
             # Geometric grasps join in, ranked behind the good part fits, all through the
-            # same filter.
-            return sorted([replace(k, rank_key=k.rank_key + fb.penalty(k)) if poor(k) else k
-                           for k in candidates + self._geometric(obs, com)],
+            # same filter; the poor go behind those that are not (``fb.penalty``).
+            scored = [(k, fb.penalty(k)) for k in candidates + self._geometric(obs, com)]
+            return sorted([replace(k, rank_key=k.rank_key + d) if d else k for k, d in scored],
                           key=lambda k: k.rank_key)
 
         joined = False
