@@ -266,6 +266,12 @@ def _fpfh_available() -> bool:
     return "dissimilarity" in PartDictionaryLearner().get_params()
 
 
+def _records(path) -> list[dict]:
+    """The trial records of a results file (its header line left out)."""
+    rows = [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
+    return [r for r in rows if "object" in r]
+
+
 def _chosen_generators(paths, labels, groups) -> list[str]:
     """Lines of a table: for the planners ``labels``, which generator proposed the grasp
     that was executed (``chosen_method`` of the trial records), and how often it worked."""
@@ -275,8 +281,7 @@ def _chosen_generators(paths, labels, groups) -> list[str]:
            "| planner | generator | " + " | ".join(groups) + " | all |",
            "|---|---|" + "---|" * (len(groups) + 1)]
     for label in labels:
-        rows = [json.loads(x) for x in paths[label].read_text().splitlines() if x.strip()]
-        rows = [r for r in rows if "object" in r]
+        rows = _records(paths[label])
         for m in sorted({r.get("chosen_method") or "none" for r in rows}):
             sel = [r for r in rows if (r.get("chosen_method") or "none") == m]
 
@@ -293,9 +298,8 @@ def _paired(path_a, path_b, group: str = "hard") -> tuple[int, int, float]:
     from scipy.stats import binomtest
 
     def load(p):
-        rows = [json.loads(x) for x in p.read_text().splitlines() if x.strip()]
-        return {(r["object"], r["trial"]): r["success"] for r in rows
-                if "object" in r and r["group"] == group}
+        return {(r["object"], r["trial"]): r["success"] for r in _records(p)
+                if r["group"] == group}
     a, b = load(path_a), load(path_b)
     keys = a.keys() & b.keys()
     only_a = sum(a[k] and not b[k] for k in keys)

@@ -158,10 +158,8 @@ def centred_opening(points, X_WG, width: float, gripper: GripperModel = DEFAULT_
     span = _span_between(points, X_WG, gripper, min_points)
     if span is None:
         return None
-    lo, hi = span
-    shift = float(np.clip((lo + hi) / 2, -max_shift, max_shift))
-    opening = float(min(gripper.stroke, max(width, 2 * (max(hi - shift, shift - lo)
-                                                        + clearance))))
+    shift, needed = _centred(span, clearance, max_shift)
+    opening = float(min(gripper.stroke, max(width, needed)))
     if abs(shift) < 1e-3 and opening < width + 1e-3:
         return None
     return shift, opening
@@ -176,11 +174,15 @@ def fits_between(points, X_WG, gripper: GripperModel = DEFAULT_GRIPPER,
     lie there to say. A body seen reaching the stroke's ends (a 14 cm lip or lamp shade
     seen from one side) is at least as wide as the hand opens."""
     span = _span_between(points, X_WG, gripper, min_points)
-    if span is None:
-        return True
+    return span is None or _centred(span, clearance, max_shift)[1] <= gripper.stroke + 2e-9
+
+
+def _centred(span, clearance, max_shift) -> tuple[float, float]:
+    """``(shift, opening)``: the shift along x (at most ``max_shift``) toward the middle
+    of ``span`` = (lo, hi) and the opening that clears both its ends by ``clearance``."""
     lo, hi = span
     shift = float(np.clip((lo + hi) / 2, -max_shift, max_shift))
-    return max(hi - shift, shift - lo) + clearance <= gripper.stroke / 2 + 1e-9
+    return shift, 2 * (max(hi - shift, shift - lo) + clearance)
 
 
 def _span_between(points, X_WG, gripper, min_points):
