@@ -55,8 +55,9 @@ library-demos: install
 # docs/results.md and its figures (learns the library again, runs the novel-set and clutter
 # trials; records in out/results/ are resumed). The counts are those of the committed page:
 # 10 trials per object for the main transfer rows, 5 for three baselines, 2 per curve point,
-# 100 packed and 100 pile clutter scenes. Hours on 2 cores from scratch.
-RESULTS_FLAGS ?= --only library learning transfer curves clutter --transfer-trials 10 \
+# 100 packed and 100 pile clutter scenes; the robustness rows (seed 1, pad friction) at 10.
+# From scratch about 50 min on the 2-core machine of the tenth session (3x that on older ones).
+RESULTS_FLAGS ?= --only library learning transfer robustness curves clutter --transfer-trials 10 \
 	--fewer-trials centroid=5 per-example=5 "part (FPFH)=5" --curve-trials 2 \
 	--clutter-scenes 100 --clutter-scenes-pile 100 --clutter-screenshot figures/clutter_packed.png
 results: install

@@ -12,9 +12,11 @@
 5. Transfer under the hard protocol (random camera, pads at friction 0.5), with and
    without the camera pose: the part planner against every baseline, per group, with
    the hand-designed ceilings (``examples/novel/ceilings.json``).
-6. The paper's Fig. 1 measured (success against ROI scale, on the novel set and on
+6. Robustness: the rows that carry the targets on held-out placements and cameras
+   (seed 1), and ``part`` at other pad frictions.
+7. The paper's Fig. 1 measured (success against ROI scale, on the novel set and on
    training objects), and success against dictionary size and number of demonstrations.
-7. Clutter: clearing packed and piled tables of 5 objects, part against antipodal
+8. Clutter: clearing packed and piled tables of 5 objects, part against antipodal
    (``examples/clutter/objects.yaml``; ``--splice --only clutter`` rewrites just that
    section of the page).
 
@@ -442,6 +444,89 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
     return res
 
 
+#: Held-out placements and cameras (seed 1): the rows that carry the targets, again.
+REPLICATION = (("part", "part", False), ("part, blind", "part", True),
+               ("whole-object", "whole-object", False))
+#: Pad friction of the simulated gripper for the sensitivity rows (0.5 is the protocol's).
+FRICTIONS = (0.3, 0.5, 1.0)
+
+
+def robustness_section(lines, trials: int, workers: int, transfer: dict | None = None):
+    """The transfer rows that carry the targets on placements and cameras none of the
+    page's other runs use (seed 1), and ``part`` at other pad frictions (seed 0)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.sim.evaluate import Protocol, evaluate
+
+    def run(tag, method, seed, **protocol):
+        path = OUT / f"robust_{tag}.jsonl"
+        return path, evaluate(DEFAULT_DICTIONARY, NOVEL, trials, seed, method, path,
+                              resume=True, workers=workers, protocol=Protocol(**protocol))
+
+    seed1 = {label: run("seed1_" + label.replace(", ", "_"), method, 1,
+                        **{**HARD, "blind": blind})
+             for label, method, blind in REPLICATION}
+    groups = list(seed1["part"][1]["per_group"])
+    lines += ["## Robustness: other placements, other pad friction", "",
+              "The rows that carry the targets, run again on placements and cameras that no "
+              "other run of this page uses (`--seed 1`, the hard protocol, "
+              f"{trials} trials per object), beside the seed-0 rows of the transfer table:",
+              "", "| planner | seed | " + " | ".join(groups) + " | all |",
+              "|---|---|" + "---|" * (len(groups) + 1)]
+    for label, (_, sm) in seed1.items():
+        if transfer and label in transfer:
+            t = transfer[label]
+            lines.append(f"| {label} | 0 | " + " | ".join(_rate(t["per_group"][g])
+                                                          for g in groups)
+                         + f" | {_rate(t)} |")
+        lines.append(f"| {label} | 1 | " + " | ".join(_rate(sm["per_group"][g])
+                                                      for g in groups) + f" | {_rate(sm)} |")
+    part, whole = seed1["part"], seed1["whole-object"]
+    lines.append("")
+    if "hard" in groups:
+        only_a, only_b, p = _paired(part[0], whole[0])
+        d = 100 * (part[1]["per_group"]["hard"]["success_rate"]
+                   - whole[1]["per_group"]["hard"]["success_rate"])
+        lines += [f"Seed 1, part-only group: `part` {abs(d):.1f} points "
+                  f"{'above' if d >= 0 else 'below'} `whole-object`; paired, only `part` "
+                  f"held {only_a} trials, only `whole-object` {only_b} (sign test "
+                  f"p = {p:.2f}).", ""]
+    lines += ["`part` (camera pose given, seed 0) with the gripper's pads and fingers at "
+              "other friction in the simulated world (`--pad-friction MU`; the planner is "
+              "not told):", "", "| pad friction | " + " | ".join(groups) + " | all |",
+              "|---|" + "---|" * (len(groups) + 1)]
+    by_mu = {}
+    for mu in FRICTIONS:
+        if mu == HARD["pad_friction"] and transfer and "part" in transfer:
+            by_mu[mu] = transfer["part"]
+        else:
+            by_mu[mu] = run(f"mu{mu:g}_part", "part", 0, camera="random",
+                            pad_friction=mu)[1]
+        sm = by_mu[mu]
+        lines.append(f"| {mu:g} | " + " | ".join(_rate(sm["per_group"][g]) for g in groups)
+                     + f" | {_rate(sm)} |")
+    lines.append("")
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for g, marker in zip(groups, "osD^v"):
+        ys = [100 * by_mu[mu]["per_group"][g]["success_rate"] for mu in FRICTIONS]
+        err = [[100 * (by_mu[mu]["per_group"][g]["success_rate"]
+                       - by_mu[mu]["per_group"][g]["wilson_95"][0]) for mu in FRICTIONS],
+               [100 * (by_mu[mu]["per_group"][g]["wilson_95"][1]
+                       - by_mu[mu]["per_group"][g]["success_rate"]) for mu in FRICTIONS]]
+        ax.errorbar(FRICTIONS, ys, yerr=err, marker=marker, capsize=3, label=g)
+    ax.set_xlabel("pad friction μ (simulated world)")
+    ax.set_ylabel("success (%), 95 % interval")
+    ax.set_ylim(0, 105)
+    ax.legend(fontsize=8)
+    ax.set_title("part, default dictionary, random camera, seed 0", fontsize=9)
+    fig.savefig(FIGS / "pad_friction.png", dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    lines += ["![Success against pad friction](figures/pad_friction.png)", ""]
+
+
 ROI_SCALES = (0.5, 1.0, 2.5)
 DICT_SIZES = (10,)
 DEMO_FRACTIONS = (0.25,)
@@ -718,7 +803,8 @@ def main(argv=None) -> int:
                          "'part (FPFH)'=5 (default: --transfer-trials for all)")
     ap.add_argument("--only", nargs="*", default=None,
                     help="only these sections (library learning success noise transfer "
-                         "curves clutter); the others are left out of the page")
+                         "robustness curves clutter); the others are left out of the "
+                         "page")
     ap.add_argument("--clutter-scenes", type=int, default=100,
                     help="scenes per layout and planner of the clutter section")
     ap.add_argument("--clutter-scenes-pile", type=int, default=None,
@@ -753,11 +839,14 @@ def main(argv=None) -> int:
         write_text_atomic(DOCS / "results.md", splice(old, section, CLUTTER_BEGIN, CLUTTER_END))
         print(f"wrote the clutter section of {DOCS / 'results.md'}")
         return 0
+    done = {}  # results a later section reads
     sections = {
         "library": lambda: library_section(lines),
         "learning": lambda: learning_section(lines, not args.no_check),
-        "transfer": lambda: transfer_section(lines, args.transfer_trials, args.workers,
-                                             tuple(args.baselines), fewer),
+        "transfer": lambda: done.update(transfer=transfer_section(
+            lines, args.transfer_trials, args.workers, tuple(args.baselines), fewer)),
+        "robustness": lambda: robustness_section(lines, args.transfer_trials, args.workers,
+                                                 done.get("transfer")),
         "curves": lambda: curves_section(lines, args.curve_trials, args.workers),
         "clutter": lambda: clutter_section(lines, clutter_counts, args.workers,
                                            args.clutter_screenshot),
