@@ -17,10 +17,14 @@ class FallbackConfig:
 
     #: Generators added when the best accepted part grasp fits worse than ``max_score``,
     #: or has gravity's lever arm about its closing line longer than ``max_lever_arm``,
-    #: or none is accepted. On the novel set no grasp of fit cost above 0.3 succeeded,
-    #: and handle grasps closing across a lever of 7-12 cm slipped at pad friction 0.5.
+    #: or none is accepted. Handle grasps closing across a lever of 7-12 cm slipped at
+    #: pad friction 0.5. ``max_score`` is calibrated on the training library's 81 objects
+    #: (hard protocol, 3 trials each): 220, 224, 224 and 225 of 243 lifted at 0.3, 0.25,
+    #: 0.2 and 0.15, a plateau whose middle is taken. Part fits of cost 0.2-0.3 are
+    #: worse bets than the geometric grasps that join in: on the novel set's part-only
+    #: objects they held 28 of 44 times (two seeds), the geometric grasps 134 of 140.
     methods: tuple[str, ...] = ("antipodal", "top-down", "edge-pinch", "bar-pinch")
-    max_score: float = 0.3
+    max_score: float = 0.2
     max_lever_arm: float = 0.05
     #: ... or closes along a line tilted from level by an angle in this band (degrees;
     #: None: any tilt). Walls, rims, posts and handles present vertical or level surfaces;

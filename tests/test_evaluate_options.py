@@ -25,3 +25,35 @@ def test_an_unknown_option_names_its_field(options, field):
 def test_the_evaluation_planner_gets_the_options():
     p = make_planner(None, "antipodal", options={"max_candidates": 2})
     assert p.config.max_candidates == 2
+
+
+def test_a_run_with_other_planner_defaults_does_not_resume_a_results_file(tmp_path,
+                                                                          monkeypatch):
+    """The run header names the planner's effective configuration: a file made before a
+    default changed is refused, not continued with trials planned another way."""
+    from partgrasp_drake.ranking import FallbackConfig
+    from partgrasp_drake.sim.evaluate import config_digests
+    from partgrasp_drake.sim.results import ResultsFile
+
+    before = config_digests("part")
+    assert config_digests("part") == before  # deterministic
+    assert config_digests("part", {"max_candidates": 2}) != before
+    assert config_digests("antipodal") != before
+    path = tmp_path / "r.jsonl"
+    sink = ResultsFile(path, {"command": "evaluate", **before})
+    sink.append({"object": "o", "trial": 0, "success": True})
+    sink.close()
+    import partgrasp_drake.systems.planner as P
+    made = P.planner_config_for
+
+    def with_other_default(*args, **kw):  # as if FallbackConfig's default had changed
+        config = made(*args, **kw)
+        config.fallback = FallbackConfig(max_score=FallbackConfig().max_score + 0.1)
+        return config
+    monkeypatch.setattr(P, "planner_config_for", with_other_default)
+    after = config_digests("part")
+    assert after["planner_config_sha256"] != before["planner_config_sha256"]
+    assert after["scene_config_sha256"] == before["scene_config_sha256"]
+    with pytest.raises(ConfigError, match="planner_config_sha256"):
+        ResultsFile(path, {"command": "evaluate", **after}, resume=True)
+    assert len(ResultsFile(path, {"command": "evaluate", **before}, resume=True).records) == 1

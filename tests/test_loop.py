@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from partgrasp_drake.cli import main
+from partgrasp_drake.ranking import FallbackConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 LAMP = "package://partgrasp_drake/objects/novel/table_lamp.sdf"
@@ -19,10 +20,11 @@ def dict_path(poc_learner, tmp_path_factory):
 
 
 @pytest.mark.sim
-def test_a_novel_object_is_lifted_by_a_part(dict_path, capsys):
+def test_a_novel_object_is_lifted_by_a_part(capsys):
     # The lamp's shade is 20 cm wide and its base 18 cm: only the pole can be grasped.
-    assert main(["simulate", "--dictionary", str(dict_path), "--object", LAMP,
-                 "--object-pose", "0.01 -0.02 40"]) == 0
+    # The shipped dictionary (the proof of concept's four objects fit the pole too
+    # loosely for a part grasp to go ahead of the geometric ones).
+    assert main(["simulate", "--object", LAMP, "--object-pose", "0.01 -0.02 40"]) == 0
     record = json.loads(capsys.readouterr().out)
     assert record["success"], record
     assert record["lift_height"] > 0.10
@@ -30,7 +32,8 @@ def test_a_novel_object_is_lifted_by_a_part(dict_path, capsys):
     # The camera's pose reached the planner through its camera_poses port.
     assert record["plan"]["view_source"] == "camera_poses"
     best = record["plan"]["best"]
-    assert best["prototype"] >= 0 and best["score"] < 0.3
+    assert record["plan"]["chosen_method"] == "part"
+    assert best["prototype"] >= 0 and best["score"] <= FallbackConfig().max_score
     # The grasp is on the pole: below the shade, above the base.
     z = best["X_WG"][2][3]
     assert 0.05 < z < 0.17

@@ -14,6 +14,7 @@ from partgrasp_drake import PartGraspPlanner
 from partgrasp_drake.errors import ConfigError
 from partgrasp_drake.gripper import GripperModel
 from partgrasp_drake.planning import GraspPlanner
+from partgrasp_drake.ranking import FallbackConfig
 from partgrasp_drake.systems.planner import (INVALID_INPUT, NO_GRASP, PLANNED, CameraPoseList,
                                              PlannerConfig, planner_config_from_mapping)
 
@@ -126,10 +127,12 @@ def test_camera_poses_port_is_what_visibility_uses(poc_learner, via_collector):
     cloud, _ = single_view(CYLINDER)
     told = PartGraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),)))
     wrong = PartGraspPlanner(d, PlannerConfig(view_points=((-0.45, 0.0, 0.45),)))
-    no_guess = PlannerConfig()
+    # Parts alone for the fit costs compared below (geometric grasps, score 0, would join
+    # in ahead of a poor fit).
+    no_guess = PlannerConfig(fallback=FallbackConfig(methods=()))
     no_guess.unseen.guess_view_when_blind = False
     blind = PartGraspPlanner(d, no_guess)
-    guessing = PartGraspPlanner(d, PlannerConfig())
+    guessing = PartGraspPlanner(d, PlannerConfig(fallback=FallbackConfig(methods=())))
     _, s_told, c_told, _, _ = _diagram(told, cloud)
     _, s_port, c_port, _, _ = _diagram(wrong, cloud, [camera_pose()], via_collector)
     _, s_blind, c_blind, _, _ = _diagram(blind, cloud)

@@ -27,6 +27,7 @@ from .._io import write_json_atomic
 from .._progress import progress
 from ..errors import ConfigError
 from ..object_sets import load_objects_file
+from .evaluate import config_digests
 from .results import ResultsFile, file_sha256
 from .runner import process_cache, run_tasks
 from .stats import wilson_interval
@@ -172,7 +173,8 @@ def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: 
                           f"objects, asked for {objects_per_scene} per scene")
     run = {"command": "evaluate-clutter", "seed": seed, "layout": layout, "planner": planner,
            "objects_per_scene": objects_per_scene, "objects_sha256": file_sha256(objects_path),
-           "protocol": asdict(protocol), "planner_options": CLUTTER_OPTIONS}
+           "protocol": asdict(protocol), "planner_options": CLUTTER_OPTIONS,
+           **config_digests(planner, CLUTTER_OPTIONS)}
     if planner in LEARNED:
         dictionary_path = dictionary_path or DEFAULT_DICTIONARY
         PartDictionary.load(dictionary_path)  # fail now, with a clear message

@@ -37,7 +37,7 @@ from .._io import write_json_atomic
 from .._progress import progress
 from ..errors import ConfigError
 from ..object_sets import EvalObject, load_objects_file
-from .results import ResultsFile, file_sha256
+from .results import ResultsFile, config_sha256, file_sha256
 from .runner import process_cache, run_tasks
 from .stats import format_summary, summarize, wilson_interval  # noqa: F401 (re-exported)
 
@@ -113,6 +113,18 @@ def apply_options(config, options: dict | None, where: str = "planner"):
         else:
             setattr(config, key, value)
     return config
+
+
+def config_digests(method: str, options=None) -> dict:
+    """Hashes of the planner's effective configuration (its defaults, the evaluation
+    scene's facts, ``options``) and of the simulated scene's defaults, for ``run``: a
+    results file is resumed only by a run whose defaults are the same."""
+    from ..systems.planner import planner_config_for
+    from ..systems.scene_config import SceneConfig
+
+    return {"planner_config_sha256": config_sha256(
+                apply_options(planner_config_for(SceneConfig(), method), options)),
+            "scene_config_sha256": config_sha256(SceneConfig())}
 
 
 def make_planner(dictionary_path, method: str, blind: bool = False, options=None):
@@ -235,6 +247,7 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
         run["planner_options"] = planner_options
         from ..planning import PlannerConfig
         apply_options(PlannerConfig(), planner_options).validate()  # a bad option fails now
+    run.update(config_digests(planner, planner_options))
     if planner in LEARNED:
         if dictionary_path is None:  # the shipped default
             from ..dictionary import DEFAULT_DICTIONARY

@@ -1,7 +1,8 @@
 """JSON-lines results of long runs: one complete record per line, resumable, never mixed.
 
 Every record carries ``run``: the parameters that made it (seed, planner,
-hashes of the input files, ...). ``ResultsFile(path, run, resume)`` refuses
+hashes of the input files and of the planner's and the scene's effective
+configurations, ...). ``ResultsFile(path, run, resume)`` refuses
 an existing file unless resuming, and refuses to resume a file made with
 other parameters, so that two runs are never mixed. A torn last line (the run
 was killed mid-write) is dropped; a complete last record without its newline
@@ -28,6 +29,15 @@ def file_sha256(path) -> str:
         for block in iter(lambda: f.read(1 << 20), b""):
             h.update(block)
     return h.hexdigest()
+
+
+def config_sha256(config) -> str:
+    """SHA-256 of a configuration dataclass's fields (nested; Drake's config structs by
+    their repr), to name it in ``run``: a run made with other defaults is another run."""
+    from dataclasses import asdict
+
+    text = json.dumps(asdict(config), sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def read_records(path) -> list[dict]:
