@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast fuzz demo bench dictionary library-demos results clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration clean
 
 install: $(STAMP)
 
@@ -62,6 +62,11 @@ RESULTS_FLAGS ?= --only library learning transfer robustness curves clutter --tr
 	--clutter-scenes 100 --clutter-scenes-pile 100 --clutter-screenshot figures/clutter_packed.png
 results: install
 	$(BIN)/python docs/make_results.py $(RESULTS_FLAGS)
+
+# docs/calibration.md: FallbackConfig.max_score calibrated on the training library's 81
+# objects (4 values x 243 trials, about 18 min on 2 cores; records in out/calibration/).
+calibration: install
+	$(BIN)/python docs/calibrate_fallback.py
 
 bench: install
 	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json

@@ -257,6 +257,11 @@ HARD = dict(camera="random", pad_friction=0.5)
 BASELINES = ("whole-object", "antipodal", "centroid", "per-example")
 TARGETS = {"easy": 0.97, "hard": 0.90, "irregular": 0.90}
 LEARNED_ONLY = "learned only"   # row label suffix: the geometric fallback off
+#: The fit threshold before the eleventh session's calibration (docs/calibration.md): a row
+#: with it beside the default, so that the change is measured in the same tables.
+EARLIER = "part, max_score 0.3"
+EARLIER_OPTIONS = {"fallback": {"max_score": 0.3}}
+ABLATIONS = (LEARNED_ONLY, EARLIER)
 
 
 def _rate(s) -> str:
@@ -310,6 +315,15 @@ def _paired(path_a, path_b, group: str = "hard") -> tuple[int, int, float]:
     return only_a, only_b, (binomtest(only_a, n).pvalue if n else 1.0)
 
 
+def _gains(path_new, path_old, groups) -> str:
+    """Per group, the trials only the new run held and only the old one held."""
+    parts = []
+    for g in groups:
+        new, old, p = _paired(path_new, path_old, g)
+        parts.append(f"{g} +{new} / −{old}")
+    return "; ".join(parts)
+
+
 def _paired_claim(paths, res) -> list[str]:
     """The part-only group, part against whole-object, paired trial by trial, with the
     geometric fallback and with the dictionaries alone."""
@@ -342,6 +356,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
     # The paper's claim with the geometric fallback off for both: the dictionaries alone.
     runs += [(f"{m}, {LEARNED_ONLY}", m, False, DEFAULT_DICTIONARY,
               {"fallback": {"methods": []}}) for m in ("part", "whole-object")]
+    runs.append((EARLIER, "part", False, DEFAULT_DICTIONARY, EARLIER_OPTIONS))
     if _fpfh_available():
         from partgrasp_drake.dictionary import PartDictionary
         from partgrasp_drake.learning import PartDictionaryLearner
@@ -404,11 +419,19 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
         checks.append(f"blind `hard` {100 * r:.0f} % (target ≥ 80 %: "
                       f"{'met' if r >= 0.8 else 'NOT met'})")
     lines += ["Targets with the camera pose given: " + "; ".join(checks) + ".", ""]
+    def held(label, g, n):  # successes of a row on the group's first n trials per object
+        return sum(r["success"] for r in _records(paths[label])
+                   if r["group"] == g and r["trial"] < n)
+
+    # On the trials both rows ran: a baseline of 5 trials per object is compared with
+    # `part`'s first 5 (the same placements and cameras), not with all 10.
     worse = [(label, g) for label in res if label not in ("part", "part, blind", "part (FPFH)")
-             and LEARNED_ONLY not in label
+             and not any(a in label for a in ABLATIONS)
              for g in groups
-             if res[label]["per_group"][g]["success_rate"] > part["per_group"][g]["success_rate"]]
-    lines.append("`part` is at least every baseline on every group." if not worse else
+             if held(label, g, n_trials[label])
+             > held("part", g, min(n_trials[label], n_trials["part"]))]
+    lines.append("`part` is at least every baseline on every group, on the trials both ran."
+                 if not worse else
                  "`part` is below a baseline on: " + ", ".join(f"{g} ({label})"
                                                                 for label, g in worse) + ".")
     if "hard" in groups:
@@ -420,6 +443,11 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
                   f"{'above' if d >= 0 else 'below'} `whole-object` (goal ≥ 10 above: "
                   f"{'met' if d >= 10 else 'NOT met'}){pe}."]
         lines += _paired_claim(paths, res)
+    if EARLIER in paths:
+        lines += ["", f"The fit threshold against the earlier one (`{EARLIER}`: "
+                  "`fallback.max_score` 0.3, the default before the calibration of "
+                  "[calibration.md](calibration.md)), paired: "
+                  + _gains(paths["part"], paths[EARLIER], groups) + "."]
     lines += ["", "Failures by reason:", ""]
     for label, sm in res.items():
         lines.append(f"- {label}: " + (", ".join(f"{r} {n}" for r, n in
@@ -445,8 +473,9 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
 
 
 #: Held-out placements and cameras (seed 1): the rows that carry the targets, again.
-REPLICATION = (("part", "part", False), ("part, blind", "part", True),
-               ("whole-object", "whole-object", False))
+REPLICATION = (("part", "part", False, None), ("part, blind", "part", True, None),
+               ("whole-object", "whole-object", False, None),
+               (EARLIER, "part", False, EARLIER_OPTIONS))
 #: Pad friction of the simulated gripper for the sensitivity rows (0.5 is the protocol's).
 FRICTIONS = (0.3, 0.5, 1.0)
 
@@ -461,14 +490,15 @@ def robustness_section(lines, trials: int, workers: int, transfer: dict | None =
     from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
-    def run(tag, method, seed, **protocol):
+    def run(tag, method, seed, options=None, **protocol):
         path = OUT / f"robust_{tag}.jsonl"
         return path, evaluate(DEFAULT_DICTIONARY, NOVEL, trials, seed, method, path,
-                              resume=True, workers=workers, protocol=Protocol(**protocol))
+                              resume=True, workers=workers, protocol=Protocol(**protocol),
+                              planner_options=options)
 
-    seed1 = {label: run("seed1_" + label.replace(", ", "_"), method, 1,
-                        **{**HARD, "blind": blind})
-             for label, method, blind in REPLICATION}
+    seed1 = {label: run("seed1_" + label.replace(", ", "_").replace(" ", ""), method, 1,
+                        options, **{**HARD, "blind": blind})
+             for label, method, blind, options in REPLICATION}
     groups = list(seed1["part"][1]["per_group"])
     lines += ["## Robustness: other placements, other pad friction", "",
               "The rows that carry the targets, run again on placements and cameras that no "
@@ -494,6 +524,9 @@ def robustness_section(lines, trials: int, workers: int, transfer: dict | None =
                   f"{'above' if d >= 0 else 'below'} `whole-object`; paired, only `part` "
                   f"held {only_a} trials, only `whole-object` {only_b} (sign test "
                   f"p = {p:.2f}).", ""]
+    if EARLIER in seed1:
+        lines += [f"Seed 1, the fit threshold against the earlier one (`{EARLIER}`), "
+                  "paired: " + _gains(part[0], seed1[EARLIER][0], groups) + ".", ""]
     lines += ["`part` (camera pose given, seed 0) with the gripper's pads and fingers at "
               "other friction in the simulated world (`--pad-friction MU`; the planner is "
               "not told):", "", "| pad friction | " + " | ".join(groups) + " | all |",
@@ -587,17 +620,23 @@ def curves_section(lines, trials: int, workers: int):
             PartDictionaryLearner(random_state=0, **kw).fit(demos).dictionary_.save(path)
         return path
 
-    def run(tag, path, objects, method="part"):
+    def run(tag, path, objects, method="part", options=None):
         return evaluate(path, objects, trials, 0, method, OUT / f"curve_{tag}.jsonl",
-                        resume=True, workers=workers, protocol=protocol)
+                        resume=True, workers=workers, protocol=protocol,
+                        planner_options=options)
 
+    # The dictionaries alone too (no geometric fallback): what the paper's figure is about.
+    alone = {"fallback": {"methods": []}}
     roi = []
     for sc in ROI_SCALES:
         path = DEFAULT_DICTIONARY if sc == 1.0 else learned(f"roi{sc:g}", rois=_scaled_rois(sc))
         roi.append((f"{sc:g}×", run(f"roi{sc:g}_novel", path, NOVEL),
-                    run(f"roi{sc:g}_train", path, train)))
+                    run(f"roi{sc:g}_train", path, train),
+                    run(f"roi{sc:g}_novel_learnedonly", path, NOVEL, options=alone)))
     roi.append(("whole object", run("whole_novel", DEFAULT_DICTIONARY, NOVEL, "whole-object"),
-                run("whole_train", DEFAULT_DICTIONARY, train, "whole-object")))
+                run("whole_train", DEFAULT_DICTIONARY, train, "whole-object"),
+                run("whole_novel_learnedonly", DEFAULT_DICTIONARY, NOVEL, "whole-object",
+                    alone)))
     sizes = [(k, run(f"k{k}_novel", learned(f"k{k}", n_clusters=k), NOVEL)) for k in DICT_SIZES]
     from partgrasp_drake.dictionary import PartDictionary
     default_run = roi[ROI_SCALES.index(1.0)][1]  # the default dictionary's point
@@ -628,22 +667,30 @@ def curves_section(lines, trials: int, workers: int):
               "always; each scale learns its own dictionary from the library; the far end is "
               "the whole-object planner. Training objects: one per library family.", "",
               "| ROI scale | novel: easy | novel: hard | novel: irregular | novel: all "
-              "| training objects |", "|---|---|---|---|---|---|"]
-    for label, nov, tr in roi:
+              "| training objects | novel, learned only: hard | novel, learned only: all |",
+              "|---|---|---|---|---|---|---|---|"]
+    for label, nov, tr, lo in roi:
         g = nov["per_group"]
         lines.append(f"| {label} | " + " | ".join(_rate(g[x]) if x in g else "–"
                                                  for x in ("easy", "hard", "irregular"))
-                     + f" | {_rate(nov)} | {_rate(tr)} |")
-    rates = [100 * n["success_rate"] for _, n, _ in roi]
+                     + f" | {_rate(nov)} | {_rate(tr)} | "
+                     + (_rate(lo["per_group"]["hard"]) if "hard" in lo["per_group"] else "–")
+                     + f" | {_rate(lo)} |")
+    rates = [100 * n["success_rate"] for _, n, _, _ in roi]
     peak = int(np.argmax(rates))
     shape = ("an inverted U (best at an intermediate scale, as the paper predicts)"
              if 0 < peak < len(rates) - 1 and rates[peak] > max(rates[0], rates[-1])
              else "no inverted U (the paper predicts one: best at intermediate part sizes)")
     best = [roi[k][0] for k, r in enumerate(rates) if r == rates[peak]]
+    alone_rates = [100 * lo["success_rate"] for _, _, _, lo in roi]
+    alone_peak = int(np.argmax(alone_rates))
+    alone_best = [roi[k][0] for k, r in enumerate(alone_rates) if r == alone_rates[alone_peak]]
     lines += ["", f"On the novel set the curve shows {shape}; best at "
               f"{' and '.join(best)}{' (a tie)' if len(best) > 1 else ''} "
-              f"({rates[peak]:.0f} %). Intervals at {trials} trials per object are wide: "
-              "read differences inside them as none.", "",
+              f"({rates[peak]:.0f} %). With the dictionaries alone (`fallback.methods: []`) "
+              f"best at {' and '.join(alone_best)} ({alone_rates[alone_peak]:.0f} %). "
+              f"Intervals at {trials} trials per object are wide: read differences inside "
+              "them as none.", "",
               "| prototypes | novel: all | hard |", "|---|---|---|"]
     for k, sm in sizes:
         lines.append(f"| {k} | {_rate(sm)} | "
@@ -662,9 +709,10 @@ def curves_section(lines, trials: int, workers: int):
         ax.errorbar(xs, ys, yerr=err, marker=marker, capsize=3, label=label)
 
     xs = list(range(len(roi)))
-    errbar(axes[0], xs, [n for _, n, _ in roi], "novel set")
-    errbar(axes[0], xs, [t for _, _, t in roi], "training objects", "s")
-    axes[0].set_xticks(xs, [lab for lab, _, _ in roi], fontsize=8)
+    errbar(axes[0], xs, [n for _, n, _, _ in roi], "novel set")
+    errbar(axes[0], xs, [t for _, _, t, _ in roi], "training objects", "s")
+    errbar(axes[0], xs, [lo for _, _, _, lo in roi], "novel, learned only", "^")
+    axes[0].set_xticks(xs, [lab for lab, _, _, _ in roi], fontsize=8)
     axes[0].set_xlabel("part size (ROI scale)")
     axes[0].legend(fontsize=8)
     errbar(axes[1], [k for k, _ in sizes], [s for _, s in sizes], "novel set")
