@@ -64,7 +64,7 @@ results: install
 	$(BIN)/python docs/make_results.py $(RESULTS_FLAGS)
 
 # docs/calibration.md: FallbackConfig.max_score calibrated on the training library's 81
-# objects (4 values x 243 trials, about 18 min on 2 cores; records in out/calibration/).
+# objects (4 values x 243 trials, about 10 min on 2 cores; records in out/calibration/).
 calibration: install
 	$(BIN)/python docs/calibrate_fallback.py
 

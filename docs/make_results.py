@@ -197,13 +197,38 @@ def success_section(lines, trials: int, workers: int):
 NOISE = [(0.0, 0.0), (0.001, 0.05), (0.002, 0.05), (0.004, 0.05), (0.002, 0.20)]
 
 
-def noise_section(lines, trials: int, workers: int):
-    """Success against depth noise and dropout, with the hard protocol (random camera,
-    pads at friction 0.5), the default dictionary."""
+def _errbar(ax, xs, sms, label, marker="o"):
+    """Success rates (summaries with ``success_rate`` and ``wilson_95``) against ``xs``,
+    in per cent, with their 95 % intervals as error bars."""
+    ys = [100 * s["success_rate"] for s in sms]
+    err = [[100 * (s["success_rate"] - s["wilson_95"][0]) for s in sms],
+           [100 * (s["wilson_95"][1] - s["success_rate"]) for s in sms]]
+    ax.errorbar(xs, ys, yerr=err, marker=marker, capsize=3, label=label)
+
+
+def _rate_plot(series, xlabel: str, title: str, name: str, alt: str) -> list[str]:
+    """One plot of success rates, a line per ``(label, xs, summaries, marker)`` of
+    ``series``, saved as ``docs/figures/<name>``; the page's lines that show it."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    for label, xs, sms, marker in series:
+        _errbar(ax, xs, sms, label, marker)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("success (%), 95 % interval")
+    ax.set_ylim(0, 105)
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9)
+    fig.savefig(FIGS / name, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return [f"![{alt}](figures/{name})", ""]
+
+
+def noise_section(lines, trials: int, workers: int):
+    """Success against depth noise and dropout, with the hard protocol (random camera,
+    pads at friction 0.5), the default dictionary."""
     from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
@@ -233,23 +258,13 @@ def noise_section(lines, trials: int, workers: int):
     lines += ["", f"At σ = 2 mm with 5 % dropout the planner keeps {100 * ratio:.0f} % of its "
               f"noise-free success (target ≥ 85 %: {'met' if ratio >= 0.85 else 'NOT met'}).",
               ""]
-    fig, ax = plt.subplots(figsize=(6, 3.6))
     series = {"dropout 5 % (σ = 0: none)": [res[0]] + [r for r in res if r[1] == 0.05],
               "dropout 20 %": [r for r in res if r[1] == 0.20]}
-    for (label, pts), marker in zip(series.items(), ("o", "s")):
-        xs = [1000 * sg for sg, _, _ in pts]
-        ys = [100 * sm["success_rate"] for _, _, sm in pts]
-        err = [[100 * (sm["success_rate"] - sm["wilson_95"][0]) for _, _, sm in pts],
-               [100 * (sm["wilson_95"][1] - sm["success_rate"]) for _, _, sm in pts]]
-        ax.errorbar(xs, ys, yerr=err, marker=marker, capsize=3, label=label)
-    ax.set_xlabel("depth noise σ (mm)")
-    ax.set_ylabel("success (%), 95 % interval")
-    ax.set_ylim(0, 105)
-    ax.legend(fontsize=8)
-    ax.set_title("Default dictionary, random camera, pads at μ = 0.5", fontsize=9)
-    fig.savefig(FIGS / "noise.png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    lines += ["![Success against sensor noise](figures/noise.png)", ""]
+    lines += _rate_plot([(label, [1000 * sg for sg, _, _ in pts], [sm for _, _, sm in pts],
+                          marker) for (label, pts), marker in zip(series.items(), "os")],
+                        "depth noise σ (mm)",
+                        "Default dictionary, random camera, pads at μ = 0.5", "noise.png",
+                        "Success against sensor noise")
 
 
 HARD = dict(camera="random", pad_friction=0.5)
@@ -483,10 +498,6 @@ FRICTIONS = (0.3, 0.5, 1.0)
 def robustness_section(lines, trials: int, workers: int, transfer: dict | None = None):
     """The transfer rows that carry the targets on placements and cameras none of the
     page's other runs use (seed 1), and ``part`` at other pad frictions (seed 0)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
@@ -542,22 +553,11 @@ def robustness_section(lines, trials: int, workers: int, transfer: dict | None =
         lines.append(f"| {mu:g} | " + " | ".join(_rate(sm["per_group"][g]) for g in groups)
                      + f" | {_rate(sm)} |")
     lines.append("")
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    for g, marker in zip(groups, "osD^v"):
-        ys = [100 * by_mu[mu]["per_group"][g]["success_rate"] for mu in FRICTIONS]
-        err = [[100 * (by_mu[mu]["per_group"][g]["success_rate"]
-                       - by_mu[mu]["per_group"][g]["wilson_95"][0]) for mu in FRICTIONS],
-               [100 * (by_mu[mu]["per_group"][g]["wilson_95"][1]
-                       - by_mu[mu]["per_group"][g]["success_rate"]) for mu in FRICTIONS]]
-        ax.errorbar(FRICTIONS, ys, yerr=err, marker=marker, capsize=3, label=g)
-    ax.set_xlabel("pad friction μ (simulated world)")
-    ax.set_ylabel("success (%), 95 % interval")
-    ax.set_ylim(0, 105)
-    ax.legend(fontsize=8)
-    ax.set_title("part, default dictionary, random camera, seed 0", fontsize=9)
-    fig.savefig(FIGS / "pad_friction.png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    lines += ["![Success against pad friction](figures/pad_friction.png)", ""]
+    lines += _rate_plot([(g, FRICTIONS, [by_mu[mu]["per_group"][g] for mu in FRICTIONS], m)
+                         for g, m in zip(groups, "osD^v")],
+                        "pad friction μ (simulated world)",
+                        "part, default dictionary, random camera, seed 0", "pad_friction.png",
+                        "Success against pad friction")
 
 
 ROI_SCALES = (0.5, 1.0, 2.5)
@@ -701,12 +701,7 @@ def curves_section(lines, trials: int, workers: int):
                      f"{_rate(sm['per_group']['hard']) if 'hard' in sm['per_group'] else '–'} |")
     lines.append("")
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
-
-    def errbar(ax, xs, sms, label, marker="o"):
-        ys = [100 * s["success_rate"] for s in sms]
-        err = [[100 * (s["success_rate"] - s["wilson_95"][0]) for s in sms],
-               [100 * (s["wilson_95"][1] - s["success_rate"]) for s in sms]]
-        ax.errorbar(xs, ys, yerr=err, marker=marker, capsize=3, label=label)
+    errbar = _errbar
 
     xs = list(range(len(roi)))
     errbar(axes[0], xs, [n for _, n, _, _ in roi], "novel set")
