@@ -289,9 +289,10 @@ def _fpfh_available() -> bool:
 
 
 def _records(path) -> list[dict]:
-    """The trial records of a results file (its header line left out)."""
-    rows = [json.loads(x) for x in path.read_text().splitlines() if x.strip()]
-    return [r for r in rows if "object" in r]
+    """The trial records of a results file (``sim.results.read_records``: a torn last line
+    dropped), any header line left out."""
+    from partgrasp_drake.sim.results import read_records
+    return [r for r in read_records(path) if "object" in r]
 
 
 def _chosen_generators(paths, labels, groups) -> list[str]:
@@ -701,19 +702,18 @@ def curves_section(lines, trials: int, workers: int):
                      f"{_rate(sm['per_group']['hard']) if 'hard' in sm['per_group'] else '–'} |")
     lines.append("")
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
-    errbar = _errbar
 
     xs = list(range(len(roi)))
-    errbar(axes[0], xs, [n for _, n, _, _ in roi], "novel set")
-    errbar(axes[0], xs, [t for _, _, t, _ in roi], "training objects", "s")
-    errbar(axes[0], xs, [lo for _, _, _, lo in roi], "novel, learned only", "^")
+    _errbar(axes[0], xs, [n for _, n, _, _ in roi], "novel set")
+    _errbar(axes[0], xs, [t for _, _, t, _ in roi], "training objects", "s")
+    _errbar(axes[0], xs, [lo for _, _, _, lo in roi], "novel, learned only", "^")
     axes[0].set_xticks(xs, [lab for lab, _, _, _ in roi], fontsize=8)
     axes[0].set_xlabel("part size (ROI scale)")
     axes[0].legend(fontsize=8)
-    errbar(axes[1], [k for k, _ in sizes], [s for _, s in sizes], "novel set")
+    _errbar(axes[1], [k for k, _ in sizes], [s for _, s in sizes], "novel set")
     axes[1].set_xscale("log")
     axes[1].set_xlabel("prototypes in the dictionary")
-    errbar(axes[2], [n for n, _ in fracs], [s for _, s in fracs], "novel set")
+    _errbar(axes[2], [n for n, _ in fracs], [s for _, s in fracs], "novel set")
     axes[2].set_xlabel("demonstrations used")
     for ax in axes:
         ax.set_ylim(0, 105)
