@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Distance-matrix benchmark: exact KD-tree reference against the voxel-grid fast path.
 
-Synthetic gripper-frame parts of ~300 points (see partgrasp_drake.synthetic),
+Synthetic gripper-frame parts of ~300 points (see partgrasp_drake.learn.synthetic),
 then (unless --no-library) the real part candidates of the training library
 (examples/library/demos.yaml, as `partgrasp learn` cuts them).
 
@@ -43,9 +43,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from partgrasp_drake import dissimilarity as dm  # noqa: E402
+from partgrasp_drake.learn import dissimilarity as dm  # noqa: E402
 from partgrasp_drake._io import write_json_atomic  # noqa: E402
-from partgrasp_drake.synthetic import synthetic_parts  # noqa: E402
+from partgrasp_drake.learn.synthetic import synthetic_parts  # noqa: E402
 
 LIBRARY_DEMOS = ROOT / "examples" / "library" / "demos.yaml"
 
@@ -126,8 +126,8 @@ def bench_parts(parts, exact_max, exact_columns, voxel_size, n_jobs, sample_pair
 
 def bench_library(args):
     """learn on the training library (stage times), then a row on its part candidates."""
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
-    from partgrasp_drake.learning import learn_dictionary
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.learning import learn_dictionary
 
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "library.npz"

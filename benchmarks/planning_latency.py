@@ -147,7 +147,7 @@ def main(argv=None):
     from partgrasp_drake.sim.demo import poc_demos_path
     from partgrasp_drake.systems.planner import PlannerConfig
 
-    from partgrasp_drake.dictionary import PartDictionary
+    from partgrasp_drake.learn.dictionary import PartDictionary
 
     dictionaries = {f"poc-{k}": PartDictionaryLearner(n_clusters=k).fit(poc_demos_path())
                     .dictionary_ for k in PROTOTYPES}

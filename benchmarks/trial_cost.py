@@ -35,7 +35,7 @@ GRASPS = [
 def _grasp_config(k: int, trials: int):
     """Trial ``k`` of ``trials``: object by object (as evaluations run), placements varied."""
     from partgrasp_drake.systems.scene import SceneConfig
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.world.transforms import make_pose
 
     per = max(1, trials // len(GRASPS))
     obj, (x, y, z, r, p, yw), width = GRASPS[(k // per) % len(GRASPS)]

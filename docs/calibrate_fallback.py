@@ -42,7 +42,7 @@ def main(argv=None) -> int:
     from scipy.stats import binomtest
 
     from partgrasp_drake._io import write_text_atomic
-    from partgrasp_drake.ranking import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
     from partgrasp_drake.sim.results import read_records
 

@@ -53,7 +53,7 @@ def pct(k, n, lo, hi) -> str:
 
 
 def library_section(lines):
-    from partgrasp_drake.demos import load_demos
+    from partgrasp_drake.learn.demos import load_demos
     from partgrasp_drake.sim.results import read_records
 
     raw, kept = load_demos(LIB / "demos_raw.yaml"), load_demos(LIB / "demos.yaml")
@@ -88,9 +88,9 @@ def library_section(lines):
 
 
 def learning_section(lines, check_shipped: bool):
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
-    from partgrasp_drake.figures import plot_embedding_by_group, plot_prototypes
-    from partgrasp_drake.learning import PartDictionaryLearner
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.figures import plot_embedding_by_group, plot_prototypes
+    from partgrasp_drake.learn.learning import PartDictionaryLearner
 
     t0 = time.perf_counter()
     learner = PartDictionaryLearner(random_state=0, progress=True).fit(LIB / "demos.yaml")
@@ -103,7 +103,7 @@ def learning_section(lines, check_shipped: bool):
     # (tests/test_default_dictionary.py); the figures then show the shipped dictionary.
     from sklearn.metrics import adjusted_rand_score
 
-    from partgrasp_drake.dictionary import PartDictionary
+    from partgrasp_drake.learn.dictionary import PartDictionary
     shipped = PartDictionary.load(DEFAULT_DICTIONARY)
     ari = 1.0 if same else adjusted_rand_score(d.labels, shipped.labels)
     if check_shipped and not same and (len(shipped) != len(d) or ari < 0.9):
@@ -147,12 +147,12 @@ def learning_section(lines, check_shipped: bool):
 
 
 def success_section(lines, trials: int, workers: int):
-    from partgrasp_drake.learning import PartDictionaryLearner
+    from partgrasp_drake.learn.learning import PartDictionaryLearner
     from partgrasp_drake.sim.evaluate import evaluate
 
     poc = PartDictionaryLearner(random_state=0).fit(ROOT / "examples/poc/demos.yaml")
     poc_path = poc.dictionary_.save(OUT / "poc.npz")
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
     rows = {}
     for name, path in (("default", DEFAULT_DICTIONARY), ("poc", poc_path)):
         rows[name] = evaluate(path, NOVEL, trials, 0, "part", OUT / f"novel_{name}.jsonl",
@@ -229,7 +229,7 @@ def _rate_plot(series, xlabel: str, title: str, name: str, alt: str) -> list[str
 def noise_section(lines, trials: int, workers: int):
     """Success against depth noise and dropout, with the hard protocol (random camera,
     pads at friction 0.5), the default dictionary."""
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
     lines += ["## Sensor noise", "",
@@ -284,7 +284,7 @@ def _rate(s) -> str:
 
 
 def _fpfh_available() -> bool:
-    from partgrasp_drake.learning import PartDictionaryLearner
+    from partgrasp_drake.learn.learning import PartDictionaryLearner
     return "dissimilarity" in PartDictionaryLearner().get_params()
 
 
@@ -362,7 +362,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
     """Every method under the hard protocol, pose given and blind, per group.
 
     ``baseline_trials``: trials per object of some rows (label -> N) when not ``trials``."""
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
     runs = [("part", "part", False, DEFAULT_DICTIONARY), ("part, blind", "part", True,
@@ -374,8 +374,8 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
               {"fallback": {"methods": []}}) for m in ("part", "whole-object")]
     runs.append((EARLIER, "part", False, DEFAULT_DICTIONARY, EARLIER_OPTIONS))
     if _fpfh_available():
-        from partgrasp_drake.dictionary import PartDictionary
-        from partgrasp_drake.learning import PartDictionaryLearner
+        from partgrasp_drake.learn.dictionary import PartDictionary
+        from partgrasp_drake.learn.learning import PartDictionaryLearner
         path = OUT / "library_fpfh.npz"
         if not path.exists():  # as many prototypes as the default: sizes compared alike
             PartDictionaryLearner(dissimilarity="fpfh", random_state=0,
@@ -499,7 +499,7 @@ FRICTIONS = (0.3, 0.5, 1.0)
 def robustness_section(lines, trials: int, workers: int, transfer: dict | None = None):
     """The transfer rows that carry the targets on placements and cameras none of the
     page's other runs use (seed 1), and ``part`` at other pad frictions (seed 0)."""
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
     def run(tag, method, seed, options=None, **protocol):
@@ -571,7 +571,7 @@ def _scaled_rois(scale: float):
     bounded by the opening."""
     from dataclasses import replace as dc_replace
 
-    from partgrasp_drake.parts import load_roi_config
+    from partgrasp_drake.learn.parts import load_roi_config
 
     cfg = load_roi_config()
     types = {}
@@ -586,7 +586,7 @@ def _scaled_rois(scale: float):
 
 def _training_objects() -> Path:
     """An objects file of one training object per library family (group ``training``)."""
-    from partgrasp_drake.demos import load_demos
+    from partgrasp_drake.learn.demos import load_demos
 
     names = {}
     for obj in load_demos(LIB / "demos.yaml").objects:
@@ -606,9 +606,9 @@ def curves_section(lines, trials: int, workers: int):
     import matplotlib.pyplot as plt
     import numpy as np
 
-    from partgrasp_drake.demos import load_demos
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY
-    from partgrasp_drake.learning import PartDictionaryLearner
+    from partgrasp_drake.learn.demos import load_demos
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY
+    from partgrasp_drake.learn.learning import PartDictionaryLearner
     from partgrasp_drake.sim.evaluate import Protocol, evaluate
 
     protocol = Protocol(**HARD)
@@ -639,7 +639,7 @@ def curves_section(lines, trials: int, workers: int):
                 run("whole_novel_learnedonly", DEFAULT_DICTIONARY, NOVEL, "whole-object",
                     alone)))
     sizes = [(k, run(f"k{k}_novel", learned(f"k{k}", n_clusters=k), NOVEL)) for k in DICT_SIZES]
-    from partgrasp_drake.dictionary import PartDictionary
+    from partgrasp_drake.learn.dictionary import PartDictionary
     default_run = roi[ROI_SCALES.index(1.0)][1]  # the default dictionary's point
     sizes.append((len(PartDictionary.load(DEFAULT_DICTIONARY)), default_run))
     demos = load_demos(LIB / "demos.yaml")
@@ -650,7 +650,7 @@ def curves_section(lines, trials: int, workers: int):
         dpath = OUT / f"demos_{f:g}.yaml"
         if not dpath.exists():
             from partgrasp_drake._io import write_text_atomic
-            from partgrasp_drake.demos import Demonstrations, dump_demos
+            from partgrasp_drake.learn.demos import Demonstrations, dump_demos
             grasps = [demos.grasps[i] for i in keep]
             used = {g.object for g in grasps}
             sub = Demonstrations({k: v for k, v in demos.objects.items() if k in used}, grasps)

@@ -8,23 +8,32 @@ Drake.
     from partgrasp_drake import PartDictionaryLearner, PartDictionary
     dictionary = PartDictionaryLearner(random_state=0).fit("demos.yaml").dictionary_
     dictionary.save("dict.npz")
+
+Layers, each importing only those before it: ``world`` (objects, gripper, frames, motion),
+``learn`` (demonstrations to dictionary), ``plan`` (cloud to ranked grasps, pure numpy),
+``systems`` (Drake systems and diagram builders), ``sim`` (trials and evaluation), ``cli``.
 """
 
 from ._version import __version__
-from .demos import Demonstrations, GraspExample, load_demos
-from .dictionary import PartDictionary, Prototype
-from .learning import PartDictionaryLearner
 from .errors import PartGraspError
+from .learn.demos import Demonstrations, GraspExample, load_demos
+from .learn.dictionary import PartDictionary, Prototype
+from .learn.learning import PartDictionaryLearner
+
+# Imported on first use: the planner's modules compile kernels and the Drake system
+# imports pydrake, neither of which learning needs.
+_LAZY = {"PartGraspPlanner": ".systems.planner", "GraspPlanner": ".plan.pipeline",
+         "PlannerConfig": ".plan.config", "PlannerStatus": ".plan.config",
+         "GraspCandidate": ".plan.candidates"}
 
 
 def __getattr__(name):
-    # The planner is a Drake system: import pydrake only when it is asked for.
-    if name == "PartGraspPlanner":
-        from .systems.planner import PartGraspPlanner
-        return PartGraspPlanner
+    if name in _LAZY:
+        from importlib import import_module
+        return getattr(import_module(_LAZY[name], __name__), name)
     raise AttributeError(f"module 'partgrasp_drake' has no attribute {name!r}")
 
 
-__all__ = ["PartDictionary", "PartDictionaryLearner", "PartGraspPlanner", "Prototype",
-           "Demonstrations",
-           "GraspExample", "load_demos", "PartGraspError", "__version__"]
+__all__ = ["Demonstrations", "GraspCandidate", "GraspExample", "GraspPlanner",
+           "PartDictionary", "PartDictionaryLearner", "PartGraspError", "PartGraspPlanner",
+           "PlannerConfig", "PlannerStatus", "Prototype", "load_demos", "__version__"]

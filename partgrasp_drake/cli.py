@@ -86,7 +86,7 @@ def _add_learn(sub):
     p.add_argument("--dissimilarity", choices=["paper", "fpfh"], default="paper",
                    help="what to cluster on: the paper's truncated nearest-point "
                         "dissimilarity (default), or the scale-robust descriptor distance "
-                        "(mean FPFH histogram plus global moments, partgrasp_drake.features)")
+                        "(mean FPFH histogram plus global moments, partgrasp_drake.learn.features)")
     p.add_argument("--compact", action="store_true",
                    help="leave the n x n distance matrix out of the file (the planners do not "
                         "need it; the learning figures do)")
@@ -117,7 +117,7 @@ def _sqrt_sigma(sigma: float) -> str:
 
 
 def _cmd_learn(args) -> int:
-    from .learning import learn_dictionary
+    from .learn.learning import learn_dictionary
 
     learner, figures = learn_dictionary(args.demos, args.output, _parse_clusters(args.clusters),
                                         args.figures, args.seed, args.rois, args.spacing,
@@ -179,7 +179,7 @@ def _add_simulate(sub):
 
 
 def _planner_choices():
-    from .generators import METHODS
+    from .plan.generators import METHODS
     return list(METHODS)
 
 
@@ -207,7 +207,7 @@ def _simulate_config(args):
 
 def _simulate_grasp(args, config) -> dict:
     """The grasp arguments of run_trial: a scripted X_OG, or a planner on the snapshot."""
-    from .transforms import make_pose
+    from .world.transforms import make_pose
 
     if args.grasp is not None and args.dictionary is not None:
         raise ConfigError("give either --grasp (a scripted grasp) or --dictionary (a planned "
@@ -219,7 +219,7 @@ def _simulate_grasp(args, config) -> dict:
         pc.matching.seed = pc.baselines.seed = args.seed
         return {"grasp_source": PartGraspPlanner(args.dictionary, pc)}
     x, y, z, roll, pitch, yaw = _numbers(args.grasp, 6, "--grasp", "x y z roll pitch yaw")
-    from .gripper import DEFAULT_GRIPPER
+    from .world.gripper import DEFAULT_GRIPPER
 
     stroke = DEFAULT_GRIPPER.stroke  # the scene's gripper is ours
     if args.width is not None and not 0 <= args.width <= stroke:

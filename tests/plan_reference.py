@@ -15,17 +15,17 @@ import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from partgrasp_drake.baselines import (_BELOW_OFFSETS, BaselineConfig, _dedupe,
+from partgrasp_drake.plan.generators.baselines import (_BELOW_OFFSETS, BaselineConfig, _dedupe,
                                        _horizontal_approaches)
-from partgrasp_drake.candidates import GraspCandidate
-from partgrasp_drake.filtering import _count_in_boxes, _swept_box_mask
-from partgrasp_drake.gripper import DEFAULT_GRIPPER, GripperModel
-from partgrasp_drake.matching import PartMatcher, _rot_z
-from partgrasp_drake.observation import DistanceGrid, ObservationConfig, ObservedCloud
-from partgrasp_drake.scoring import Fit, Neighbourhoods, TemplateStack, upright_penalty
-from partgrasp_drake.templates import PreparedTemplate
-from partgrasp_drake.transforms import look_at_rotation
-from partgrasp_drake.unseen import unseen_points as package_unseen_points
+from partgrasp_drake.plan.candidates import GraspCandidate
+from partgrasp_drake.plan.filtering import _count_in_boxes, _swept_box_mask
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, GripperModel
+from partgrasp_drake.plan.matching import PartMatcher, _rot_z
+from partgrasp_drake.plan.observation import DistanceGrid, ObservationConfig, ObservedCloud
+from partgrasp_drake.plan.scoring import Fit, Neighbourhoods, TemplateStack, upright_penalty
+from partgrasp_drake.plan.templates import PreparedTemplate
+from partgrasp_drake.world.transforms import look_at_rotation
+from partgrasp_drake.plan.unseen import unseen_points as package_unseen_points
 
 
 def normals_at(obs, idx):
@@ -689,8 +689,8 @@ class ReferenceMatcher(PartMatcher):
 # voxel_downsample is observation's, as there), its two steps the kernels replace as functions.
 def unseen_points(obs: ObservedCloud, view_points=None, config=None) -> np.ndarray:
     """Points standing for the space behind the observed surface that may hold the object."""
-    from partgrasp_drake.observation import voxel_downsample
-    from partgrasp_drake.unseen import UnseenConfig, estimated_view_point
+    from partgrasp_drake.plan.observation import voxel_downsample
+    from partgrasp_drake.plan.unseen import UnseenConfig, estimated_view_point
 
     config = config or UnseenConfig()
     views = obs.view_points if view_points is None else np.asarray(view_points, float)

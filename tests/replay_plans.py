@@ -29,8 +29,8 @@ CAMERAS = (np.array([0.45, 0.0, 0.45]), np.array([-0.25, 0.4, 0.35]),
 
 
 def _view(model, rpy_deg, camera, seed, offset=(0.0, 0.0)):
-    from partgrasp_drake.objects import load_object
-    from partgrasp_drake.transforms import make_pose, rotate_vectors, transform_points
+    from partgrasp_drake.world.objects import load_object
+    from partgrasp_drake.world.transforms import make_pose, rotate_vectors, transform_points
 
     m = load_object(model)
     R = make_pose((0, 0, 0), rpy=np.radians(rpy_deg))[:3, :3]
@@ -44,7 +44,7 @@ def _view(model, rpy_deg, camera, seed, offset=(0.0, 0.0)):
 
 def cases():
     """``(name, preset, cloud, cameras)`` for every reference plan."""
-    from partgrasp_drake.object_sets import load_objects_file
+    from partgrasp_drake.world.object_sets import load_objects_file
 
     novel = load_objects_file(ROOT / "examples" / "novel" / "objects.yaml")
     library = sorted((ROOT / "models" / "objects" / "library").glob("*.sdf"))[::3]
@@ -70,7 +70,7 @@ def cases():
 
 def make_planners():
     """The planner of each preset the reference covers (built once)."""
-    from partgrasp_drake.planning import GraspPlanner, planner_config_from_mapping
+    from partgrasp_drake.plan.pipeline import GraspPlanner, planner_config_from_mapping
     from partgrasp_drake.sim.clutter_eval import CLUTTER_OPTIONS
 
     return {"default": GraspPlanner(None, planner_config_from_mapping({})),

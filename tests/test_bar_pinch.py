@@ -2,8 +2,8 @@
 
 import numpy as np
 
-from partgrasp_drake.bar_pinch import bar_pinch_grasps
-from partgrasp_drake.gripper import GripperModel
+from partgrasp_drake.plan.generators.bar_pinch import bar_pinch_grasps
+from partgrasp_drake.world.gripper import GripperModel
 
 from test_filtering import box_cloud
 from test_matching import observed, single_view

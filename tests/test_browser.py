@@ -107,7 +107,7 @@ def default_view(tmp_path_factory):
     from pydrake.geometry import Meshcat
 
     from partgrasp_drake.systems.scene import SceneConfig, build_scene
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.world.transforms import make_pose
 
     config = SceneConfig()
     config.object.model = BOX

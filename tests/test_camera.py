@@ -7,7 +7,7 @@ from partgrasp_drake.systems.perception import (DepthNoiseConfig, apply_depth_no
                                                 camera_pose_look_at, clean_cloud,
                                                 look_at_camera_config)
 from partgrasp_drake.systems.scene import SceneConfig, build_scene, camera_poses, static_models
-from partgrasp_drake.transforms import invert, transform_points
+from partgrasp_drake.world.transforms import invert, transform_points
 
 POC = "package://partgrasp_drake/objects/poc/"
 

@@ -121,7 +121,7 @@ def test_the_clutter_demo_records_every_attempt_in_one_replay(tmp_path):
     seconds = float(re.search(r"\(([0-9.]+) s of simulation", text).group(1))
     # Attempts follow each other in the replay: a full attempt lasts the sequencer's end time
     # (3.55 s), an aborted 0.1 s.
-    from partgrasp_drake.schedule import SequencerConfig
+    from partgrasp_drake.world.schedule import SequencerConfig
 
     full = sum(1 for r in rows if r["failure_reason"] != "no_grasp")
     assert seconds >= SequencerConfig().end_time() * full

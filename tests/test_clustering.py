@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from sklearn.metrics import adjusted_rand_score
 
-from partgrasp_drake import clustering as cl
-from partgrasp_drake.dissimilarity import distance_matrix_exact
-from partgrasp_drake.synthetic import synthetic_part
+from partgrasp_drake.learn import clustering as cl
+from partgrasp_drake.learn.dissimilarity import distance_matrix_exact
+from partgrasp_drake.learn.synthetic import synthetic_part
 
 
 @pytest.fixture(scope="module")

@@ -8,15 +8,15 @@ import numpy as np
 import pytest
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.objects import load_object
-from partgrasp_drake.object_sets import load_objects_file
-from partgrasp_drake.schedule import Phase
-from partgrasp_drake.segmentation import SegmentationConfig, clearances, segment_labels
+from partgrasp_drake.world.objects import load_object
+from partgrasp_drake.world.object_sets import load_objects_file
+from partgrasp_drake.world.schedule import Phase
+from partgrasp_drake.plan.segmentation import SegmentationConfig, clearances, segment_labels
 from partgrasp_drake.sim import clutter_scenes as C
 from partgrasp_drake.sim.clutter import judge_attempt
 from partgrasp_drake.sim.clutter_eval import complete_scenes, summarize_clutter
 from partgrasp_drake.systems.clutter_monitor import ClutterSample
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.world.transforms import make_pose
 
 from conftest import ROOT
 
@@ -212,7 +212,7 @@ def _cylinder(x, y, r=0.03, h=0.12, step=0.004):
 
 
 def _clutter_planner(enabled=True):
-    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
 
     c = PlannerConfig(method="antipodal", view_points=((0.6, 0.0, 0.5),))
     c.segmentation.enabled = enabled
@@ -267,7 +267,7 @@ def _lying_cylinder(r=0.035, length=0.2, step=0.004):
     y = np.arange(-length / 2, length / 2, step)
     p = np.stack([np.repeat(r * np.cos(a), len(y)), np.tile(y, len(a)),
                   np.repeat(r + r * np.sin(a), len(y))], axis=1)
-    from partgrasp_drake.observation import ObservedCloud
+    from partgrasp_drake.plan.observation import ObservedCloud
     return ObservedCloud.from_points(p, [(0.0, 0.0, 1.0)], 0.0)
 
 
@@ -277,7 +277,7 @@ def _top_down(z, x=0.0):
 
 
 def test_contacts_high_on_a_lying_cylinder_tilt_and_at_its_axis_do_not():
-    from partgrasp_drake.contacts import contact_angle
+    from partgrasp_drake.plan.contacts import contact_angle
 
     obs = _lying_cylinder()
     high = contact_angle(obs, _top_down(0.07), 0.09)   # G 3.5 cm above the axis
@@ -286,7 +286,7 @@ def test_contacts_high_on_a_lying_cylinder_tilt_and_at_its_axis_do_not():
 
 
 def test_pad_coverage_is_small_at_an_edge_and_full_across_a_body():
-    from partgrasp_drake.contacts import pad_coverage
+    from partgrasp_drake.plan.contacts import pad_coverage
 
     obs = _lying_cylinder()
     assert pad_coverage(obs, _top_down(0.05), 0.09) > 0.9
@@ -295,7 +295,7 @@ def test_pad_coverage_is_small_at_an_edge_and_full_across_a_body():
 
 
 def test_the_part_planner_also_leaves_a_failed_object_for_last():
-    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
 
     c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
     c.segmentation.enabled = True
@@ -312,7 +312,7 @@ def test_the_part_planner_also_leaves_a_failed_object_for_last():
 def _box_seen_from_the_side(step=0.003):
     """The top (z = 0.08) and the +x face (x = 0.03) of a 6 x 10 x 8 cm box: what a camera
     at +x, above, sees of it (its -x face is hidden)."""
-    from partgrasp_drake.observation import ObservedCloud
+    from partgrasp_drake.plan.observation import ObservedCloud
 
     xs = np.arange(-0.03, 0.03 + 1e-9, step)
     ys = np.arange(-0.05, 0.05 + 1e-9, step)
@@ -323,7 +323,7 @@ def _box_seen_from_the_side(step=0.003):
 
 
 def test_a_top_face_seen_edge_on_is_not_taken_for_a_pads_contact():
-    from partgrasp_drake.contacts import contact_angle
+    from partgrasp_drake.plan.contacts import contact_angle
 
     obs = _box_seen_from_the_side()
     # Closing across the box, pads 5.5-8.5 cm up: on the hidden side the outermost points
@@ -337,15 +337,15 @@ def test_a_top_face_seen_edge_on_is_not_taken_for_a_pads_contact():
 
 
 def _yawed(X, deg):
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.world.transforms import make_pose
 
     return make_pose((0.0, 0.0, 0.0), rpy=(0.0, 0.0, np.radians(deg))) @ X
 
 
 def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
-    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterResult
+    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
 
     c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
     c.filtering.max_contact_angle_deg = 10.0
@@ -367,9 +367,9 @@ def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
 
 
 def test_when_no_part_grasp_can_hold_the_geometric_grasps_join_in():
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
-    from partgrasp_drake.planning import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterResult
+    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
 
     c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
     c.filtering.max_contact_angle_deg = 10.0

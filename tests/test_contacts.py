@@ -4,9 +4,9 @@ fingers on the body between them (contacts.py)."""
 import numpy as np
 import pytest
 
-from partgrasp_drake.contacts import centred_opening, fits_between, widest_section_drop
-from partgrasp_drake.gripper import DEFAULT_GRIPPER
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.plan.contacts import centred_opening, fits_between, widest_section_drop
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.world.transforms import make_pose
 
 
 def _ellipsoid(a=0.06, b=0.04, c=0.028, cut=0.006, spacing=0.003):

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from partgrasp_drake import PartGraspPlanner
-from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
-from partgrasp_drake.planning import PLANNED
+from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
+from partgrasp_drake.plan.pipeline import PLANNED
 
 from conftest import ROOT
 from test_matching import single_view
@@ -50,7 +50,7 @@ def test_make_dictionary_rebuilds_it(tmp_path):
     the same clusters."""
     from sklearn.metrics import adjusted_rand_score
 
-    from partgrasp_drake.learning import learn_dictionary
+    from partgrasp_drake.learn.learning import learn_dictionary
 
     out = tmp_path / "default.npz"
     learner, _ = learn_dictionary(ROOT / "examples/library/demos.yaml", out, seed=0,

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from partgrasp_drake.demos import load_demos
+from partgrasp_drake.learn.demos import load_demos
 from partgrasp_drake.errors import DemoFileError
 
 
@@ -24,7 +24,7 @@ def test_poc_demos_load(poc_demos_path):
 
 def test_relative_model_paths_resolve_against_the_file(tmp_path, write_yaml):
     (tmp_path / "objs").mkdir()
-    from partgrasp_drake.models import models_dir
+    from partgrasp_drake.world.models import models_dir
 
     (tmp_path / "objs" / "c.sdf").write_text(
         (models_dir() / "objects/poc/cylinder_small.sdf").read_text())

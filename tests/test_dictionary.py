@@ -9,8 +9,8 @@ from sklearn.base import clone
 from sklearn.utils._param_validation import InvalidParameterError
 
 from partgrasp_drake import PartDictionary, PartDictionaryLearner
-from partgrasp_drake.clustering import normalized_affinity_spectrum
-from partgrasp_drake.dictionary import FORMAT_VERSION
+from partgrasp_drake.learn.clustering import normalized_affinity_spectrum
+from partgrasp_drake.learn.dictionary import FORMAT_VERSION
 from partgrasp_drake.errors import DictionaryFileError
 
 

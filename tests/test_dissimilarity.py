@@ -5,8 +5,8 @@ import pytest
 import scipy.sparse as sp
 from scipy.spatial import cKDTree
 
-from partgrasp_drake import dissimilarity as dm
-from partgrasp_drake.synthetic import synthetic_parts
+from partgrasp_drake.learn import dissimilarity as dm
+from partgrasp_drake.learn.synthetic import synthetic_parts
 
 
 def _brute_directed(P, Q, T):
@@ -130,7 +130,7 @@ def test_compiled_kernels_compute_the_scipy_formulation_bit_for_bit(taylor):
 
 
 def test_fast_path_is_deterministic_and_slabs_do_not_change_it():
-    from partgrasp_drake import _dissimilarity_kernels as kernels
+    from partgrasp_drake.learn import _dissimilarity_kernels as kernels
 
     parts = synthetic_parts(40, 120, seed=12)
     S = dm.directed_matrix_fast(parts)

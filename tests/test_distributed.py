@@ -4,7 +4,7 @@ import pytest
 
 distributed = pytest.importorskip("distributed")
 
-from partgrasp_drake.learning import learn_dictionary  # noqa: E402
+from partgrasp_drake.learn.learning import learn_dictionary  # noqa: E402
 from partgrasp_drake.sim.evaluate import evaluate  # noqa: E402
 
 #: Fields of a trial record that measure time, not what happened.

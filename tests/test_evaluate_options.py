@@ -3,7 +3,7 @@
 import pytest
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.planning import PlannerConfig
+from partgrasp_drake.plan.pipeline import PlannerConfig
 from partgrasp_drake.sim.evaluate import apply_options, make_planner
 
 
@@ -31,7 +31,7 @@ def test_a_run_with_other_planner_defaults_does_not_resume_a_results_file(tmp_pa
                                                                           monkeypatch):
     """The run header names the planner's effective configuration: a file made before a
     default changed is refused, not continued with trials planned another way."""
-    from partgrasp_drake.ranking import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
     from partgrasp_drake.sim.evaluate import config_digests
     from partgrasp_drake.sim.results import ResultsFile
 

@@ -6,14 +6,14 @@ from scipy.spatial.transform import Rotation
 from sklearn.utils._param_validation import InvalidParameterError
 
 from partgrasp_drake import PartDictionary, PartDictionaryLearner
-from partgrasp_drake import descriptors as DS
-from partgrasp_drake import features as F
-from partgrasp_drake.dissimilarity import dissimilarity
+from partgrasp_drake.learn import descriptors as DS
+from partgrasp_drake.learn import features as F
+from partgrasp_drake.learn.dissimilarity import dissimilarity
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.matching import MatchingConfig, PartMatcher
-from partgrasp_drake.observation import ObservedCloud
-from partgrasp_drake.parts import ROI
-from partgrasp_drake.templates import Template, prepare_template, prototype_templates
+from partgrasp_drake.plan.matching import MatchingConfig, PartMatcher
+from partgrasp_drake.plan.observation import ObservedCloud
+from partgrasp_drake.learn.parts import ROI
+from partgrasp_drake.plan.templates import Template, prepare_template, prototype_templates
 
 from test_matching import observed, single_view
 
@@ -210,7 +210,7 @@ def test_rerank_blends_the_descriptor_distance_and_favours_the_same_shape_at_ano
     I = np.eye(3)
     same_shape, other_shape = td.distances(obs, [(0, I, np.zeros(3)), (1, I, np.zeros(3))])
     assert same_shape < 0.5 * other_shape
-    from partgrasp_drake.candidates import GraspCandidate
+    from partgrasp_drake.plan.candidates import GraspCandidate
 
     X = np.eye(4)
     cands = [GraspCandidate(X, 0.09, 0, 0.4, 0.5), GraspCandidate(X, 0.09, 1, 0.3, 0.4)]
@@ -222,7 +222,7 @@ def test_rerank_blends_the_descriptor_distance_and_favours_the_same_shape_at_ano
 
 
 def test_matcher_rejects_bad_options(poc_learner):
-    from partgrasp_drake.planning import planner_config_from_mapping
+    from partgrasp_drake.plan.pipeline import planner_config_from_mapping
 
     templates = prototype_templates(poc_learner.dictionary_)
     with pytest.raises(ValueError, match="matching.dissimilarity: expected one of"):

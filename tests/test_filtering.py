@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from partgrasp_drake.candidates import GraspCandidate
-from partgrasp_drake.filtering import FilterConfig, GraspFilter, StaticScene, _swept_box_mask
-from partgrasp_drake.gripper import DEFAULT_GRIPPER, Box, GripperModel
-from partgrasp_drake.models import TABLE_URI
-from partgrasp_drake.scoring import in_gripper
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.plan.candidates import GraspCandidate
+from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter, StaticScene, _swept_box_mask
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, Box, GripperModel
+from partgrasp_drake.world.models import TABLE_URI
+from partgrasp_drake.plan.scoring import in_gripper
+from partgrasp_drake.world.transforms import make_pose
 
 
 def box_cloud(center, size, spacing=0.004):

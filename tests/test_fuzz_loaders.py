@@ -34,13 +34,13 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.database import DirectoryBasedExampleDatabase
 
-from partgrasp_drake.demos import GRASP_TYPES, load_demos
-from partgrasp_drake.dictionary import PartDictionary
+from partgrasp_drake.learn.demos import GRASP_TYPES, load_demos
+from partgrasp_drake.learn.dictionary import PartDictionary
 from partgrasp_drake.errors import (ConfigError, DemoFileError, DictionaryFileError,
                                     PartGraspError)
-from partgrasp_drake.gripper import MAX_OPENING
-from partgrasp_drake.object_sets import load_objects_file
-from partgrasp_drake.parts import load_roi_config
+from partgrasp_drake.world.gripper import MAX_OPENING
+from partgrasp_drake.world.object_sets import load_objects_file
+from partgrasp_drake.learn.parts import load_roi_config
 from partgrasp_drake.sim.results import ResultsFile, read_records
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -480,7 +480,7 @@ def test_garbled_scene(workdir, content):
 @pytest.fixture(scope="module")
 def tiny_dict(tmp_path_factory):
     """The PoC dictionary (learned once per module) as saved arrays, and its file bytes."""
-    from partgrasp_drake.learning import PartDictionaryLearner
+    from partgrasp_drake.learn.learning import PartDictionaryLearner
 
     d = PartDictionaryLearner(random_state=0).fit(POC_DEMOS).dictionary_
     path = d.save(tmp_path_factory.mktemp("dict") / "poc.npz")

@@ -5,8 +5,8 @@ single views of novel objects with handles, rims and bars."""
 import numpy as np
 
 import plan_reference as REF
-import partgrasp_drake._plan_kernels as K
-from partgrasp_drake.baselines import antipodal_grasps, edge_pinch_grasps
+import partgrasp_drake.plan.kernels as K
+from partgrasp_drake.plan.generators.baselines import antipodal_grasps, edge_pinch_grasps
 
 from test_matching import observed, single_view
 

@@ -12,10 +12,10 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from partgrasp_drake import gripper
+from partgrasp_drake.world import gripper
 from partgrasp_drake.errors import ModelError
-from partgrasp_drake.gripper import DEFAULT_GRIPPER, GripperModel
-from partgrasp_drake.models import GRIPPER_URI, add_package, models_dir, resolve_uri
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, GripperModel
+from partgrasp_drake.world.models import GRIPPER_URI, add_package, models_dir, resolve_uri
 
 OUR_SDF = models_dir() / "gripper" / "wsg50_style.sdf"
 

@@ -111,7 +111,7 @@ def _flat_pan(rng):
 def test_background_removal_takes_walls_but_not_a_wide_flat_object():
     """A plane wide in both directions is background; one wide in a single direction (a
     pan's top and its long handle: 0.465 x 0.24 m) is the object and is kept whole."""
-    from partgrasp_drake.observation import ObservationConfig, observe
+    from partgrasp_drake.plan.observation import ObservationConfig, observe
 
     rng = np.random.default_rng(11)
     pan = _flat_pan(rng)

@@ -15,7 +15,7 @@ CHECK = r"""
 import json, sys
 from pathlib import Path
 import partgrasp_drake
-from partgrasp_drake import models
+from partgrasp_drake.world import models
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 plant = MultibodyPlant(0.0)
@@ -26,7 +26,7 @@ for url in (models.GRIPPER_URI, models.TABLE_URI,
             "package://partgrasp_drake/objects/library/mug_00.sdf"):
     parser.AddModels(url=url)
 plant.Finalize()
-from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
 d = PartDictionary.default()
 print(json.dumps({
     "default_dictionary": str(DEFAULT_DICTIONARY), "prototypes": len(d),

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from partgrasp_drake.demos import GRASP_TYPES, load_demos
-from partgrasp_drake.gripper import DEFAULT_GRIPPER as GRIP
-from partgrasp_drake.objects import load_object
+from partgrasp_drake.learn.demos import GRASP_TYPES, load_demos
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER as GRIP
+from partgrasp_drake.world.objects import load_object
 
 ROOT = Path(__file__).resolve().parents[1]
 LIB = ROOT / "examples" / "library"
@@ -73,7 +73,7 @@ def test_every_model_parses_and_is_physical(specs):
     from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
     from pydrake.systems.framework import DiagramBuilder
 
-    from partgrasp_drake.models import add_package
+    from partgrasp_drake.world.models import add_package
 
     plant, _ = AddMultibodyPlantSceneGraph(DiagramBuilder(), 0.0)
     parser = Parser(plant)
@@ -132,7 +132,7 @@ def clouds(demos_data):
 def test_every_grasp_fits_the_opening(demos_data, clouds, specs):
     """Something of the object lies between the pads, nothing where the fingers are (in the
     pads' band), and the fingers and palm stay above the table."""
-    from partgrasp_drake.transforms import invert, make_pose
+    from partgrasp_drake.world.transforms import invert, make_pose
 
     height = {s.name: s.size()[2] for s in specs}
     for i, g in enumerate(demos_data["grasps"]):
@@ -153,7 +153,7 @@ def test_every_grasp_fits_the_opening(demos_data, clouds, specs):
 
 
 def test_training_grasps_come_from_above_or_the_side(demos_data):
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.world.transforms import make_pose
 
     for g in demos_data["grasps"]:
         z_G = make_pose([0, 0, 0], rpy=np.radians(g["X_OG"]["rpy_deg"]))[:3, 2]

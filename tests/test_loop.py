@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from partgrasp_drake.cli import main
-from partgrasp_drake.ranking import FallbackConfig
+from partgrasp_drake.plan.ranking import FallbackConfig
 
 ROOT = Path(__file__).resolve().parents[1]
 LAMP = "package://partgrasp_drake/objects/novel/table_lamp.sdf"

@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from partgrasp_drake.gripper import DEFAULT_GRIPPER
-from partgrasp_drake.matching import MatchingConfig, PartMatcher
-from partgrasp_drake.observation import DistanceGrid, cloud_from_drake, observe
-from partgrasp_drake.scoring import grasp_contacts, score_pose, upright_penalty
-from partgrasp_drake.templates import prepare_template, prototype_templates
-from partgrasp_drake.objects import load_object
-from partgrasp_drake.transforms import make_pose, rotate_vectors, transform_points
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.plan.matching import MatchingConfig, PartMatcher
+from partgrasp_drake.plan.observation import DistanceGrid, cloud_from_drake, observe
+from partgrasp_drake.plan.scoring import grasp_contacts, score_pose, upright_penalty
+from partgrasp_drake.plan.templates import prepare_template, prototype_templates
+from partgrasp_drake.world.objects import load_object
+from partgrasp_drake.world.transforms import make_pose, rotate_vectors, transform_points
 
 CAMERA = np.array([0.45, 0.0, 0.45])
 
@@ -72,7 +72,7 @@ def test_upright_cylinder_is_grasped_around_its_axis(matcher, dictionary):
 
 def _prototype_on_its_object(dictionary, poc_demos_path, index):
     """The prototype's own training object in W, posed so that G is at a known X_WG."""
-    from partgrasp_drake.demos import load_demos
+    from partgrasp_drake.learn.demos import load_demos
     p = dictionary[index]
     demos = load_demos(poc_demos_path)
     g = dictionary.grasps[p.source_grasp]
@@ -143,7 +143,7 @@ def test_too_few_points_and_junk_give_no_observation():
 
 
 def test_depth_buffer_knows_what_lies_behind_the_seen_surface():
-    from partgrasp_drake.observation import DepthBuffer
+    from partgrasp_drake.plan.observation import DepthBuffer
     # A wall at x = 0 seen from x = 1: points behind it (x < 0) are hidden, in front not.
     g = np.linspace(-0.1, 0.1, 41)
     wall = np.array([[0.0, y, z] for y in g for z in g])
@@ -176,7 +176,7 @@ def test_upright_penalty_follows_the_demonstrated_up(dictionary):
 
 
 def test_seeds_move_off_the_rims():
-    from partgrasp_drake.observation import ObservedCloud, surface_seeds
+    from partgrasp_drake.plan.observation import ObservedCloud, surface_seeds
     g = np.linspace(-0.05, 0.05, 26)
     plate = np.array([[x, y, 0.1] for x in g for y in g])
     obs = ObservedCloud(plate, plate.mean(axis=0), cKDTree(plate))
@@ -189,9 +189,9 @@ def test_seeds_move_off_the_rims():
 
 def test_the_batched_shortlist_score_equals_the_per_template_one():
     """The fast path (all templates at once) against its reference, template by template."""
-    from partgrasp_drake.dictionary import PartDictionary
-    from partgrasp_drake.observation import surface_seeds
-    from partgrasp_drake.scoring import CoarseView, prescore_visible, prescore_visible_all
+    from partgrasp_drake.learn.dictionary import PartDictionary
+    from partgrasp_drake.plan.observation import surface_seeds
+    from partgrasp_drake.plan.scoring import CoarseView, prescore_visible, prescore_visible_all
 
     m = PartMatcher(prototype_templates(PartDictionary.default()), MatchingConfig())
     obs = observed(single_view("package://partgrasp_drake/objects/novel/saucepan.sdf")[0])

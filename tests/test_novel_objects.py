@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 import yaml
 
-from partgrasp_drake.gripper import DEFAULT_GRIPPER, MAX_OPENING
-from partgrasp_drake.models import add_package, resolve_uri
-from partgrasp_drake.objects import load_object
-from partgrasp_drake.transforms import invert, make_pose, transform_points
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, MAX_OPENING
+from partgrasp_drake.world.models import add_package, resolve_uri
+from partgrasp_drake.world.objects import load_object
+from partgrasp_drake.world.transforms import invert, make_pose, transform_points
 
 ROOT = Path(__file__).resolve().parents[1]
 OBJECTS_YAML = ROOT / "examples" / "novel" / "objects.yaml"
@@ -133,7 +133,7 @@ def test_committed_files_match_the_generator(generator, specs):
 def test_ceilings_are_the_generators_and_were_simulated(specs):
     """objects.yaml's ceilings are the specs' ceiling grasps, and ceilings.json holds 10/10
     for each of them, run on the current model file with the current ceiling."""
-    from partgrasp_drake.object_sets import load_objects_file
+    from partgrasp_drake.world.object_sets import load_objects_file
     from partgrasp_drake.sim.results import file_sha256
 
     results = json.loads(CEILINGS_JSON.read_text())

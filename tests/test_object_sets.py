@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.models import resolve_uri
-from partgrasp_drake.object_sets import load_objects_file
+from partgrasp_drake.world.models import resolve_uri
+from partgrasp_drake.world.object_sets import load_objects_file
 
 BOX = "package://partgrasp_drake/objects/poc/box.sdf"
 
@@ -59,8 +59,8 @@ CEILING = {"xyz": [0.05, 0, 0.02], "rpy_deg": [180, 0, 90], "width": 0.06}
 
 
 def test_ceiling_loads(write_yaml):
-    from partgrasp_drake.object_sets import Ceiling
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.world.object_sets import Ceiling
+    from partgrasp_drake.world.transforms import make_pose
 
     a, b = load_objects_file(write_yaml({"objects": [
         {"name": "a", "model": BOX, "ceiling": CEILING}, {"name": "b", "model": BOX}]}))

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from partgrasp_drake.errors import ModelError
-from partgrasp_drake.objects import ObjectModel, Shape, load_object, mesh_shape
-from partgrasp_drake.transforms import rotation_from_rpy
+from partgrasp_drake.world.objects import ObjectModel, Shape, load_object, mesh_shape
+from partgrasp_drake.world.transforms import rotation_from_rpy
 
 CUBE_OBJ = """\
 v -0.05 -0.05 -0.05

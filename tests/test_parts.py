@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 import yaml
 
-from partgrasp_drake.demos import load_demos
+from partgrasp_drake.learn.demos import load_demos
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.objects import load_object
-from partgrasp_drake.parts import (ROI, extract_candidates, load_roi_config, object_seed,
+from partgrasp_drake.world.objects import load_object
+from partgrasp_drake.learn.parts import (ROI, extract_candidates, load_roi_config, object_seed,
                                    parse_roi_config)
-from partgrasp_drake.transforms import transform_points
+from partgrasp_drake.world.transforms import transform_points
 
 
 def test_default_roi_sets_are_shaped_like_the_papers():

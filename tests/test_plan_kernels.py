@@ -11,19 +11,19 @@ import pytest
 from scipy.spatial import cKDTree
 
 import plan_reference as REF
-import partgrasp_drake._plan_kernels as K
-from partgrasp_drake.filtering import FilterConfig, GraspFilter, _count_in_boxes, _swept_box_mask
-from partgrasp_drake.gripper import DEFAULT_GRIPPER
-from partgrasp_drake.matching import MatchingConfig, PartMatcher
-from partgrasp_drake.observation import (DepthBuffer, DistanceGrid, ObservationConfig,
+import partgrasp_drake.plan.kernels as K
+from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter, _count_in_boxes, _swept_box_mask
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.plan.matching import MatchingConfig, PartMatcher
+from partgrasp_drake.plan.observation import (DepthBuffer, DistanceGrid, ObservationConfig,
                                          ObservedCloud, PointGrid, crop_and_voxelize,
                                          farthest_point_seeds, observe, remove_large_planes,
                                          surface_seeds, voxel_downsample)
-from partgrasp_drake.refinement import refine_icp
-from partgrasp_drake.scoring import (CoarseView, collision_free, grasp_contacts, prescore,
+from partgrasp_drake.plan.refinement import refine_icp
+from partgrasp_drake.plan.scoring import (CoarseView, collision_free, grasp_contacts, prescore,
                                      prescore_visible_all, score_pose)
-from partgrasp_drake.templates import prototype_templates
-from partgrasp_drake.unseen import unseen_points
+from partgrasp_drake.plan.templates import prototype_templates
+from partgrasp_drake.plan.unseen import unseen_points
 
 from test_matching import CAMERA, single_view
 
@@ -317,7 +317,7 @@ def test_exact_scores_contacts_and_icp_equal_the_reference(matcher, observations
 
 
 def test_matching_equals_the_reference(poc_learner, observations):
-    from partgrasp_drake.dictionary import PartDictionary
+    from partgrasp_drake.learn.dictionary import PartDictionary
     for d in (poc_learner.dictionary_, PartDictionary.default()):
         m = PartMatcher(prototype_templates(d), MatchingConfig())
         r = REF.ReferenceMatcher(prototype_templates(d), MatchingConfig())
@@ -388,9 +388,9 @@ def test_filter_checks_with_table_and_unseen_space_equal_the_reference(observati
 @pytest.mark.parametrize("with_table_model", [False, True])
 def test_scene_check_skips_only_poses_that_clear_the_scene(with_table_model):
     """StaticScene.collides answers far poses from bounding spheres: as Drake's query does."""
-    from partgrasp_drake.filtering import StaticScene
-    from partgrasp_drake.models import TABLE_URI
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.plan.filtering import StaticScene
+    from partgrasp_drake.world.models import TABLE_URI
+    from partgrasp_drake.world.transforms import make_pose
 
     models = [(TABLE_URI, make_pose([0.0, 0.0, 0.0]))] if with_table_model else []
     scene = StaticScene(models=models)
@@ -414,7 +414,7 @@ def test_scene_check_skips_only_poses_that_clear_the_scene(with_table_model):
 
 
 def test_lever_arms_equal_the_cross_product():
-    from partgrasp_drake.planning import lever_arm, lever_arms
+    from partgrasp_drake.plan.pipeline import lever_arm, lever_arms
 
     rng = np.random.default_rng(14)
     X = np.tile(np.eye(4), (200, 1, 1))

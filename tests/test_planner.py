@@ -12,9 +12,9 @@ from pydrake.systems.primitives import ConstantValueSource
 
 from partgrasp_drake import PartGraspPlanner
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.gripper import GripperModel
-from partgrasp_drake.planning import GraspPlanner
-from partgrasp_drake.ranking import FallbackConfig
+from partgrasp_drake.world.gripper import GripperModel
+from partgrasp_drake.plan.pipeline import GraspPlanner
+from partgrasp_drake.plan.ranking import FallbackConfig
 from partgrasp_drake.systems.planner import (INVALID_INPUT, NO_GRASP, PLANNED, CameraPoseList,
                                              PlannerConfig, planner_config_from_mapping)
 
@@ -235,7 +235,7 @@ def test_planner_config_for_a_scene_takes_every_fact_from_it():
 
 
 def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
-    from partgrasp_drake.planning import FallbackConfig
+    from partgrasp_drake.plan.pipeline import FallbackConfig
 
     cloud = single_view(BOX)[0]
     d = poc_learner.dictionary_
@@ -263,9 +263,9 @@ def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_i
     that lever, unless the lever allowed is longer."""
     from dataclasses import replace
 
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
-    from partgrasp_drake.planning import FallbackConfig
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterResult
+    from partgrasp_drake.plan.pipeline import FallbackConfig
 
     cloud = single_view(BOX)[0]
 
@@ -302,8 +302,8 @@ def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_i
 
 
 def test_grasps_above_a_low_blobs_widest_section_are_lowered_as_far_as_the_tips_allow():
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
-    from partgrasp_drake.filtering import FilterConfig
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.plan.filtering import FilterConfig
 
     blob = "package://partgrasp_drake/objects/novel/blob_slab.sdf"
     cloud = single_view(blob)[0]
@@ -336,10 +336,10 @@ def test_grasps_above_a_low_blobs_widest_section_are_lowered_as_far_as_the_tips_
     (45.0, None, "part")])              # no band: tilt does not matter
 def test_a_part_grasp_closing_obliquely_lets_level_grasps_in(poc_learner, tilt_deg, band,
                                                               expected):
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
-    from partgrasp_drake.planning import FallbackConfig
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterResult
+    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.world.transforms import make_pose
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_,
@@ -365,10 +365,10 @@ def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_le
     """Both poor: a part grasp tilted 45 deg (fit 0.1) and a level geometric grasp whose
     closing line passes 8 cm from the centre of mass. The oblique one goes last unless
     its extra penalty is 0 (then its better rank key wins, as before)."""
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
-    from partgrasp_drake.planning import FallbackConfig
-    from partgrasp_drake.transforms import make_pose
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterResult
+    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.world.transforms import make_pose
 
     cloud = single_view(BOX)[0]
     fb = FallbackConfig(oblique_penalty=oblique_penalty)
@@ -391,7 +391,7 @@ def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_le
 
 
 def test_the_oblique_band_is_validated():
-    from partgrasp_drake.planning import FallbackConfig
+    from partgrasp_drake.plan.pipeline import FallbackConfig
 
     with pytest.raises(ConfigError, match="fallback.oblique_band_deg"):
         PlannerConfig(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
@@ -404,9 +404,9 @@ def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_f
     """A side grasp across the box's depth (5 cm along the camera's line of sight), set
     1.5 cm toward the seen face: the planner moves it back toward the middle of the seen
     face and the space guessed behind it (by at most ``max_centring``); not when off."""
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
-    from partgrasp_drake.filtering import FilterConfig
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.plan.filtering import FilterConfig
 
     d = PartDictionary.load(DEFAULT_DICTIONARY)
     cloud = single_view(BOX)[0]        # the +x face and the top of a 5 x 8 x 12 cm box
@@ -440,9 +440,9 @@ def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess
     """A poor part grasp (fit 0.35) passes; a geometric grasp is found only on the seen
     points (like a bar pinch whose slot beside a handle the unseen guess fills) and
     collides only with that guess. With the second look it goes first, marked."""
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterConfig, FilterResult
-    from partgrasp_drake.planning import FallbackConfig
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterConfig, FilterResult
+    from partgrasp_drake.plan.pipeline import FallbackConfig
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_,
@@ -482,9 +482,9 @@ def test_the_second_look_keeps_out_grasps_whose_seen_body_fills_the_opening(poc_
     box's 5 cm side from above (room for the fingers: it goes first) or closes vertically
     across its 12 cm height from the side (the seen face reaches both ends of the stroke:
     the body goes on out of sight, so the poor part grasp stays first)."""
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.contacts import fits_between
-    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.contacts import fits_between
+    from partgrasp_drake.plan.filtering import FilterResult
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
@@ -511,8 +511,8 @@ def test_the_second_look_keeps_out_grasps_whose_seen_body_fills_the_opening(poc_
 def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
     """Where the moved grasp fails the filter, it is opened where it is; where that fails
     too, it stays as planned."""
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
 
     p = GraspPlanner(PartDictionary.load(DEFAULT_DICTIONARY), PlannerConfig())
     X = np.eye(4)
@@ -544,7 +544,7 @@ def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
     ("max_contact_angle_deg", 0.0), ("max_contact_angle_deg", 120.0),
     ("min_pad_coverage", 1.5)])
 def test_a_filter_value_out_of_range_is_a_config_error_naming_it(field, value):
-    from partgrasp_drake.filtering import FilterConfig
+    from partgrasp_drake.plan.filtering import FilterConfig
 
     PlannerConfig(filtering=FilterConfig(centring_clearance=None)).validate()  # None: off
     with pytest.raises(ConfigError, match=rf"^planner\.filtering\.{field}: expected"):
@@ -554,8 +554,8 @@ def test_a_filter_value_out_of_range_is_a_config_error_naming_it(field, value):
 def test_a_grasp_proposed_with_and_without_the_unseen_guess_is_listed_once(poc_learner):
     """The second look asks the geometric generators again; a grasp they propose both
     times (the guess did not matter to them) is one candidate, not two."""
-    from partgrasp_drake.candidates import GraspCandidate
-    from partgrasp_drake.filtering import FilterResult
+    from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.filtering import FilterResult
 
     p = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
     X = np.eye(4)

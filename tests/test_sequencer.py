@@ -9,11 +9,11 @@ from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
-from partgrasp_drake.gripper import DEFAULT_GRIPPER
-from partgrasp_drake.schedule import (Phase, SequencerConfig, angular_velocity_from_rpy_dot,
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.world.schedule import (Phase, SequencerConfig, angular_velocity_from_rpy_dot,
                                       phase_name, plan_grasp_motion, pose_from_q, unwrap_near)
 from partgrasp_drake.systems.sequencer import GraspSequencer
-from partgrasp_drake.transforms import make_pose, rotation_angle
+from partgrasp_drake.world.transforms import make_pose, rotation_angle
 
 # A side grasp: approach along +y of W, closing along x of W, 8 cm above the table.
 X_WG_SIDE = make_pose((0.02, -0.01, 0.08), rpy=np.radians([-90.0, 0.0, 0.0]))
@@ -199,7 +199,7 @@ def test_sequencer_aborts_without_a_grasp(ok, invalid):
 
 
 def test_gimbal_lock_is_handled():
-    from partgrasp_drake.schedule import rpy_dot_from_angular_velocity, rpy_near
+    from partgrasp_drake.world.schedule import rpy_dot_from_angular_velocity, rpy_near
     from partgrasp_drake.systems.gantry import gantry_state_from_pose
     from pydrake.multibody.math import SpatialVelocity
     from pydrake.math import RotationMatrix

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from partgrasp_drake.transforms import (invert, look_at_rotation, make_pose, rotation_from_rpy,
+from partgrasp_drake.world.transforms import (invert, look_at_rotation, make_pose, rotation_from_rpy,
                                         rpy_from_rotation, transform_points)
 
 

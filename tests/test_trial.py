@@ -13,11 +13,11 @@ from pydrake.perception import PointCloud
 from pydrake.systems.framework import LeafSystem
 
 from partgrasp_drake.cli import main
-from partgrasp_drake.schedule import Phase
+from partgrasp_drake.world.schedule import Phase
 from partgrasp_drake.sim.trial import FAILURE_REASONS, TrialCriteria, judge, run_trial
 from partgrasp_drake.systems.monitor import Sample
 from partgrasp_drake.systems.scene import SceneConfig
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.world.transforms import make_pose
 
 POC = "package://partgrasp_drake/objects/poc/"
 # Side grasp of an upright cylinder: approach along x of O, close along y of O, at mid-height.

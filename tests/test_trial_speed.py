@@ -13,7 +13,7 @@ from partgrasp_drake.systems import scene as scene_module
 from partgrasp_drake.systems.monitor import _FLAGS, SAMPLE_SIZE
 from partgrasp_drake.systems.scene import SceneConfig
 from partgrasp_drake.systems.sequencer import GraspSequencer
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.world.transforms import make_pose
 
 POC = "package://partgrasp_drake/objects/poc/"
 SIDE = make_pose((0, 0, 0), rpy=np.radians([90.0, 0.0, 90.0]))

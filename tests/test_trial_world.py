@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.object_sets import EvalObject
+from partgrasp_drake.world.object_sets import EvalObject
 from partgrasp_drake.sim.evaluate import Protocol, make_planner, trial_scene
 from partgrasp_drake.sim.trial import TrialWorld, run_trial, world_key
 from partgrasp_drake.systems.scene import SceneConfig
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.world.transforms import make_pose
 
 POC = "package://partgrasp_drake/objects/poc/"
 SIDE = make_pose((0, 0, 0), rpy=np.radians([90.0, 0.0, 90.0]))

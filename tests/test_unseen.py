@@ -4,13 +4,13 @@ of gravity about the closing line, and the top-down fallback generator."""
 import numpy as np
 import pytest
 
-from partgrasp_drake.baselines import topdown_grasps
-from partgrasp_drake.filtering import FilterConfig, GraspFilter
-from partgrasp_drake.gripper import DEFAULT_GRIPPER
-from partgrasp_drake.observation import ObservedCloud
-from partgrasp_drake.unseen import UnseenConfig, estimated_view_point, unseen_points
-from partgrasp_drake.planning import lever_arm
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.plan.generators.baselines import topdown_grasps
+from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
+from partgrasp_drake.plan.observation import ObservedCloud
+from partgrasp_drake.plan.unseen import UnseenConfig, estimated_view_point, unseen_points
+from partgrasp_drake.plan.pipeline import lever_arm
+from partgrasp_drake.world.transforms import make_pose
 
 TOP_DOWN = [np.pi, 0, 0]  # z_G = -z_W, x_G = x_W
 

@@ -677,7 +677,7 @@ def check_stable(spec: ObjectSpec, duration: float = 1.0, drop: float = 0.001) -
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
 
-    from partgrasp_drake.models import TABLE_URI, add_package
+    from partgrasp_drake.world.models import TABLE_URI, add_package
 
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlant(MultibodyPlantConfig(

@@ -24,7 +24,7 @@ import yaml
 
 from partgrasp_drake.sim.trial import run_trial
 from partgrasp_drake.systems.scene import SceneConfig
-from partgrasp_drake.transforms import make_pose
+from partgrasp_drake.world.transforms import make_pose
 
 HERE = Path(__file__).resolve().parent
 

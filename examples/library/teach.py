@@ -24,8 +24,8 @@ named dimensions (``spec.params``, build frame B, z = 0 on the table):
 * tool heads: top-down across the head (``parallel``).
 
 Each proposal is then checked against the object's own collision geometry
-(``partgrasp_drake.objects.load_object(uri).sample_surface``, 3 mm spacing,
-in G) and the gripper's boxes (``partgrasp_drake.gripper.DEFAULT_GRIPPER``):
+(``partgrasp_drake.world.objects.load_object(uri).sample_surface``, 3 mm spacing,
+in G) and the gripper's boxes (``partgrasp_drake.world.gripper.DEFAULT_GRIPPER``):
 
 * width: the extent across the closing direction (x of G) of the solid piece of
   the object that contains G, within the pads' band (|y| <= 10 mm, |z| <= 15 mm;
@@ -57,8 +57,8 @@ from pydrake.math import RollPitchYaw, RotationMatrix
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from make_library import FAMILIES, ObjectSpec, build_library  # noqa: E402
 
-from partgrasp_drake.gripper import DEFAULT_GRIPPER as GRIP  # noqa: E402
-from partgrasp_drake.objects import load_object  # noqa: E402
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER as GRIP  # noqa: E402
+from partgrasp_drake.world.objects import load_object  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 OUT = HERE / "demos_raw.yaml"

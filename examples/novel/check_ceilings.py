@@ -9,7 +9,7 @@ Run from the repository root (one simulation at a time; ~2 s per trial)::
 
 For every object of the objects file that has a ``ceiling`` (the pose X_OG of the gripper
 frame G in the object frame O and the pre-grasp opening, see
-``partgrasp_drake.object_sets``), trial t = 0 .. trials-1 places the object exactly as
+``partgrasp_drake.world.object_sets``), trial t = 0 .. trials-1 places the object exactly as
 ``partgrasp evaluate --seed SEED --pad-friction F`` does (``trial_scene(obj,
 trial_seed(SEED, name, t), Protocol(pad_friction=F))``: x, y within +-4 cm, random yaw)
 and executes the scripted grasp with ``run_trial(config, X_OG=..., grasp_width=...)``.
@@ -35,7 +35,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
-from partgrasp_drake.object_sets import load_objects_file  # noqa: E402
+from partgrasp_drake.world.object_sets import load_objects_file  # noqa: E402
 from partgrasp_drake.sim.evaluate import (  # noqa: E402
     Protocol, trial_placement, trial_scene, trial_seed)
 from partgrasp_drake.sim.results import file_sha256  # noqa: E402

@@ -56,7 +56,7 @@ from make_objects import URI_PREFIX, build_set  # noqa: E402
 
 from partgrasp_drake.sim.trial import run_trial  # noqa: E402
 from partgrasp_drake.systems.scene import SceneConfig, build_scene  # noqa: E402
-from partgrasp_drake.transforms import invert, make_pose, rotation_angle  # noqa: E402
+from partgrasp_drake.world.transforms import invert, make_pose, rotation_angle  # noqa: E402
 
 #: Object poses on the table (x, y in m, yaw in degrees): within the evaluation's
 #: +-4 cm of the workspace centre, yaws spread over the circle.
@@ -131,7 +131,7 @@ def learn_poc_dictionary():
 
 
 def _mean_cost(P, Q) -> float:
-    from partgrasp_drake.dissimilarity import dissimilarity
+    from partgrasp_drake.learn.dissimilarity import dissimilarity
 
     return float(dissimilarity(P, Q) / (len(P) + len(Q)))
 
@@ -148,8 +148,8 @@ def cluster_scale(dictionary) -> dict[int, float]:
 
 def match_parts(name: str, spec, dictionary) -> dict:
     """Best-matching prototype for every hand grasp (see the module doc)."""
-    from partgrasp_drake.objects import load_object
-    from partgrasp_drake.transforms import transform_points
+    from partgrasp_drake.world.objects import load_object
+    from partgrasp_drake.world.transforms import transform_points
 
     surface, _ = load_object(URI_PREFIX + f"{name}.sdf").sample_surface(0.004, seed=0)
     flip = np.diag([-1.0, -1.0, 1.0, 1.0])  # the gripper's half-turn symmetry about z

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..schedule import Phase
+from ..world.schedule import Phase
 from .clutter_scenes import AREA_HALF, on_table, parked_pose
 
 log = logging.getLogger(__name__)

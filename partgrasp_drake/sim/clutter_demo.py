@@ -25,7 +25,7 @@ def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int =
     """Clears one scene with a Meshcat recording; returns a printable summary."""
     from pydrake.geometry import Meshcat
 
-    from ..object_sets import load_objects_file
+    from ..world.object_sets import load_objects_file
     from ..systems.visualization import frame_workspace
     from .clutter_eval import CLUTTER_OPTIONS, run_scene
     from .evaluate import Protocol, make_planner

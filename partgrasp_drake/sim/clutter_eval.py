@@ -26,7 +26,7 @@ import numpy as np
 from .._io import write_json_atomic
 from .._progress import progress
 from ..errors import ConfigError
-from ..object_sets import load_objects_file
+from ..world.object_sets import load_objects_file
 from .evaluate import config_digests
 from .results import ResultsFile, file_sha256
 from .runner import process_cache, run_tasks
@@ -152,8 +152,8 @@ def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: 
                      summary_json=None, resume: bool = False, workers: int = 1, protocol=None,
                      show_progress: bool = True) -> dict:
     """Runs the clutter evaluation; returns the summary (see the module doc)."""
-    from ..dictionary import DEFAULT_DICTIONARY, PartDictionary
-    from ..generators import LEARNED, METHODS
+    from ..learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from ..plan.generators import LEARNED, METHODS
     from .clutter_scenes import LAYOUTS
     from .evaluate import Protocol
 

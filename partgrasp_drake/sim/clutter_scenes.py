@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ConfigError
-from ..transforms import make_pose, rotation_angle
+from ..world.transforms import make_pose, rotation_angle
 
 LAYOUTS = ("packed", "pile")
 AREA_HALF = 0.15            # the 30 x 30 cm area, metres either side of the centre
@@ -146,7 +146,7 @@ class Settler:
         from pydrake.systems.analysis import Simulator
         from pydrake.systems.framework import DiagramBuilder
 
-        from ..models import add_package, add_static_model
+        from ..world.models import add_package, add_static_model
 
         builder = DiagramBuilder()
         plant, _ = AddMultibodyPlant(plant_config, builder)
@@ -218,8 +218,8 @@ def draw_scene(objects, layout: str, k: int, seed: int, scene: int, plant_config
     ``max_draws``: piles of rolling objects settle rarely (Drake's contact has no rolling
     resistance): with 20, pile scene 42 of seed 0 found none and stopped the run; the
     draws kept are the same whatever the cap, only a scene that needed more is new."""
-    from ..models import TABLE_URI
-    from ..objects import load_object
+    from ..world.models import TABLE_URI
+    from ..world.objects import load_object
     from ..systems.scene_config import default_plant_config
 
     if layout not in LAYOUTS:

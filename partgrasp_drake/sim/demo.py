@@ -35,12 +35,12 @@ def poc_demos_path() -> Path:
 
 def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
              dictionary_path=None) -> str:
-    from ..dictionary import PartDictionary
-    from ..figures import plot_grasp_on_cloud
-    from ..learning import learn_dictionary
+    from ..learn.dictionary import PartDictionary
+    from ..learn.figures import plot_grasp_on_cloud
+    from ..learn.learning import learn_dictionary
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
-    from ..transforms import transform_points
+    from ..world.transforms import transform_points
     from .trial import run_trial
 
     output = Path(output)

@@ -36,7 +36,7 @@ import numpy as np
 from .._io import write_json_atomic
 from .._progress import progress
 from ..errors import ConfigError
-from ..object_sets import EvalObject, load_objects_file
+from ..world.object_sets import EvalObject, load_objects_file
 from .results import ResultsFile, config_sha256, file_sha256
 from .runner import process_cache, run_tasks
 from .stats import format_summary, summarize, wilson_interval  # noqa: F401 (re-exported)
@@ -130,7 +130,7 @@ def config_digests(method: str, options=None) -> dict:
 def make_planner(dictionary_path, method: str, blind: bool = False, options=None):
     """The planner system for evaluation trials, configured for the evaluation's scene
     (blind: told no camera position; ``options``: see ``apply_options``)."""
-    from ..generators import LEARNED
+    from ..plan.generators import LEARNED
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
 
@@ -142,7 +142,7 @@ def make_planner(dictionary_path, method: str, blind: bool = False, options=None
 
 def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
     """The ``SceneConfig`` of trial seed ``s``: placement, camera, pad friction."""
-    from ..objects import load_object
+    from ..world.objects import load_object
     from ..systems.scene import object_rest_pose
     from ..systems.perception import DepthNoiseConfig
     from ..systems.scene_config import SceneConfig, look_at_camera_config
@@ -229,8 +229,8 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     ``planner_options`` override fields of the planner's config (``apply_options``; e.g.
     ``{"matching": {"dissimilarity": "fpfh"}}``); they are part of the run's parameters.
     """
-    from ..dictionary import PartDictionary
-    from ..generators import LEARNED, METHODS
+    from ..learn.dictionary import PartDictionary
+    from ..plan.generators import LEARNED, METHODS
 
     if planner not in METHODS:
         raise ConfigError(f"--planner: expected one of {list(METHODS)}, got {planner!r}")
@@ -245,12 +245,12 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
            "protocol": {k: v for k, v in asdict(protocol).items()}}
     if planner_options:
         run["planner_options"] = planner_options
-        from ..planning import PlannerConfig
+        from ..plan.pipeline import PlannerConfig
         apply_options(PlannerConfig(), planner_options).validate()  # a bad option fails now
     run.update(config_digests(planner, planner_options))
     if planner in LEARNED:
         if dictionary_path is None:  # the shipped default
-            from ..dictionary import DEFAULT_DICTIONARY
+            from ..learn.dictionary import DEFAULT_DICTIONARY
             dictionary_path = DEFAULT_DICTIONARY
         PartDictionary.load(dictionary_path)  # fail now, with a clear message, if unreadable
         run["dictionary_sha256"] = file_sha256(dictionary_path)

@@ -36,8 +36,8 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from ..schedule import Phase, phase_name
-from ..transforms import invert, rotation_angle
+from ..world.schedule import Phase, phase_name
+from ..world.transforms import invert, rotation_angle
 
 FAILURE_REASONS = ("simulation_error", "no_grasp", "object_unstable", "collision_with_table",
                    "collision_on_approach", "missed", "jammed", "dropped", "slipped")

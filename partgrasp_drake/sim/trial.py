@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .._io import write_text_atomic
-from ..schedule import phase_name
+from ..world.schedule import phase_name
 from .judge import (FAILURE_REASONS, TrialCriteria, TrialResult,  # noqa: F401 (exported)
                     _first_touch, _jsonable, judge)
 
@@ -87,7 +87,7 @@ class TrialWorld:
     def _reset(self, config, X_OG, grasp_width):
         from pydrake.math import RigidTransform
 
-        from ..gripper import DEFAULT_GRIPPER
+        from ..world.gripper import DEFAULT_GRIPPER
         from ..systems.scene import object_config_pose
 
         sc, context = self.scene, self.simulator.get_mutable_context()

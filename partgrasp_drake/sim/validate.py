@@ -23,10 +23,10 @@ import numpy as np
 
 from .._io import check_output_path, write_text_atomic
 from .._progress import progress
-from ..demos import Demonstrations, dump_demos, load_demos
+from ..learn.demos import Demonstrations, dump_demos, load_demos
 from ..errors import ConfigError
-from ..parts import load_roi_config
-from ..transforms import make_pose
+from ..learn.parts import load_roi_config
+from ..world.transforms import make_pose
 from .results import ResultsFile, file_sha256
 from .runner import run_tasks
 

@@ -26,7 +26,7 @@ from pydrake.multibody.tree import (ModelInstanceIndex, PdControllerGains, Prism
                                     RevoluteJoint, SpatialInertia)
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..schedule import rpy_dot_from_angular_velocity, rpy_near
+from ..world.schedule import rpy_dot_from_angular_velocity, rpy_near
 
 #: Gantry joints in chain order; the desired state is [q of these, v of these].
 GANTRY_JOINTS = ("gantry_x", "gantry_y", "gantry_z", "gantry_yaw", "gantry_pitch", "gantry_roll")

@@ -14,10 +14,10 @@ from pydrake.perception import PointCloud
 from pydrake.systems.framework import (AbstractParameterIndex, BasicVector, LeafSystem,
                                        ValueProducer)
 
-from ..dictionary import PartDictionary
-from ..planning import (INVALID_INPUT, NO_GRASP, PLANNED, GraspPlanner, PlannerConfig,
+from ..learn.dictionary import PartDictionary
+from ..plan.pipeline import (INVALID_INPUT, NO_GRASP, PLANNED, GraspPlanner, PlannerConfig,
                         PlannerStatus, StaticModel, planner_config_from_mapping)
-from ..transforms import rpy_from_rotation
+from ..world.transforms import rpy_from_rotation
 from .perception import CameraPoseList, camera_poses_model
 from .scene_config import camera_poses, static_models
 

@@ -34,10 +34,10 @@ from pydrake.systems.framework import (AbstractParameterIndex, BasicVector, Diag
 from pydrake.systems.primitives import VectorLogSink
 
 from ..errors import ConfigError, ModelError
-from ..gripper import DEFAULT_GRIPPER
-from ..models import GRIPPER_URI, add_package, add_static_model, resolve_uri
-from ..objects import ObjectModel, load_object
-from ..transforms import make_pose
+from ..world.gripper import DEFAULT_GRIPPER
+from ..world.models import GRIPPER_URI, add_package, add_static_model, resolve_uri
+from ..world.objects import ObjectModel, load_object
+from ..world.transforms import make_pose
 from .gantry import add_gantry, set_gantry_default_pose
 from .clutter_monitor import add_clutter_monitor
 from .monitor import Sample, TrialMonitor, add_trial_monitor, samples_from_log

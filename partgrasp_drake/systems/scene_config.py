@@ -26,8 +26,8 @@ from pydrake.systems.sensors import CameraConfig
 
 from .._config import printable
 from ..errors import ConfigError
-from ..models import TABLE_URI
-from ..schedule import SequencerConfig
+from ..world.models import TABLE_URI
+from ..world.schedule import SequencerConfig
 from .gantry import GantryConfig
 from .perception import (DepthNoiseConfig, PerceptionConfig, camera_pose, look_at_camera_config,
                          validate_camera_config)

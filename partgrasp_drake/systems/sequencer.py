@@ -1,4 +1,4 @@
-"""GraspSequencer: executes one grasp through its phases (see ``partgrasp_drake.schedule``)."""
+"""GraspSequencer: executes one grasp through its phases (see ``partgrasp_drake.world.schedule``)."""
 
 from __future__ import annotations
 
@@ -11,9 +11,9 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from ..schedule import (GraspMotion, Phase, SequencerConfig, angular_velocity_from_rpy_dot,
+from ..world.schedule import (GraspMotion, Phase, SequencerConfig, angular_velocity_from_rpy_dot,
                         phase_name, plan_grasp_motion, pose_from_q)
-from ..transforms import is_rigid
+from ..world.transforms import is_rigid
 
 log = logging.getLogger(__name__)
 

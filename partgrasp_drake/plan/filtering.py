@@ -1,0 +1,414 @@
+"""Rejecting grasps that collide, or that would close on too little.
+
+A candidate ``X_WG`` with opening ``width`` is executed as (``schedule``): turn
+at the safe height above the pre-grasp, go straight down to the pre-grasp
+(``pregrasp_distance`` back along -z of G), approach along +z of G, close.
+The safe height and pre-grasp distance are the executor's
+(``schedule.SequencerConfig``), the gripper a ``gripper.GripperModel``.
+``GraspFilter.check`` rejects it, with one reason, when
+
+- ``width_out_of_range``: the opening is outside (0, the gripper's stroke];
+- ``collision_at_grasp``: observed points lie inside the palm or fingers at the grasp;
+- ``collision_on_approach``: ... inside the volume they sweep from the pre-grasp;
+- ``collision_on_descent``: ... inside the volume they sweep coming down to the pre-grasp;
+- ``fingertips_at_table``: the lowest point of the fingers (their real tips, from the
+  gripper model's boxes) would be less than ``tip_clearance`` above the table top at
+  the grasp (a grasp that starts pressed into the table drags along it);
+- ``collision_with_unseen``: more than ``max_unseen_in_gripper`` of the points standing
+  for space no camera saw behind the object (``unseen.unseen_points``) lie inside
+  the palm or fingers at the grasp or along the approach: the hidden part of a body
+  seen from one side is, roughly, as deep as it looks wide;
+- ``too_few_points_between_pads``: the pads would close on fewer than
+  ``min_points_between_pads`` observed points;
+- ``collision_with_scene``: the gripper's collision geometry (its Drake
+  model: for ours palm, fingers, studs), queried with Drake's SceneGraph,
+  comes within ``margin`` of the known static scene (the table model, or
+  anything else given) at the grasp, along the approach or at the top of the
+  descent.
+
+Observed-point tests are exact box tests in G on the gripper model's boxes
+(for ours, a test keeps them identical to the SDF); swept volumes are boxes
+swept along a line, tested exactly with slab intervals.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..world.gripper import DEFAULT_GRIPPER, GripperModel
+from ..world.schedule import SequencerConfig
+
+#: Table slab used when only the table's height is known (no model): its thickness (m),
+#: and its half-size across (m), ample for any reach of the gripper.
+_SLAB_THICKNESS, _SLAB_HALF_SIZE = 0.1, 2.0
+
+
+@dataclass
+class FilterConfig:
+    #: Observed points closer than this to the solid gripper count as a collision.
+    margin: float = 0.003
+    #: A few stray points (depth noise) inside the gripper are tolerated.
+    max_points_in_gripper: int = 2
+    min_points_between_pads: int = 10
+    #: Poses sampled along the approach for the static-scene query (grasp and pre-grasp
+    #: included).
+    approach_samples: int = 3
+    #: A candidate rejected for a collision is retried shifted by these offsets (in G,
+    #: metres; tried in order): along y (the fingers' depth), x (closing) and back along -z.
+    #: The first collision-free shift is kept. Empty: no repair.
+    repair_offsets: tuple[tuple[float, float, float], ...] = (
+        (0, 0.006, 0), (0, -0.006, 0), (0.005, 0, 0), (-0.005, 0, 0), (0, 0, -0.006),
+        (0, 0.012, 0), (0, -0.012, 0), (0.01, 0, 0), (-0.01, 0, 0), (0, 0, -0.012),
+        (0, 0.018, 0), (0, -0.018, 0))
+    #: Only the best ranked this many candidates are repaired (each repair costs checks).
+    max_repairs: int = 8
+    #: The fingers' lowest point stays this far above the table top at the grasp.
+    tip_clearance: float = 0.004
+    #: Check the gripper against the guessed unseen space behind the object.
+    check_unseen: bool = True
+    #: Unseen-space points tolerated inside the gripper (the guess is coarse, 1 cm).
+    max_unseen_in_gripper: int = 2
+    #: Grasps whose pads would touch surfaces tilted more than this from the closing
+    #: direction (``contacts.contact_angle``, degrees) go behind those that do not; None:
+    #: not checked (the single-object protocol, whose objects stand upright).
+    max_contact_angle_deg: float | None = None
+    #: ... and so do grasps whose pads would have observed points over less than this
+    #: fraction of their length (``contacts.pad_coverage``; None: not checked).
+    min_pad_coverage: float | None = None
+    #: Accepted grasps whose pads would touch the object above its widest section (along
+    #: the closing line, seen and unseen points: ``contacts.widest_section_drop``) are
+    #: lowered toward it, by at most this much (m), as far as the fingertips' clearance
+    #: and the checks allow. 0: not lowered.
+    max_lowering: float = 0.025
+    #: Accepted grasps are moved along their closing line (by at most ``max_centring``, m)
+    #: and opened (up to the stroke) so that both fingers pass this far clear of the
+    #: body seen and guessed between them (``contacts.centred_opening``), as far as the
+    #: checks allow; before any lowering. None: not.
+    centring_clearance: float | None = 0.01
+    max_centring: float = 0.01
+
+    def validate(self, where: str = "filtering") -> None:
+        """Raises ValueError naming the field when a value is out of range."""
+        for name in ("margin", "max_points_in_gripper", "min_points_between_pads",
+                     "max_repairs", "tip_clearance", "max_unseen_in_gripper",
+                     "max_lowering", "max_centring", "centring_clearance"):
+            v = getattr(self, name)
+            if v is not None and not v >= 0:
+                raise ValueError(f"{where}.{name}: expected >= 0, got {v}")
+        a, c = self.max_contact_angle_deg, self.min_pad_coverage
+        if a is not None and not 0 < a <= 90:
+            raise ValueError(f"{where}.max_contact_angle_deg: expected in (0, 90] degrees or "
+                             f"null, got {a}")
+        if c is not None and not 0 <= c <= 1:
+            raise ValueError(f"{where}.min_pad_coverage: expected in [0, 1] or null, got {c}")
+
+
+def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
+    """Points inside ``box`` (in G) swept by s * direction, s in [0, length], grown by margin.
+
+    For each axis the condition |p - s d - c| <= h is an interval of s; the
+    point is swept over iff the intervals and [0, length] intersect.
+    """
+    d = np.asarray(direction, float)
+    c, h = box.center, box.half_extents + margin
+    lo = np.zeros(len(p_G))
+    hi = np.full(len(p_G), float(length))
+    for a in range(3):
+        r = p_G[:, a] - c[a]
+        if abs(d[a]) < 1e-12:
+            bad = np.abs(r) > h[a]
+            lo[bad], hi[bad] = 1.0, 0.0
+        else:
+            s1, s2 = (r - h[a]) / d[a], (r + h[a]) / d[a]
+            lo = np.maximum(lo, np.minimum(s1, s2))
+            hi = np.minimum(hi, np.maximum(s1, s2))
+    return lo <= hi
+
+
+def _count_in_boxes(p_G, boxes, margin, direction=None, length=0.0) -> int:
+    """How many points lie in the union of ``boxes`` grown by ``margin`` (swept by
+    s * direction, s in [0, length], when a direction is given): the tests of
+    ``Box.contains`` and ``_swept_box_mask``, compiled (``_plan_kernels``)."""
+    import partgrasp_drake.plan.kernels as K
+
+    p = np.ascontiguousarray(p_G, float)
+    centers = np.array([b.center for b in boxes], float)
+    halves = np.array([b.half_extents + margin for b in boxes], float)
+    if direction is None:
+        return int(K.count_in_boxes(p, centers, halves))
+    return int(K.count_in_swept_boxes(p, centers, halves, np.asarray(direction, float),
+                                      float(length)))
+
+
+@dataclass
+class FilterResult:
+    accepted: list
+    rejected: list               # (candidate, reason)
+    counts: dict = field(default_factory=dict)  # reason -> number rejected
+
+
+class StaticScene:
+    """Drake geometry queries of a gripper against the known static scene.
+
+    The scene is ``models``: (SDF/URDF path or package:// URL, 4x4 pose X_WM)
+    pairs welded to the world, e.g. the table model of the scene; when there
+    are none and ``table_z`` is given, a slab whose top is at ``table_z``
+    stands for the table. Only gripper-vs-scene pairs count.
+    """
+
+    def __init__(self, gripper: GripperModel = DEFAULT_GRIPPER, table_z: float | None = 0.0,
+                 models=(), margin: float = 0.003):
+        from pydrake.geometry import Box as DrakeBox, ProximityProperties
+        from pydrake.math import RigidTransform
+        from pydrake.multibody.parsing import Parser
+        from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+        from pydrake.systems.framework import DiagramBuilder
+
+        from ..world.models import add_package, add_static_model
+
+        self.margin = float(margin)
+        builder = DiagramBuilder()
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+        parser = Parser(plant)
+        add_package(parser)
+        parser.SetAutoRenaming(True)
+        (instance,) = _add_models(parser, gripper.model)
+        static_ids = []
+        if table_z is not None and not models:
+            static_ids.append(plant.RegisterCollisionGeometry(
+                plant.world_body(),
+                RigidTransform([0.0, 0.0, float(table_z) - _SLAB_THICKNESS / 2]),
+                DrakeBox(2 * _SLAB_HALF_SIZE, 2 * _SLAB_HALF_SIZE, _SLAB_THICKNESS), "table",
+                ProximityProperties()))
+        for k, (uri, X_WM) in enumerate(models):
+            for inst in add_static_model(parser, uri, X_WM, f"static_{k}"):
+                for b in plant.GetBodyIndices(inst):
+                    static_ids += plant.GetCollisionGeometriesForBody(plant.get_body(b))
+        plant.Finalize()
+        self._diagram = builder.Build()
+        self._context = self._diagram.CreateDefaultContext()
+        self._plant, self._sg = plant, scene_graph
+        self._plant_context = plant.GetMyMutableContextFromRoot(self._context)
+        self._sg_context = scene_graph.GetMyContextFromRoot(self._context)
+        self._palm = plant.GetBodyByName(gripper.palm_body, instance)
+        # The pose asked for is that of G; the palm body is moved there through X_BG.
+        self._X_GB = plant.GetFrameByName(gripper.grasp_frame, instance) \
+            .GetFixedPoseInBodyFrame().inverse()
+        self._q0 = plant.GetJointByName(gripper.left_joint, instance)
+        self._q1 = plant.GetJointByName(gripper.right_joint, instance)
+        self._static = set(static_ids)
+        self._RigidTransform = RigidTransform
+        self._bounds = self._bounding_shapes(gripper, instance, static_ids)
+
+    def _bounding_shapes(self, gripper, instance, static_ids):
+        """Boxes around the gripper's collision geometry (centres in G at width 0, their
+        motion per metre of width, orientations in G, half extents; spheres stay spheres)
+        and axis-aligned boxes in W around the static geometry; None when a shape has no
+        simple bound or the fingers do not slide. A pose whose boxes all keep clear of every
+        static box by more than ``margin`` cannot collide: it needs no query
+        (``collides``)."""
+        from pydrake.geometry import Box, Capsule, Cylinder, Ellipsoid, Sphere
+
+        def half_extents(shape):  # of the shape's box in its own frame
+            if isinstance(shape, Box):
+                return np.array([shape.width(), shape.depth(), shape.height()]) / 2
+            if isinstance(shape, Sphere):
+                return np.full(3, shape.radius())
+            if isinstance(shape, Cylinder):
+                return np.array([shape.radius(), shape.radius(), shape.length() / 2])
+            if isinstance(shape, Capsule):
+                return np.array([shape.radius(), shape.radius(),
+                                 shape.length() / 2 + shape.radius()])
+            if isinstance(shape, Ellipsoid):
+                return np.array([shape.a(), shape.b(), shape.c()])
+            return None  # a mesh, a half space: always ask Drake
+
+        inspector = self._sg.model_inspector()
+        query = self._sg.get_query_output_port().Eval(self._sg_context)
+        lo, hi = [], []
+        for gid in static_ids:
+            h = half_extents(inspector.GetShape(gid))
+            if h is None:
+                return None
+            X = query.GetPoseInWorld(gid)
+            e = np.abs(X.rotation().matrix()) @ h
+            lo.append(X.translation() - e)
+            hi.append(X.translation() + e)
+        ids = [gid for b in self._plant.GetBodyIndices(instance)
+               for gid in self._plant.GetCollisionGeometriesForBody(self._plant.get_body(b))]
+        halves, spheres = [], []
+        for gid in ids:
+            shape = inspector.GetShape(gid)
+            h = half_extents(shape)
+            if h is None:
+                return None
+            halves.append(h)
+            spheres.append(isinstance(shape, Sphere))
+        if not ids or not lo:
+            return None
+
+        def placed(width):  # in G: the gripper placed at the identity
+            self._place(np.eye(4), width)
+            q = self._sg.get_query_output_port().Eval(self._sg_context)
+            X = [q.GetPoseInWorld(gid) for gid in ids]
+            return (np.array([x.translation() for x in X]),
+                    np.array([x.rotation().matrix() for x in X]))
+
+        w = float(gripper.stroke)
+        (c0, R0), (c1, R1), (cm, _) = placed(0.0), placed(w), placed(w / 2)
+        slope = (c1 - c0) / w
+        if not (np.allclose(c0 + slope * (w / 2), cm, rtol=0, atol=1e-9)
+                and np.allclose(R0, R1, rtol=0, atol=1e-12)):
+            return None
+        return (c0, slope, R0, np.array(halves), np.array(spheres), np.array(lo),
+                np.array(hi))
+
+    def _clear(self, X_WG, width: float) -> bool:
+        """True if boxes around the gripper's geometry (axis-aligned in W) keep clear of the
+        static boxes by more than ``margin`` (and 1 micrometre for rounding): then the
+        gripper cannot come that close to the scene."""
+        import partgrasp_drake.plan.kernels as K
+
+        return bool(K.boxes_clear(*self._bounds, np.ascontiguousarray(X_WG, float),
+                                  float(width), self.margin + 1e-6))
+
+    def _place(self, X_WG, width: float) -> None:
+        self._plant.SetFreeBodyPose(self._plant_context, self._palm,
+                                    self._RigidTransform(np.asarray(X_WG, float)) @ self._X_GB)
+        self._q0.set_translation(self._plant_context, -width / 2)
+        self._q1.set_translation(self._plant_context, width / 2)
+
+    def collides(self, X_WG, width: float) -> bool:
+        """True if the gripper at X_WG, opened to width, is within ``margin`` of the scene."""
+        if self._bounds is not None and self._clear(X_WG, width):
+            return False  # far from the scene: what the query below would find
+        self._place(X_WG, width)
+        query = self._sg.get_query_output_port().Eval(self._sg_context)
+        for pair in query.ComputeSignedDistancePairwiseClosestPoints(self.margin):
+            if (pair.id_A in self._static) != (pair.id_B in self._static):
+                return True
+        return False
+
+
+def _add_models(parser, uri):
+    uri = str(uri)
+    return parser.AddModels(url=uri) if "://" in uri else parser.AddModels(uri)
+
+
+class GraspFilter:
+    """Checks candidates against the observed cloud and the static scene (see module doc).
+
+    ``motion`` is the executor's ``SequencerConfig`` (safe height, pre-grasp distance).
+    """
+
+    def __init__(self, config: FilterConfig | None = None, scene: StaticScene | None = None,
+                 gripper: GripperModel = DEFAULT_GRIPPER,
+                 motion: SequencerConfig | None = None, table_z: float | None = None):
+        self.config = config or FilterConfig()
+        self.scene, self.gripper = scene, gripper
+        self.motion = motion or SequencerConfig()
+        self.table_z = table_z
+
+    def tip_height(self, X_WG, width: float) -> float:
+        """World height of the gripper's lowest point (palm or finger box corner) at X_WG."""
+        X_WG = np.asarray(X_WG, float)
+        corners = np.concatenate([b.corners() for b in self.gripper.boxes(width)])
+        return float((corners @ X_WG[:3, :3].T + X_WG[:3, 3])[:, 2].min())
+
+    def check(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> str | None:
+        """The reason to reject the grasp, or None if it passes. ``p_unseen`` (M, 3):
+        points standing for unseen space (``unseen.unseen_points``), if any."""
+        cfg, g = self.config, self.gripper
+        pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
+        X_WG = np.asarray(X_WG, float)
+        if not 0 < width <= g.stroke + 1e-9:
+            return "width_out_of_range"
+        R, t = X_WG[:3, :3], X_WG[:3, 3]
+        if self.table_z is not None and \
+                self.tip_height(X_WG, width) < self.table_z + cfg.tip_clearance:
+            return "fingertips_at_table"
+        p_G = (np.asarray(p_W, float) - t) @ R
+        boxes = g.boxes(width)
+        if _count_in_boxes(p_G, boxes, cfg.margin) > cfg.max_points_in_gripper:
+            return "collision_at_grasp"
+        # The gripper at the grasp, swept back to the pre-grasp (-z of G).
+        if _count_in_boxes(p_G, boxes, cfg.margin, [0, 0, -1], pregrasp) \
+                > cfg.max_points_in_gripper:
+            return "collision_on_approach"
+        pre = X_WG.copy()
+        pre[:3, 3] = t - pregrasp * R[:, 2]
+        drop = safe_height - pre[2, 3]
+        if drop > 0:
+            up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
+            p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
+            if _count_in_boxes(p_pre, boxes, cfg.margin, up_G, drop) > cfg.max_points_in_gripper:
+                return "collision_on_descent"
+        if cfg.check_unseen and p_unseen is not None and len(p_unseen):
+            u_G = (np.asarray(p_unseen, float) - t) @ R
+            # In any box at the grasp or swept back to the pre-grasp (no margin).
+            if _count_in_boxes(u_G, boxes, 0.0, [0, 0, -1], pregrasp) > cfg.max_unseen_in_gripper:
+                return "collision_with_unseen"
+        if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
+            return "too_few_points_between_pads"
+        if self.scene is not None:
+            n = max(2, cfg.approach_samples)
+            for s in np.linspace(0.0, 1.0, n):
+                X = X_WG.copy()
+                X[:3, 3] = t - s * pregrasp * R[:, 2]
+                if self.scene.collides(X, width):
+                    return "collision_with_scene"
+            if drop > 0:
+                top = pre.copy()
+                top[2, 3] = safe_height
+                if self.scene.collides(top, width):
+                    return "collision_with_scene"
+        return None
+
+    def repair(self, X_WG, width, p_W, p_unseen=None, reason: str | None = None):
+        """The first of ``repair_offsets`` that makes the grasp pass, as a new X_WG, or None.
+
+        Fingertips at the table are first lifted straight back along -z of G just
+        enough to clear it (when the approach points down at all).
+        """
+        X_WG = np.asarray(X_WG, float)
+        offsets = [np.asarray(o, float) for o in self.config.repair_offsets]
+        if reason == "fingertips_at_table" and self.table_z is not None and X_WG[2, 2] < -0.1:
+            deficit = self.table_z + self.config.tip_clearance - self.tip_height(X_WG, width)
+            back = (deficit + 1e-4) / -X_WG[2, 2]  # metres back along -z of G
+            offsets.insert(0, np.array([0.0, 0.0, -back]))
+        for offset in offsets:
+            X = X_WG.copy()
+            X[:3, 3] = X_WG[:3, 3] + X_WG[:3, :3] @ offset
+            if self.check(X, width, p_W, p_unseen) is None:
+                return X
+        return None
+
+    def filter(self, candidates, p_W, max_accepted: int | None = None,
+               p_unseen=None) -> FilterResult:
+        """Checks candidates in rank order; stops after ``max_accepted`` pass. ``p_unseen``:
+        points standing for unseen space (see ``check``).
+
+        A candidate rejected for a collision (or for closing on too little) among the
+        first ``max_repairs`` is shifted slightly (``repair``) and kept if that clears it.
+        """
+        accepted, rejected = [], []
+        repairable = {"collision_at_grasp", "collision_on_approach", "collision_on_descent",
+                      "collision_with_scene", "too_few_points_between_pads",
+                      "fingertips_at_table", "collision_with_unseen"}
+        for i, c in enumerate(candidates):
+            if max_accepted is not None and len(accepted) >= max_accepted:
+                break
+            reason = self.check(c.X_WG, c.width, p_W, p_unseen)
+            if reason in repairable and i < self.config.max_repairs:
+                X = self.repair(c.X_WG, c.width, p_W, p_unseen, reason)
+                if X is not None:
+                    accepted.append(replace(c, X_WG=X))
+                    continue
+            if reason is None:
+                accepted.append(c)
+            else:
+                rejected.append((c, reason))
+        return FilterResult(accepted, rejected, dict(Counter(r for _, r in rejected)))

@@ -1,0 +1,53 @@
+"""Which grasp generator a planner ``method`` uses: the registry.
+
+Every generator is a callable ``ObservedCloud -> list[GraspCandidate]``
+(ranked, best first), built once per planner:
+
+=================  ======================================================================
+``part``           the dictionary's prototypes fitted by ``matching.PartMatcher`` (the method)
+``per-example``    every training candidate as a template (no clustering: the paper's [15, 37])
+``whole-object``   each demonstrated grasp's whole object as a template (Fig. 1's far end)
+``antipodal``      ``baselines.antipodal_grasps``: opposing normals, no learning
+``centroid``       ``baselines.centroid_grasps``: top-down at the bounding box's centre
+``top-down``       ``baselines.topdown_grasps``: top-down across the minor axis, along the major
+``edge-pinch``     ``baselines.edge_pinch_grasps``: thin horizontal parts pinched vertically
+``bar-pinch``      ``bar_pinch.bar_pinch_grasps``: top-down across narrow raised features
+=================  ======================================================================
+"""
+
+from __future__ import annotations
+
+from functools import partial
+
+from .bar_pinch import bar_pinch_grasps
+from .baselines import (BaselineConfig, antipodal_grasps, centroid_grasps, edge_pinch_grasps,
+                        topdown_grasps)
+from ...world.gripper import DEFAULT_GRIPPER, GripperModel
+from ..matching import MatchingConfig, PartMatcher
+from ...world.schedule import SequencerConfig
+from ..templates import per_example_templates, prototype_templates, whole_object_templates
+
+_TEMPLATES = {"part": prototype_templates, "per-example": per_example_templates,
+              "whole-object": whole_object_templates}
+_GEOMETRIC = {"antipodal": antipodal_grasps, "centroid": centroid_grasps,
+              "top-down": topdown_grasps, "edge-pinch": edge_pinch_grasps,
+              "bar-pinch": bar_pinch_grasps}
+METHODS = ("part", "antipodal", "whole-object", "per-example", "centroid", "top-down",
+           "edge-pinch", "bar-pinch")
+#: The methods that need a dictionary.
+LEARNED = tuple(_TEMPLATES)
+
+
+def make_generator(method: str, dictionary=None, matching: MatchingConfig | None = None,
+                   baselines: BaselineConfig | None = None,
+                   gripper: GripperModel = DEFAULT_GRIPPER,
+                   pregrasp_distance: float = SequencerConfig.pregrasp_distance):
+    """The generator for ``method``: a callable ``ObservedCloud -> list[GraspCandidate]``."""
+    if method not in METHODS:
+        raise ValueError(f"planner must be one of {list(METHODS)}, got {method!r}")
+    if method in _TEMPLATES:
+        if dictionary is None:
+            raise ValueError(f"the {method!r} planner needs a dictionary")
+        return PartMatcher(_TEMPLATES[method](dictionary), matching or MatchingConfig(),
+                           gripper, pregrasp_distance, method).match
+    return partial(_GEOMETRIC[method], config=baselines or BaselineConfig(), gripper=gripper)

@@ -1,0 +1,411 @@
+"""Compiled planning kernels (numba), part 3: scoring (``scoring``): the coarse view's sorted
+neighbourhoods, the pre-score and the batched shortlist, the matcher's collision check,
+the exact score with the grasp contacts.
+
+``_plan_kernels`` says what the kernels promise and lists the other parts.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+import partgrasp_drake.plan.kernels.grid as G
+import partgrasp_drake.plan.kernels.observation as O
+
+_JIT = G._JIT
+
+
+@njit(**_JIT)
+def sorted_neighbourhoods(p, centres, radius):
+    """Per centre the points within radius (a KD-tree's ball: squared distance <=
+    radius**2), nearest first by ``np.linalg.norm`` distance, ties by index (a stable
+    merge sort): (idx, dist), padded with len(p) and inf to the longest list."""
+    r2 = radius * radius
+    S, N = centres.shape[0], p.shape[0]
+    d = np.empty((S, N))
+    cnt = np.zeros(S, np.int64)
+    mem = np.empty((S, N), np.int64)
+    for s in range(S):
+        for q in range(N):
+            dx = p[q, 0] - centres[s, 0]
+            dy = p[q, 1] - centres[s, 1]
+            dz = p[q, 2] - centres[s, 2]
+            d2 = dx * dx + dy * dy + dz * dz
+            d[s, q] = np.sqrt(d2)
+            if d2 <= r2:
+                mem[s, cnt[s]] = q
+                cnt[s] += 1
+    k = max(1, cnt.max())
+    idx = np.full((S, k), N, np.int64)
+    dist = np.full((S, k), np.inf)
+    a = np.empty(N, np.int64)
+    b = np.empty(N, np.int64)
+    for s in range(S):
+        n = cnt[s]
+        a[:n] = mem[s, :n]
+        width = 1               # bottom-up merge sort of the members (in index order)
+        while width < n:
+            for lo in range(0, n, 2 * width):
+                mid = min(lo + width, n)
+                hi = min(lo + 2 * width, n)
+                i, j, o = lo, mid, lo
+                while i < mid and j < hi:
+                    if d[s, a[j]] < d[s, a[i]]:
+                        b[o] = a[j]
+                        j += 1
+                    else:
+                        b[o] = a[i]
+                        i += 1
+                    o += 1
+                while i < mid:
+                    b[o] = a[i]
+                    i += 1
+                    o += 1
+                while j < hi:
+                    b[o] = a[j]
+                    j += 1
+                    o += 1
+            a, b = b, a
+            width *= 2
+        for r in range(n):
+            idx[s, r] = a[r]
+            dist[s, r] = d[s, a[r]]
+    return idx, dist
+
+
+@njit(inline='always')
+def _lookup32(values, lo, h, dims, x, y, z):
+    """``DistanceGrid.lookup`` of one float32 point: the value at the nearest cell centre."""
+    fi = np.rint((x - lo[0]) / h)
+    fj = np.rint((y - lo[1]) / h)
+    fk = np.rint((z - lo[2]) / h)
+    i = 0 if not fi > 0 else (dims[0] - 1 if fi > dims[0] - 1 else np.int64(fi))
+    j = 0 if not fj > 0 else (dims[1] - 1 if fj > dims[1] - 1 else np.int64(fj))
+    k = 0 if not fk > 0 else (dims[2] - 1 if fk > dims[2] - 1 else np.int64(fk))
+    return values[(i * dims[1] + j) * dims[2] + k]
+
+
+@njit(inline='always')
+def _in_gripper(x, y, z, g):
+    """``scoring.in_gripper`` of one point (float64) for the packed boxes g (see
+    scoring._gripper_boxes): palm half extents, palm centre z, finger centre |x|, finger
+    half extents, finger centre z."""
+    ax, ay = abs(x), abs(y)
+    if ax <= g[0] and ay <= g[1] and abs(z - g[3]) <= g[2]:
+        return True
+    return abs(ax - g[4]) <= g[5] and ay <= g[6] and abs(z - g[8]) <= g[7]
+
+
+@njit(inline='always')
+def _visible(nx, ny, nz, px, py, pz, views):
+    if views.shape[0] == 0:
+        return True
+    for v in range(views.shape[0]):
+        if nx * (views[v, 0] - px) + ny * (views[v, 1] - py) + nz * (views[v, 2] - pz) > 0:
+            return True
+    return False
+
+
+@njit(**_JIT)
+def prescore(pts32, nb, nbd, reach, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims, grip,
+             weight, sub, subn, views, ovals, olo, oh, odims, scale, cw, up):
+    """``scoring.prescore`` (float32 steps as there); nb (S, K) are the neighbours of the
+    seeds, hypothesis h using row h % S (S = H: a row each); those farther than reach
+    (their distances nbd) and index len(pts32) - 1, the far pad which no ROI or gripper
+    holds, do not count (``Neighbourhoods.within``).
+
+    The loops are split so that the compiler vectorizes the transform and the gripper
+    test; the template field is read only at the points in the ROI.
+    """
+    H, S, K = Rs.shape[0], nb.shape[0], nb.shape[1]
+    far = pts32.shape[0] - 1
+    out = np.empty(H)
+    c0, c1, c2 = roi_c[0], roi_c[1], roi_c[2]
+    e0, e1, e2 = roi_he[0], roi_he[1], roi_he[2]
+    g0, g1, g2, g3, g4, g5, g6, g7, g8 = (grip[0], grip[1], grip[2], grip[3], grip[4],
+                                          grip[5], grip[6], grip[7], grip[8])
+    xs = np.empty(K, np.float32)
+    ys = np.empty(K, np.float32)
+    zs = np.empty(K, np.float32)
+    X = np.empty(K, np.float32)
+    Y = np.empty(K, np.float32)
+    Z = np.empty(K, np.float32)
+    sel = np.empty(K + 1, np.int64)
+    P = sub.shape[0]
+    PX = np.empty(P, np.float32)
+    PY = np.empty(P, np.float32)
+    PZ = np.empty(P, np.float32)
+    NX = np.empty(P, np.float32)
+    NY = np.empty(P, np.float32)
+    NZ = np.empty(P, np.float32)
+    for row in range(S):
+        kv = 0  # the row's neighbours, gathered once for the hypotheses that share it
+        for kk in range(K):
+            q = nb[row, kk]
+            if q == far or nbd[row, kk] > reach:
+                continue
+            xs[kv] = pts32[q, 0]
+            ys[kv] = pts32[q, 1]
+            zs[kv] = pts32[q, 2]
+            kv += 1
+        for h in range(row, H, S):
+            r00, r01, r02 = Rs[h, 0, 0], Rs[h, 0, 1], Rs[h, 0, 2]
+            r10, r11, r12 = Rs[h, 1, 0], Rs[h, 1, 1], Rs[h, 1, 2]
+            r20, r21, r22 = Rs[h, 2, 0], Rs[h, 2, 1], Rs[h, 2, 2]
+            t0, t1, t2 = ts[h, 0], ts[h, 1], ts[h, 2]
+            for k in range(kv):   # p_G = (q - t) @ R, float32
+                dx, dy, dz = xs[k] - t0, ys[k] - t1, zs[k] - t2
+                X[k] = dx * r00 + dy * r10 + dz * r20
+                Y[k] = dx * r01 + dy * r11 + dz * r21
+                Z[k] = dx * r02 + dy * r12 + dz * r22
+            hit = 0  # in_gripper, on the float32 coordinates promoted to float64 as numpy does
+            for k in range(kv):
+                ax, ay, zz = abs(np.float64(X[k])), abs(np.float64(Y[k])), np.float64(Z[k])
+                hit += np.int64(((ax <= g0) & (ay <= g1) & (abs(zz - g3) <= g2)) | (
+                    (abs(ax - g4) <= g5) & (ay <= g6) & (abs(zz - g8) <= g7)))
+            n_o = 0
+            for k in range(kv):
+                inr = ((abs(X[k] - c0) <= e0) & (abs(Y[k] - c1) <= e1)
+                       & (abs(Z[k] - c2) <= e2))
+                sel[n_o] = k
+                n_o += inr
+            f_o = 0.0
+            for u in range(n_o):
+                k = sel[u]
+                f_o += _lookup32(tvals, tlo, th, tdims, X[k], Y[k], Z[k])
+            for k in range(P):    # p_W = P @ R.T + t and n_W = N @ R.T, float32
+                sx, sy, sz = sub[k, 0], sub[k, 1], sub[k, 2]
+                PX[k] = sx * r00 + sy * r01 + sz * r02 + t0
+                PY[k] = sx * r10 + sy * r11 + sz * r12 + t1
+                PZ[k] = sx * r20 + sy * r21 + sz * r22 + t2
+                mx, my, mz = subn[k, 0], subn[k, 1], subn[k, 2]
+                NX[k] = mx * r00 + my * r01 + mz * r02
+                NY[k] = mx * r10 + my * r11 + mz * r12
+                NZ[k] = mx * r20 + my * r21 + mz * r22
+            f_p = 0.0
+            n_v = 0
+            for k in range(P):
+                if _visible(np.float64(NX[k]), np.float64(NY[k]), np.float64(NZ[k]),
+                            np.float64(PX[k]), np.float64(PY[k]), np.float64(PZ[k]), views):
+                    f_p += _lookup32(ovals, olo, oh, odims, PX[k], PY[k], PZ[k])
+                    n_v += 1
+            denom = n_o * weight + n_v * scale
+            if denom > 0:
+                c = (f_o * weight + f_p * scale + cw * (hit * weight)) / max(denom, 1e-9)
+            else:
+                c = 1.0
+            out[h] = c + up[h]
+    return out
+
+
+@njit(**_JIT)
+def prescore_visible_all(F, A, seeds, anchors, points, normals, weight, views, ovals, olo,
+                         oh, odims, uw, up, has_up):
+    """``scoring.prescore_visible_all``: (T, H) costs; F (H, 3, 3) seed frames, A (T, 3, 3)
+    anchor frames, seeds (S, 3) with hypothesis h on seed h % S (all float32)."""
+    T, H, S, P = A.shape[0], F.shape[0], seeds.shape[0], points.shape[1]
+    out = np.empty((T, H))
+    R = np.empty((3, 3), np.float32)
+    t = np.empty(3, np.float32)
+    one = np.float32(1.0)
+    for ti in range(T):
+        a = A[ti]
+        for h in range(H):
+            f = F[h]
+            for r in range(3):
+                for c in range(3):
+                    R[r, c] = f[r, 0] * a[c, 0] + f[r, 1] * a[c, 1] + f[r, 2] * a[c, 2]
+            for r in range(3):
+                t[r] = seeds[h % S, r] - (R[r, 0] * anchors[ti, 0] + R[r, 1] * anchors[ti, 1]
+                                          + R[r, 2] * anchors[ti, 2])
+            r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+            r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+            r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+            t0, t1, t2 = t[0], t[1], t[2]
+            fs = 0.0
+            n = 0
+            for k in range(P):
+                if not weight[ti, k] > 0:
+                    continue
+                sx, sy, sz = points[ti, k, 0], points[ti, k, 1], points[ti, k, 2]
+                px = sx * r00 + sy * r01 + sz * r02 + t0
+                py = sx * r10 + sy * r11 + sz * r12 + t1
+                pz = sx * r20 + sy * r21 + sz * r22 + t2
+                mx, my, mz = normals[ti, k, 0], normals[ti, k, 1], normals[ti, k, 2]
+                nx = mx * r00 + my * r01 + mz * r02
+                ny = mx * r10 + my * r11 + mz * r12
+                nz = mx * r20 + my * r21 + mz * r22
+                if _visible(np.float64(nx), np.float64(ny), np.float64(nz), np.float64(px),
+                            np.float64(py), np.float64(pz), views):
+                    fs += _lookup32(ovals, olo, oh, odims, px, py, pz)
+                    n += 1
+            c = fs / n if n > 0 else 1.0
+            if uw != 0 and has_up[ti]:
+                upz = r20 * up[ti, 0] + r21 * up[ti, 1] + r22 * up[ti, 2]
+                c += np.float32(uw) * (one - abs(upz))
+            out[ti, h] = c
+    return out
+
+
+@njit(**_JIT)
+def collision_free(points, Rs, ts, grip, max_points, use_table, table_z, corners, pregrasp):
+    """``scoring.collision_free``: per pose, at most max_points points in the gripper
+    (p_G in float32 as there) and every box corner above the table at grasp and pre-grasp."""
+    H = Rs.shape[0]
+    ok = np.ones(H, np.bool_)
+    g0, g1, g2, g3, g4, g5, g6, g7, g8 = (grip[0], grip[1], grip[2], grip[3], grip[4],
+                                          grip[5], grip[6], grip[7], grip[8])
+    for h in range(H):
+        r00, r01, r02 = np.float32(Rs[h, 0, 0]), np.float32(Rs[h, 0, 1]), np.float32(Rs[h, 0, 2])
+        r10, r11, r12 = np.float32(Rs[h, 1, 0]), np.float32(Rs[h, 1, 1]), np.float32(Rs[h, 1, 2])
+        r20, r21, r22 = np.float32(Rs[h, 2, 0]), np.float32(Rs[h, 2, 1]), np.float32(Rs[h, 2, 2])
+        t0, t1, t2 = ts[h, 0], ts[h, 1], ts[h, 2]
+        n = 0
+        for q in range(points.shape[0]):
+            dx = np.float32(points[q, 0] - t0)
+            dy = np.float32(points[q, 1] - t1)
+            dz = np.float32(points[q, 2] - t2)
+            ax = abs(np.float64(dx * r00 + dy * r10 + dz * r20))
+            ay = abs(np.float64(dx * r01 + dy * r11 + dz * r21))
+            zz = np.float64(dx * r02 + dy * r12 + dz * r22)
+            n += ((ax <= g0) & (ay <= g1) & (abs(zz - g3) <= g2)) | (
+                (abs(ax - g4) <= g5) & (ay <= g6) & (abs(zz - g8) <= g7))
+            if n > max_points:
+                break
+        if n > max_points:
+            ok[h] = False
+            continue
+        if use_table:
+            for shift in (0.0, pregrasp):
+                lowest = np.inf
+                for c in range(corners.shape[0]):
+                    w = (corners[c, 0] * Rs[h, 2, 0] + corners[c, 1] * Rs[h, 2, 1]
+                         + (corners[c, 2] - shift) * Rs[h, 2, 2]) + ts[h, 2]
+                    lowest = min(lowest, w)
+                if not lowest > table_z:
+                    ok[h] = False
+    return ok
+
+
+@njit(**_JIT)
+def fit_pose(obs, R, t, roi_c, roi_he, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_order,
+             tg_emin, tg_dlow, P, N, scale, views, og_sp, og_lo, og_cell, og_dims, og_starts,
+             og_order, og_emin, og_dlow, T, cw, grip0, gsc, width0, clearance, tol, adapt,
+             score_width, nrm, known, k_nn, centroid):
+    """``scoring.grasp_contacts`` and then ``scoring.score_pose`` at the width it gives.
+
+    gsc: pad_width_y, finger_base_z, tip_z, stroke, pad_length_z, pad_inset,
+    finger_thickness_x. grip0 are the packed boxes at width0, whose finger centre is
+    replaced at the width scored: the adapted one, or ``score_width`` when >= 0. The
+    normals at the contacts come from the memo (nrm, known), estimated where missing
+    (k_nn neighbours, as ``ObservedCloud.normals_at``). Returns (cost, n_obs, n_vis,
+    clearance, width, alignment).
+    """
+    n = obs.shape[0]
+    r00, r01, r02 = R[0, 0], R[0, 1], R[0, 2]
+    r10, r11, r12 = R[1, 0], R[1, 1], R[1, 2]
+    r20, r21, r22 = R[2, 0], R[2, 1], R[2, 2]
+    t0, t1, t2 = t[0], t[1], t[2]
+    pg = np.empty((n, 3))
+    for q in range(n):
+        dx, dy, dz = obs[q, 0] - t0, obs[q, 1] - t1, obs[q, 2] - t2
+        pg[q, 0] = dx * r00 + dy * r10 + dz * r20
+        pg[q, 1] = dx * r01 + dy * r11 + dz * r21
+        pg[q, 2] = dx * r02 + dy * r12 + dz * r22
+    # grasp_contacts
+    pad_y, base_z, tip_z, stroke, pad_z = gsc[0], gsc[1], gsc[2], gsc[3], gsc[4]
+    width = width0
+    between = np.empty(n, np.int64)
+    nb = 0
+    half_span = 0.0
+    for q in range(n):
+        if ((abs(pg[q, 1]) <= pad_y / 2 + tol) & (pg[q, 2] >= base_z) & (pg[q, 2] <= tip_z)
+                & (abs(pg[q, 0]) <= stroke / 2)):
+            between[nb] = q
+            nb += 1
+            half_span = max(half_span, abs(pg[q, 0]))
+    sides = np.full((2, max(nb, 1)), -1, np.int64)
+    counts = np.zeros(2, np.int64)
+    alignment = 0.0
+    if nb == 0:
+        clear = width / 2
+    else:
+        if adapt and half_span + clearance > width / 2:
+            width = min(stroke, 2 * (half_span + clearance))
+        clear = width / 2 - half_span
+        for side in range(2):
+            ext = -1.0
+            for b in range(nb):
+                q = between[b]
+                x = pg[q, 0]
+                if (x < 0 if side == 0 else x > 0) and abs(pg[q, 2]) <= pad_z / 2 + tol:
+                    ext = max(ext, abs(x))
+            if ext < 0:
+                continue
+            for b in range(nb):
+                q = between[b]
+                x = pg[q, 0]
+                if ((x < 0 if side == 0 else x > 0) and abs(pg[q, 2]) <= pad_z / 2 + tol
+                        and abs(x) >= ext - tol):
+                    sides[side, counts[side]] = q
+                    counts[side] += 1
+        # The better side counts: a single view often shows only the rim of the far face.
+        bd = np.empty(k_nn)
+        bi = np.empty(k_nn, np.int64)
+        C = np.empty((3, 3))
+        for side in range(2):
+            if counts[side] == 0:
+                continue
+            acc = 0.0
+            for u in range(counts[side]):
+                q = sides[side, u]
+                if not known[q]:
+                    nrm[q, 0], nrm[q, 1], nrm[q, 2], _, _, _ = O._frame_at(
+                        obs, q, k_nn, og_sp, og_lo, og_cell, og_dims, og_starts, views,
+                        centroid, bd, bi, C)
+                    known[q] = True
+                acc += abs(nrm[q, 0] * r00 + nrm[q, 1] * r10 + nrm[q, 2] * r20)
+            alignment = max(alignment, acc / counts[side])
+    # score_pose at that width
+    w = min(max(width if score_width < 0 else score_width, 0.0), stroke)
+    g0, g1, g2, g3, g5, g6, g7, g8 = (grip0[0], grip0[1], grip0[2], grip0[3], grip0[5],
+                                      grip0[6], grip0[7], grip0[8])
+    g4 = w / 2 + gsc[5] + gsc[6] / 2
+    c0, c1, c2 = roi_c[0], roi_c[1], roi_c[2]
+    e0, e1, e2 = roi_he[0], roi_he[1], roi_he[2]
+    cost_o = 0.0
+    n_o = 0
+    hit = 0
+    nomask = np.zeros(1, np.bool_)
+    for q in range(n):
+        x, y, z = pg[q, 0], pg[q, 1], pg[q, 2]
+        if (abs(x - c0) <= e0) & (abs(y - c1) <= e1) & (abs(z - c2) <= e2):
+            d2, _ = G._nearest(tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_emin, tg_dlow,
+                               x, y, z, T, nomask, False)
+            cost_o += min(np.sqrt(d2) / T, 1.0)
+            n_o += 1
+        ax, ay = abs(x), abs(y)
+        hit += ((ax <= g0) & (ay <= g1) & (abs(z - g3) <= g2)) | (
+            (abs(ax - g4) <= g5) & (ay <= g6) & (abs(z - g8) <= g7))
+    cost_p = 0.0
+    n_v = 0
+    for k in range(P.shape[0]):
+        sx, sy, sz = P[k, 0], P[k, 1], P[k, 2]
+        px = sx * r00 + sy * r01 + sz * r02 + t0
+        py = sx * r10 + sy * r11 + sz * r12 + t1
+        pz = sx * r20 + sy * r21 + sz * r22 + t2
+        mx, my, mz = N[k, 0], N[k, 1], N[k, 2]
+        nx = mx * r00 + my * r01 + mz * r02
+        ny = mx * r10 + my * r11 + mz * r12
+        nz = mx * r20 + my * r21 + mz * r22
+        if _visible(nx, ny, nz, px, py, pz, views):
+            d2, _ = G._nearest(og_sp, og_lo, og_cell, og_dims, og_starts, og_emin, og_dlow,
+                               px, py, pz, T, nomask, False)
+            cost_p += min(np.sqrt(d2) / T, 1.0)
+            n_v += 1
+    cost = cost_o + cost_p * scale + cw * hit
+    n_vis = n_v * scale
+    denom = n_o + n_vis
+    fit = cost / denom if denom > 0 else 1.0
+    return fit, n_o, n_vis, clear, width, alignment
