@@ -276,7 +276,9 @@ LEARNED_ONLY = "learned only"   # row label suffix: the geometric fallback off
 #: with it beside the default, so that the change is measured in the same tables.
 EARLIER = "part, max_score 0.3"
 EARLIER_OPTIONS = {"fallback": {"max_score": 0.3}}
-ABLATIONS = (LEARNED_ONLY, EARLIER)
+#: The paper's method alone (``PlannerConfig.paper()``, ``evaluate --preset paper``).
+PAPER = "part, paper"
+ABLATIONS = (LEARNED_ONLY, EARLIER, PAPER)
 
 
 def _rate(s) -> str:
@@ -373,6 +375,7 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
     runs += [(f"{m}, {LEARNED_ONLY}", m, False, DEFAULT_DICTIONARY,
               {"fallback": {"methods": []}}) for m in ("part", "whole-object")]
     runs.append((EARLIER, "part", False, DEFAULT_DICTIONARY, EARLIER_OPTIONS))
+    runs.append((PAPER, "part", False, DEFAULT_DICTIONARY, None))
     if _fpfh_available():
         from partgrasp_drake.learn.dictionary import PartDictionary
         from partgrasp_drake.learn.learning import PartDictionaryLearner
@@ -392,7 +395,8 @@ def transfer_section(lines, trials: int, workers: int, baselines=BASELINES,
         paths[label] = OUT / f"{tag}.jsonl"
         res[label] = evaluate(dpath, NOVEL, n, 0, method, paths[label],
                               resume=True, workers=workers,
-                              protocol=Protocol(**HARD, blind=blind), planner_options=options)
+                              protocol=Protocol(**HARD, blind=blind), planner_options=options,
+                              preset="paper" if label == PAPER else "default")
     groups = list(res["part"]["per_group"])
     ceilings = {}
     cpath = NOVEL.parent / "ceilings.json"
@@ -732,7 +736,9 @@ CLUTTER_BEGIN, CLUTTER_END = "<!-- clutter:begin -->", "<!-- clutter:end -->"
 def clutter_section(lines, scenes, workers: int, screenshot: str | None = None):
     """Clearing cluttered tables (issue 12): packed and pile, part against antipodal.
     ``scenes``: per layout (a mapping), or one count for both."""
-    from partgrasp_drake.sim.clutter_eval import CLUTTER_OPTIONS, evaluate_clutter
+    from partgrasp_drake.plan.config import PlannerConfig
+    from partgrasp_drake.sim.clutter_eval import evaluate_clutter
+    clutter = PlannerConfig.clutter().filtering
 
     if not isinstance(scenes, dict):
         scenes = {"packed": scenes, "pile": scenes}
@@ -759,10 +765,10 @@ def clutter_section(lines, scenes, workers: int, screenshot: str | None = None):
               "object with most clearance first (all other points and their unseen space are "
               "obstacles), try last an object where a grasp already failed, and put last the "
               "grasps whose contacts tilt more than "
-              f"{CLUTTER_OPTIONS['filtering']['max_contact_angle_deg']:.0f}° from the closing "
+              f"{clutter.max_contact_angle_deg:.0f}° from the closing "
               "direction or whose pads would be on the object over less than "
-              f"{100 * CLUTTER_OPTIONS['filtering']['min_pad_coverage']:.0f} % of their "
-              "length (`sim/clutter_eval.CLUTTER_OPTIONS`). Redraws: "
+              f"{100 * clutter.min_pad_coverage:.0f} % of their "
+              "length (`PlannerConfig.clutter()`). Redraws: "
               "draws thrown away, in brackets those that did not come to rest within 2 s or "
               "lost an object off the table (the others did not fit the area).", "",
               "| layout | planner | scenes | attempts | grasp success | declutter | failures "

@@ -132,8 +132,10 @@ def main(argv=None) -> int:
           f"rejected: {status.rejections}")
     if candidates:
         p = X_WG.translation()
-        print(f"best grasp: prototype {candidates[0].prototype}, fit cost "
-              f"{candidates[0].score:.3f}, opening {width * 1000:.0f} mm")
+        best = candidates[0]
+        fit = "no fit cost" if best.score is None else f"fit cost {best.score:.3f}"
+        print(f"best grasp: {best.method}, prototype {best.prototype}, {fit}, "
+              f"opening {width * 1000:.0f} mm")
         print(f"  G at {np.round(p, 3)} m, approach z_G = "
               f"{np.round(X_WG.rotation().matrix()[:, 2], 2)}")
     if args.check:

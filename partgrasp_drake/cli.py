@@ -11,10 +11,9 @@ import argparse
 import json
 import logging
 import math
-import os
 import sys
-from pathlib import Path
 
+from .cli_args import add_trial_run_args, numbers, planner_choices
 from .errors import ConfigError, PartGraspError
 
 log = logging.getLogger("partgrasp")
@@ -32,7 +31,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Learn a dictionary of grasp-predicting parts and grasp novel objects in Drake.")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for add in _SUBCOMMANDS:
+    from .cli_evaluate import COMMANDS
+
+    for add in _SUBCOMMANDS + COMMANDS:
         add(sub)
     return parser
 
@@ -169,7 +170,7 @@ def _add_simulate(sub):
     p.add_argument("--dictionary", metavar="DICT.npz",
                    help="plan the grasp from the camera snapshot with this part dictionary "
                         "(default without --grasp: the dictionary shipped with the package)")
-    p.add_argument("--planner", default="part", choices=_planner_choices(),
+    p.add_argument("--planner", default="part", choices=planner_choices(),
                    help="with --dictionary (or alone for antipodal/centroid): how to plan")
     p.add_argument("--seed", type=int, default=0, help="planner seed (default 0)")
     p.add_argument("--meshcat", action="store_true", help="show the trial live in Meshcat")
@@ -178,29 +179,13 @@ def _add_simulate(sub):
     p.set_defaults(func=_cmd_simulate)
 
 
-def _planner_choices():
-    from .plan.generators import METHODS
-    return list(METHODS)
-
-
-def _numbers(text: str, n: int, flag: str, meaning: str) -> list[float]:
-    parts = str(text).replace(",", " ").split()
-    try:
-        values = [float(v) for v in parts]
-    except ValueError:
-        values = []
-    if len(values) != n or not all(map(math.isfinite, values)):
-        raise ConfigError(f"{flag}: expected {n} numbers \"{meaning}\", got {text!r}")
-    return values
-
-
 def _simulate_config(args):
     from .systems.scene import SceneConfig, load_scene_config
 
     config = load_scene_config(args.config) if args.config else SceneConfig()
     config.object.model = args.object
     if args.object_pose is not None:
-        config.object.x, config.object.y, config.object.yaw_deg = _numbers(
+        config.object.x, config.object.y, config.object.yaw_deg = numbers(
             args.object_pose, 3, "--object-pose", "x y yaw")
     return config
 
@@ -218,7 +203,7 @@ def _simulate_grasp(args, config) -> dict:
         pc = planner_config_for(config, args.planner)
         pc.matching.seed = pc.baselines.seed = args.seed
         return {"grasp_source": PartGraspPlanner(args.dictionary, pc)}
-    x, y, z, roll, pitch, yaw = _numbers(args.grasp, 6, "--grasp", "x y z roll pitch yaw")
+    x, y, z, roll, pitch, yaw = numbers(args.grasp, 6, "--grasp", "x y z roll pitch yaw")
     from .world.gripper import DEFAULT_GRIPPER
 
     stroke = DEFAULT_GRIPPER.stroke  # the scene's gripper is ours
@@ -256,18 +241,6 @@ def _cmd_simulate(args) -> int:
     return 0
 
 
-def _add_trial_run_args(p, resume_help: str) -> None:
-    """--workers, --scheduler and --resume: how a command of many trials runs."""
-    p.add_argument("--workers", type=int, default=1, metavar="W",
-                   help="simulation processes (default 1; this machine has %d cores)"
-                        % (os.cpu_count() or 1))
-    p.add_argument("--scheduler", metavar="ADDRESS",
-                   help="run the trials on this Dask cluster (distributed.Client(ADDRESS))")
-    p.add_argument("--resume", action="store_true",
-                   help=f"continue an interrupted run: {resume_help} (only a run with the "
-                        "same parameters)")
-
-
 # --- validate-demos -------------------------------------------------------------------------
 
 @subcommand
@@ -285,7 +258,7 @@ def _add_validate(sub):
     p.add_argument("--trials", type=int, default=1, metavar="N",
                    help="trials per grasp, each with small pose noise (default 1)")
     p.add_argument("--seed", type=int, default=0, help="seed of the pose noise (default 0)")
-    _add_trial_run_args(p, "skip trials already in the records")
+    add_trial_run_args(p, "skip trials already in the records")
     p.set_defaults(func=_cmd_validate)
 
 
@@ -295,146 +268,6 @@ def _cmd_validate(args) -> int:
     report = validate_demos(args.demos, args.output, trials=args.trials, workers=args.workers,
                             scheduler=args.scheduler, seed=args.seed, resume=args.resume)
     print(format_report(report))
-    return 0
-
-
-# --- evaluate ---------------------------------------------------------------------------------
-
-@subcommand
-def _add_evaluate(sub):
-    p = sub.add_parser(
-        "evaluate", help="grasp novel objects many times and report success rates",
-        description="Run seeded grasp trials on every object of OBJECTS.yaml (random position "
-                    "within ±4 cm and yaw, one snapshot from the fixed or a random camera), writing one "
-                    "JSON line per trial, and print success rates with 95%% Wilson intervals.")
-    p.add_argument("--dictionary", metavar="DICT.npz",
-                   help="part dictionary of the part, per-example and whole-object planners "
-                        "(default: the dictionary shipped with the package)")
-    p.add_argument("--objects", required=True, metavar="OBJECTS.yaml",
-                   help="objects to grasp: a list of name, model, rest_rpy_deg, group")
-    p.add_argument("--trials-per-object", type=int, default=10, metavar="N")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--planner", default="part", choices=_planner_choices())
-    p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per trial")
-    p.add_argument("--summary-json", metavar="PATH", help="also write the summary as JSON")
-    _add_trial_run_args(p, "skip trials already in --output")
-    p.add_argument("--camera", choices=["fixed", "random"], default="fixed",
-                   help="fixed: the scene's default camera; random: per trial, azimuth over "
-                        "360°, elevation 30-55°, 0.5-0.8 m away, aimed at the object "
-                        "(default fixed)")
-    p.add_argument("--blind", action="store_true",
-                   help="do not tell the planner where the camera is (no camera_poses, no "
-                        "view points)")
-    p.add_argument("--pad-friction", type=float, default=None, metavar="MU",
-                   help="friction of the gripper's pads and fingers in the simulated world "
-                        "(default: the gripper model's, 1.0)")
-    p.add_argument("--depth-noise", type=float, default=0.0, metavar="M",
-                   help="Gaussian depth noise, standard deviation in metres (default 0)")
-    p.add_argument("--dropout", type=float, default=0.0, metavar="F",
-                   help="fraction of depth pixels without a return (default 0)")
-    p.set_defaults(func=_cmd_evaluate)
-
-
-def _cmd_evaluate(args) -> int:
-    from .sim.evaluate import Protocol, evaluate, format_summary
-
-    protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction,
-                        depth_noise=args.depth_noise, dropout=args.dropout)
-    summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
-                       args.planner, args.output, args.summary_json, args.resume, args.workers,
-                       protocol, args.scheduler)
-    print(format_summary(summary))
-    return 0
-
-
-# --- evaluate-clutter -------------------------------------------------------------------------
-
-@subcommand
-def _add_evaluate_clutter(sub):
-    p = sub.add_parser(
-        "evaluate-clutter", help="clear cluttered tables, one depth view per attempt",
-        description="Seeded scenes of several objects (packed side by side, or dropped in a "
-                    "pile); per attempt one depth snapshot from a random camera, one planned "
-                    "grasp; a lifted object is removed. Prints grasp success and declutter "
-                    "rates with 95 %% Wilson intervals; one JSON line per attempt.")
-    p.add_argument("--objects", required=True, metavar="OBJECTS.yaml",
-                   help="the objects to draw scenes from (the evaluate format)")
-    p.add_argument("--layout", required=True, choices=["packed", "pile"])
-    p.add_argument("--scenes", type=int, required=True, metavar="N")
-    p.add_argument("--objects-per-scene", type=int, required=True, metavar="K")
-    p.add_argument("--seed", type=int, default=0, metavar="S")
-    p.add_argument("--method", default="part", choices=_planner_choices(),
-                   help="the planner (default part; antipodal is the geometric baseline)")
-    p.add_argument("--dictionary", metavar="DICT.npz",
-                   help="default: the dictionary shipped with the package")
-    p.add_argument("--camera", default="random", choices=["fixed", "random"],
-                   help="random (default): a new camera pose per attempt")
-    p.add_argument("--pad-friction", type=float, default=0.5, metavar="MU",
-                   help="friction of the gripper's pads (default 0.5)")
-    p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per attempt")
-    p.add_argument("--summary-json", metavar="PATH")
-    p.add_argument("--resume", action="store_true",
-                   help="continue an interrupted run (only one with the same parameters)")
-    p.add_argument("--workers", type=int, default=1, metavar="W",
-                   help="simulation processes, one scene each (default 1)")
-    p.add_argument("--no-progress", action="store_true")
-    p.set_defaults(func=_cmd_evaluate_clutter)
-
-
-def _cmd_evaluate_clutter(args) -> int:
-    from .sim.clutter_eval import evaluate_clutter, format_clutter_summary
-    from .sim.evaluate import Protocol
-
-    protocol = Protocol(camera=args.camera, pad_friction=args.pad_friction)
-    summary = evaluate_clutter(args.objects, args.layout, args.scenes, args.objects_per_scene,
-                               args.seed, args.method, args.dictionary, args.output,
-                               args.summary_json, args.resume, args.workers, protocol,
-                               show_progress=not args.no_progress)
-    print(format_clutter_summary(summary))
-    return 0
-
-
-# --- demo -------------------------------------------------------------------------------------
-
-@subcommand
-def _add_demo(sub):
-    p = sub.add_parser(
-        "demo", help="learn the proof-of-concept dictionary, grasp a novel object",
-        description="Learn the proof-of-concept dictionary (with figures), then grasp a novel "
-                    "object from one depth snapshot with the default dictionary, headless; "
-                    "writes everything under OUTPUT.")
-    p.add_argument("--output", default="out/demo", metavar="DIR")
-    p.add_argument("--object", default="package://partgrasp_drake/objects/novel/table_lamp.sdf",
-                   metavar="MODEL.sdf", help="the novel object to grasp")
-    p.add_argument("--object-pose", default="0.01 -0.02 30", metavar='"x y yaw"')
-    p.add_argument("--dictionary", metavar="DICT.npz",
-                   help="grasp with this dictionary (default: the one shipped with the package)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--clutter", action="store_true",
-                   help="instead: clear one cluttered table (5 objects) and write its Meshcat "
-                        "replay to OUTPUT/clutter.html")
-    p.add_argument("--layout", default="packed", choices=["packed", "pile"],
-                   help="with --clutter: the scene's layout (default packed)")
-    p.add_argument("--objects", metavar="OBJECTS.yaml",
-                   help="with --clutter: the objects to draw from (default "
-                        "examples/clutter/objects.yaml)")
-    p.set_defaults(func=_cmd_demo)
-
-
-def _cmd_demo(args) -> int:
-    from .sim.demo import run_demo
-
-    if args.clutter:
-        from .sim.clutter_demo import run_clutter_demo
-
-        print(run_clutter_demo(Path(args.output), args.objects, args.layout, seed=args.seed,
-                               dictionary_path=args.dictionary))
-        return 0
-
-    summary = run_demo(Path(args.output), args.object,
-                       _numbers(args.object_pose, 3, "--object-pose", "x y yaw"), args.seed,
-                       args.dictionary)
-    print(summary)
     return 0
 
 

@@ -3,8 +3,12 @@ the reference that tests/test_plan_kernels.py checks the fast paths against.
 
 Functions are verbatim copies; methods became functions of their object
 (``local_frames(obs, ...)``, ``check(filter, ...)``, ``distance_grid_from_edt``
-for ``DistanceGrid.from_edt``), normals are computed without the memo, and
-``from_points`` (which ``observe`` uses) builds the old ``DepthBuffer``.
+for ``DistanceGrid.from_edt``, ``lookup(grid, q)`` for ``DistanceGrid.lookup``,
+``within(near, r)`` for ``Neighbourhoods.within``), normals are computed without
+the memo, and ``from_points`` (which ``observe`` uses) builds the old ``DepthBuffer``.
+Code that only this reference used left the package later (at fba865d) and lives here
+too: ``swept_box_mask``, ``lookup``, ``within``, ``visible``, ``in_gripper``,
+``prescore_visible``, ``kabsch``.
 ``ReferenceMatcher`` is ``PartMatcher`` with its old ``match``,
 ``_shortlist``, ``_seed_frames``, ``_polish`` and ``_candidate`` on these.
 """
@@ -15,10 +19,11 @@ import numpy as np
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from partgrasp_drake.plan.generators.baselines import (_BELOW_OFFSETS, BaselineConfig, _dedupe,
-                                       _horizontal_approaches)
+from partgrasp_drake.plan.generators.common import (BaselineConfig, dedupe as _dedupe,
+                                                   horizontal_approaches as _horizontal_approaches)
+from partgrasp_drake.plan.generators.edge_pinch import BELOW_OFFSETS as _BELOW_OFFSETS
 from partgrasp_drake.plan.candidates import GraspCandidate
-from partgrasp_drake.plan.filtering import _count_in_boxes, _swept_box_mask
+from partgrasp_drake.plan.filtering import _count_in_boxes
 from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, GripperModel
 from partgrasp_drake.plan.matching import PartMatcher, _rot_z
 from partgrasp_drake.plan.observation import DistanceGrid, ObservationConfig, ObservedCloud
@@ -107,6 +112,30 @@ def from_points(points, view_points=(), table_z=None, occlusion=True,
                          len(p) if n_raw is None else int(n_raw), config.normal_neighbours)
 
 
+# --- partgrasp_drake/filtering.py: _swept_box_mask (as at fba865d, the numpy code of the
+# filter's swept-box counts)
+def swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
+    """Points inside ``box`` (in G) swept by s * direction, s in [0, length], grown by margin.
+
+    For each axis the condition |p - s d - c| <= h is an interval of s; the
+    point is swept over iff the intervals and [0, length] intersect.
+    """
+    d = np.asarray(direction, float)
+    c, h = box.center, box.half_extents + margin
+    lo = np.zeros(len(p_G))
+    hi = np.full(len(p_G), float(length))
+    for a in range(3):
+        r = p_G[:, a] - c[a]
+        if abs(d[a]) < 1e-12:
+            bad = np.abs(r) > h[a]
+            lo[bad], hi[bad] = 1.0, 0.0
+        else:
+            s1, s2 = (r - h[a]) / d[a], (r + h[a]) / d[a]
+            lo = np.maximum(lo, np.minimum(s1, s2))
+            hi = np.minimum(hi, np.maximum(s1, s2))
+    return lo <= hi
+
+
 # --- partgrasp_drake/filtering.py: GraspFilter.check (as at d6ef519)
 def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
     """The reason to reject the grasp, or None if it passes."""
@@ -125,7 +154,7 @@ def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
         return "collision_at_grasp"
     approach = np.zeros(len(p_G), bool)
     for b in boxes:  # the gripper at the grasp, swept back to the pre-grasp (-z of G)
-        approach |= _swept_box_mask(p_G, b, [0, 0, -1], pregrasp, cfg.margin)
+        approach |= swept_box_mask(p_G, b, [0, 0, -1], pregrasp, cfg.margin)
     if approach.sum() > cfg.max_points_in_gripper:
         return "collision_on_approach"
     pre = X_WG.copy()
@@ -136,7 +165,7 @@ def check(self, X_WG, width: float, p_W: np.ndarray) -> str | None:
         p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
         descent = np.zeros(len(p_G), bool)
         for b in boxes:
-            descent |= _swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
+            descent |= swept_box_mask(p_pre, b, up_G, drop, cfg.margin)
         if descent.sum() > cfg.max_points_in_gripper:
             return "collision_on_descent"
     if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
@@ -312,6 +341,23 @@ def distance_grid_from_edt(points, T, h, max_cells: int = 2_000_000) -> "Distanc
     return g
 
 
+# --- partgrasp_drake/point_tables.py: DistanceGrid.lookup (as at fba865d; the kernels read
+# the table the same way)
+def lookup(self, q) -> np.ndarray:
+    """f at the points q (..., 3) of a ``DistanceGrid``: the value at the nearest cell centre."""
+    # The grid reaches T beyond every point, so its border cells hold f = 1: points
+    # outside can simply be clamped onto the border.
+    dt = q.dtype.type
+    i = np.rint((q[..., 0] - dt(self.lo[0])) / dt(self.h)).astype(np.int32)
+    j = np.rint((q[..., 1] - dt(self.lo[1])) / dt(self.h)).astype(np.int32)
+    k = np.rint((q[..., 2] - dt(self.lo[2])) / dt(self.h)).astype(np.int32)
+    nx, ny, nz = (int(n) for n in self.dims)
+    np.clip(i, 0, nx - 1, out=i)
+    np.clip(j, 0, ny - 1, out=j)
+    np.clip(k, 0, nz - 1, out=k)
+    return self.values.ravel()[(i * ny + j) * nz + k]
+
+
 # --- partgrasp_drake/scoring.py: visible (as at d6ef519)
 def visible(n_W, p_W, views) -> np.ndarray:
     """Mask of points whose normal faces at least one view point (all, if none are known)."""
@@ -349,7 +395,7 @@ def prescore_visible(pt: PreparedTemplate, view: CoarseView, Rs, ts, config,
     Rt = np.transpose(Rs32, (0, 2, 1))
     p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
     vis = visible(np.matmul(pt.sub_normals32[None], Rt), p_W, views)
-    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1)
+    f = np.where(vis, lookup(view.grid, p_W), 0.0).sum(axis=1)
     n = vis.sum(axis=1)
     return np.where(n > 0, f / np.maximum(n, 1), 1.0) + upright_penalty(pt.template, Rs, config)
 
@@ -372,7 +418,7 @@ def prescore_visible_all(stack: TemplateStack, view: CoarseView, frames, seed_po
     p_W = np.matmul(stack.points[:, None], Rt) + ts[:, :, None, :]           # (T, H, P, 3)
     n_W = np.matmul(stack.normals[:, None], Rt)
     vis = visible(n_W, p_W, views) & (stack.weight[:, None, :] > 0)
-    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=2)
+    f = np.where(vis, lookup(view.grid, p_W), 0.0).sum(axis=2)
     n = vis.sum(axis=2)
     cost = np.where(n > 0, f / np.maximum(n, 1), 1.0)
     if config.upright_weight:
@@ -396,7 +442,7 @@ def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neig
     in_roi = ((np.abs(p_G[..., 0] - np.float32(c[0])) <= np.float32(he[0]))
               & (np.abs(p_G[..., 1] - np.float32(c[1])) <= np.float32(he[1]))
               & (np.abs(p_G[..., 2] - np.float32(c[2])) <= np.float32(he[2])))
-    f_o = np.where(in_roi, pt.grid.lookup(p_G), 0.0).sum(axis=1) * view.weight
+    f_o = np.where(in_roi, lookup(pt.grid, p_G), 0.0).sum(axis=1) * view.weight
     n_o = in_roi.sum(axis=1) * view.weight
     hit = in_gripper(p_G, pt.template.width, gripper).sum(axis=1) * view.weight
     Rt = np.transpose(Rs32, (0, 2, 1))
@@ -404,7 +450,7 @@ def prescore(pt: PreparedTemplate, view: CoarseView, Rs, ts, config, views, neig
     n_W = np.matmul(pt.sub_normals32[None], Rt)
     vis = visible(n_W, p_W, views)
     scale = len(pt.template.points) / len(pt.sub_points)
-    f_p = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1) * scale
+    f_p = np.where(vis, lookup(view.grid, p_W), 0.0).sum(axis=1) * scale
     n_v = vis.sum(axis=1) * scale
     denom = n_o + n_v
     cost = (f_o + f_p + config.collision_weight * hit) / np.maximum(denom, 1e-9)
@@ -505,6 +551,14 @@ def sorted_neighbourhoods(self, centres, radius) -> "Neighbourhoods":
     return Neighbourhoods(idx, dist, len(self.points))
 
 
+# --- partgrasp_drake/scoring.py: Neighbourhoods.within (as at fba865d)
+def within(self, radius) -> np.ndarray:
+    """(S, K) indices within ``radius`` (a prefix of each row), padded with ``far``."""
+    inside = self.dist <= radius
+    k = max(1, int(inside.sum(axis=1).max()))
+    return np.where(inside[:, :k], self.idx[:, :k], self.far)
+
+
 # --- partgrasp_drake/refinement.py: kabsch (as at d6ef519)
 def kabsch(A, B):
     """R, t minimizing sum |R a + t - b|^2."""
@@ -598,7 +652,7 @@ class ReferenceMatcher(PartMatcher):
         for ti in self._shortlist(view, frames, seed_points, obs.view_points):
             pt = self._templates[ti]
             Rs, ts = self._hypotheses(frames, seed_points, pt)
-            nb = near.within(pt.reach)
+            nb = within(near, pt.reach)
             costs = prescore(pt, view, Rs, ts, cfg, obs.view_points, np.tile(nb, (4, 1)),
                              self.gripper)
             order = np.argsort(costs, kind="stable")[:max(cfg.n_refine, cfg.n_alternatives)]
@@ -778,7 +832,7 @@ def check_unseen(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> st
         u_G = (np.asarray(p_unseen, float) - t) @ R
         hidden = np.zeros(len(u_G), bool)
         for b in boxes:  # at the grasp and swept back to the pre-grasp
-            hidden |= _swept_box_mask(u_G, b, [0, 0, -1], pregrasp, 0.0)
+            hidden |= swept_box_mask(u_G, b, [0, 0, -1], pregrasp, 0.0)
         if hidden.sum() > cfg.max_unseen_in_gripper:
             return "collision_with_unseen"
     if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:

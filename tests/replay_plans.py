@@ -5,7 +5,7 @@ planner must plan exactly the same grasps.
 The clouds are made here, deterministically by seed, from the repository's object models
 (the training library and the novel set in their resting poses, seen by one or two
 cameras; pairs of objects side by side for the clutter preset): surface samples facing a
-camera, with depth noise (``conftest.single_view``). Nothing is read from a results run.
+camera, with depth noise (as ``conftest.single_view``). Nothing is read from a results run.
 
     python tests/replay_plans.py --write   # regenerate tests/data/replayed_plans.json
 
@@ -70,13 +70,13 @@ def cases():
 
 def make_planners():
     """The planner of each preset the reference covers (built once)."""
-    from partgrasp_drake.plan.pipeline import GraspPlanner, planner_config_from_mapping
-    from partgrasp_drake.sim.clutter_eval import CLUTTER_OPTIONS
+    from partgrasp_drake.plan.config import PlannerConfig, planner_config_from_mapping
+    from partgrasp_drake.plan.pipeline import GraspPlanner
 
-    return {"default": GraspPlanner(None, planner_config_from_mapping({})),
+    return {"default": GraspPlanner(None, PlannerConfig.default()),
             "learned-only": GraspPlanner(None, planner_config_from_mapping(
                 {"fallback": {"methods": []}})),
-            "clutter": GraspPlanner(None, planner_config_from_mapping(CLUTTER_OPTIONS))}
+            "clutter": GraspPlanner(None, PlannerConfig.clutter())}
 
 
 def plan_record(planner, cloud, cameras) -> dict:

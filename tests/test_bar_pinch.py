@@ -5,8 +5,7 @@ import numpy as np
 from partgrasp_drake.plan.generators.bar_pinch import bar_pinch_grasps
 from partgrasp_drake.world.gripper import GripperModel
 
-from test_filtering import box_cloud
-from test_matching import observed, single_view
+from conftest import box_cloud, observed, single_view
 
 CASSEROLE = "package://partgrasp_drake/objects/novel/casserole.sdf"
 

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from partgrasp_drake.plan.generators.baselines import antipodal_grasps, centroid_grasps
+from partgrasp_drake.plan.generators.antipodal import antipodal_grasps
+from partgrasp_drake.plan.generators.centroid import centroid_grasps
 from partgrasp_drake.plan.generators import METHODS, make_generator
 from partgrasp_drake.world.gripper import GripperModel
 from partgrasp_drake.plan.templates import per_example_templates, whole_object_templates
 
-from test_filtering import box_cloud
-from test_matching import observed, single_view
+from conftest import box_cloud, observed, single_view
 
 
 def test_centroid_grasp_is_top_down_at_the_box_centre_across_the_narrow_side():
@@ -83,7 +83,7 @@ def test_edge_pinch_takes_a_pots_handles_not_its_body(camera):
     """The stock pot (novel set): a body wider than the opening with two side handles.
     Edge pinches close vertically on the handles (outside the body's 9 cm radius),
     never on the rim or the lid; a plain bottle or a tumbler offers no thin part."""
-    from partgrasp_drake.plan.generators.baselines import edge_pinch_grasps
+    from partgrasp_drake.plan.generators.edge_pinch import edge_pinch_grasps
 
     camera = np.array(camera)
     pot, X_WO = single_view("package://partgrasp_drake/objects/novel/stock_pot.sdf",

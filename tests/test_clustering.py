@@ -9,6 +9,21 @@ from partgrasp_drake.learn.dissimilarity import distance_matrix_exact
 from partgrasp_drake.learn.synthetic import synthetic_part
 
 
+def eigengap_n_clusters(W, max_clusters: int | None = None) -> int:
+    """Number of clusters at the largest eigengap of the normalized affinity (k >= 2): the
+    rule of ``auto_n_clusters`` without its coverage window.
+
+    Give it the full Gram matrix K, not its rank-d approximation: the latter
+    has at most d + 2 non-zero eigenvalues, hence a spurious gap there.
+    """
+    lam = cl.normalized_affinity_spectrum(W)
+    kmax = min(max_clusters or len(lam) - 1, len(lam) - 1)
+    if kmax < 2:
+        return 1
+    gaps = lam[1:kmax] - lam[2:kmax + 1]  # gap after the k-th eigenvalue, k = 2..kmax
+    return int(np.argmax(gaps) + 2)
+
+
 @pytest.fixture(scope="module")
 def four_families():
     """Four clearly different shapes, six noisy instances each: the right count is 4."""
@@ -29,7 +44,7 @@ def four_families():
 def test_eigengap_finds_the_number_of_families_and_ncuts_recovers_them(four_families):
     D, truth = four_families
     K = cl.gram_matrix(D, cl.default_sigma(D))
-    k = cl.eigengap_n_clusters(K, max_clusters=12)
+    k = eigengap_n_clusters(K, max_clusters=12)
     assert k == 4
     X, _ = cl.kernel_pca(K, max(cl.default_n_components(K, 0.95), k))
     labels = cl.normalized_cuts(cl.low_rank_affinity(K, X), k)

@@ -212,7 +212,8 @@ def _cylinder(x, y, r=0.03, h=0.12, step=0.004):
 
 
 def _clutter_planner(enabled=True):
-    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.config import PlannerConfig
+    from partgrasp_drake.plan.pipeline import GraspPlanner
 
     c = PlannerConfig(method="antipodal", view_points=((0.6, 0.0, 0.5),))
     c.segmentation.enabled = enabled
@@ -295,7 +296,8 @@ def test_pad_coverage_is_small_at_an_edge_and_full_across_a_body():
 
 
 def test_the_part_planner_also_leaves_a_failed_object_for_last():
-    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.config import PlannerConfig
+    from partgrasp_drake.plan.pipeline import GraspPlanner
 
     c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
     c.segmentation.enabled = True
@@ -344,8 +346,11 @@ def _yawed(X, deg):
 
 def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
     from partgrasp_drake.plan.candidates import GraspCandidate
+    from partgrasp_drake.plan.config import PlannerConfig, PlannerStatus
     from partgrasp_drake.plan.filtering import FilterResult
-    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.object_stages import holding_first, holds
+    from partgrasp_drake.plan.pipeline import GraspPlanner, PlanContext
+    from partgrasp_drake.plan.state import PlanState, Target
 
     c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
     c.filtering.max_contact_angle_deg = 10.0
@@ -360,16 +365,20 @@ def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
     k = {"oblique": GraspCandidate(_yawed(_top_down(0.07), 20), 0.11, 0, 0.1, 0.1),
          "unknown": GraspCandidate(_top_down(0.094), 0.04, 0, 0.1, 0.2),
          "holds": GraspCandidate(_top_down(0.07), 0.09, 0, 0.1, 0.3)}
-    assert [planner._holds(obs, k[n]) for n in ("holds", "unknown", "oblique")] == [0, 1, 2]
-    empty = np.zeros((0, 3))
-    got, first = planner._holding_first(obs, list(k.values()), empty, empty, obs.points)
+    # No obstacles but the box (what the pads close on) and no unseen space.
+    state = PlanState(PlanContext(planner), PlannerStatus("planned", ""),
+                      target=Target(obs, np.zeros((0, 3))), candidates=tuple(k.values()))
+    assert [holds(state, k[n]) for n in ("holds", "unknown", "oblique")] == [0, 1, 2]
+    got, first = holding_first(state)
     assert [g.rank_key for g in got.accepted] == [0.3, 0.2, 0.1] and first == 0
 
 
 def test_when_no_part_grasp_can_hold_the_geometric_grasps_join_in():
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.plan.filtering import FilterResult
-    from partgrasp_drake.plan.pipeline import GraspPlanner, PlannerConfig
+    from partgrasp_drake.plan.config import PlannerConfig
+    from partgrasp_drake.plan.object_stages import Propose
+    from partgrasp_drake.plan.pipeline import GraspPlanner, stages_for
 
     c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
     c.filtering.max_contact_angle_deg = 10.0
@@ -382,12 +391,15 @@ def test_when_no_part_grasp_can_hold_the_geometric_grasps_join_in():
     # geometric grasp square across the box.
     oblique = GraspCandidate(_yawed(_top_down(0.07), 20), 0.11, 0, 0.05, 0.05, method="part")
     square = GraspCandidate(_top_down(0.07), 0.09, -1, 0.0, 0.1, method="top-down")
-    planner.generator = lambda obs: [oblique]
-    planner.fallbacks = [lambda obs: [square]]
+    scripted = [Propose("part", generator=lambda obs: [oblique]),
+                Propose("top-down", fallback=True, generator=lambda obs: [square])]
+    planner.stages = stages_for(c, scripted)
     got, status = planner.plan(box)
     assert status.code == "planned" and got[0].method == "top-down"
     assert [k.method for k in got] == ["top-down", "part"]
     # Part grasps that can hold keep their place ahead of the geometric ones.
-    planner.generator = lambda obs: [replace(oblique, X_WG=_top_down(0.07, x=0.001))]
+    level = replace(oblique, X_WG=_top_down(0.07, x=0.001))
+    planner.stages = stages_for(c, [Propose("part", generator=lambda obs: [level])]
+                                + scripted[1:])
     got, _ = planner.plan(box)
     assert [k.method for k in got] == ["part"]

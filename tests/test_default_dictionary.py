@@ -5,10 +5,9 @@ import pytest
 
 from partgrasp_drake import PartGraspPlanner
 from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
-from partgrasp_drake.plan.pipeline import PLANNED
+from partgrasp_drake.plan.config import PLANNED
 
-from conftest import ROOT
-from test_matching import single_view
+from conftest import ROOT, single_view
 
 
 @pytest.fixture(scope="module")

@@ -6,11 +6,11 @@ import zipfile
 import numpy as np
 import pytest
 from sklearn.base import clone
-from sklearn.utils._param_validation import InvalidParameterError
 
 from partgrasp_drake import PartDictionary, PartDictionaryLearner
 from partgrasp_drake.learn.clustering import normalized_affinity_spectrum
 from partgrasp_drake.learn.dictionary import FORMAT_VERSION
+from partgrasp_drake.learn.learning import InvalidParameterError
 from partgrasp_drake.errors import DictionaryFileError
 
 

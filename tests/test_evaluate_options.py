@@ -3,7 +3,7 @@
 import pytest
 
 from partgrasp_drake.errors import ConfigError
-from partgrasp_drake.plan.pipeline import PlannerConfig
+from partgrasp_drake.plan.config import PlannerConfig
 from partgrasp_drake.sim.evaluate import apply_options, make_planner
 
 

@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
-from sklearn.utils._param_validation import InvalidParameterError
 
 from partgrasp_drake import PartDictionary, PartDictionaryLearner
 from partgrasp_drake.learn import descriptors as DS
 from partgrasp_drake.learn import features as F
+from partgrasp_drake.learn import fpfh as FP
+from partgrasp_drake.learn.learning import InvalidParameterError
 from partgrasp_drake.learn.dissimilarity import dissimilarity
 from partgrasp_drake.errors import ConfigError
 from partgrasp_drake.plan.matching import MatchingConfig, PartMatcher
@@ -15,7 +16,7 @@ from partgrasp_drake.plan.observation import ObservedCloud
 from partgrasp_drake.learn.parts import ROI
 from partgrasp_drake.plan.templates import Template, prepare_template, prototype_templates
 
-from test_matching import observed, single_view
+from conftest import observed, single_view
 
 
 def cylinder_patch(radius=0.03, height=0.06, n=400, arc=np.pi, seed=0):
@@ -41,6 +42,24 @@ def random_pose(seed):
     return R, np.random.default_rng(seed).uniform(-0.5, 0.5, 3)
 
 
+def estimate_normals(points, reference):
+    """The PCA normals of one part, oriented to agree with ``reference``."""
+    i, j, dist = FP.point_pairs(points, points, FP.NORMAL_RADIUS)
+    return FP.pca_normals(points, np.zeros(len(points), int), i, j, dist, FP.NORMAL_RADIUS,
+                          reference)
+
+
+def fpfh(points, normals):
+    """(n, 33) FPFH of each point of one part."""
+    i, j, dist = FP.point_pairs(points, points, FP.FPFH_RADIUS)
+    return FP.fpfh_from_pairs(points, normals, i, j, dist, FP.FPFH_RADIUS)
+
+
+def part_descriptor(points, normals=None, **settings):
+    """The (42,) descriptor of one part."""
+    return F.part_descriptors([points], None if normals is None else [normals], **settings)[0]
+
+
 # --- FPFH and the descriptor --------------------------------------------------------------
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -49,24 +68,24 @@ def test_fpfh_and_descriptor_are_invariant_to_rigid_transforms(seed):
     R, t = random_pose(seed)
     q, m = p @ R.T + t, n @ R.T
     # Normals (PCA, oriented by the reference) turn with the part; FPFH does not change.
-    np.testing.assert_allclose(F.estimate_normals(q, m), F.estimate_normals(p, n) @ R.T,
+    np.testing.assert_allclose(estimate_normals(q, m), estimate_normals(p, n) @ R.T,
                                atol=1e-9)
-    np.testing.assert_allclose(F.fpfh(q, F.estimate_normals(q, m)),
-                               F.fpfh(p, F.estimate_normals(p, n)), atol=1e-6)
-    a, b = F.part_descriptor(p, n), F.part_descriptor(q, m)
+    np.testing.assert_allclose(fpfh(q, estimate_normals(q, m)),
+                               fpfh(p, estimate_normals(p, n)), atol=1e-6)
+    a, b = part_descriptor(p, n), part_descriptor(q, m)
     # Histogram, proportions and skewness: invariant to every rigid transform.
     np.testing.assert_allclose(b[:F.FRAME.start], a[:F.FRAME.start], atol=1e-6)
     assert DS.descriptor_distance(a, b, weights={"frame": 0.0}) < 1e-6
     # The spread along the gripper's axes turns with the part (on purpose), not with
     # a translation.
-    np.testing.assert_allclose(F.part_descriptor(p + t, n), a, atol=1e-6)
+    np.testing.assert_allclose(part_descriptor(p + t, n), a, atol=1e-6)
 
 
 def test_descriptor_distance_is_robust_to_scale_where_the_papers_is_not():
     p, n = cylinder_patch()
     big = p * 1.3            # the same patch 1.3x larger (radius 3.9 cm)
     box, box_n = box_edge()
-    cyl, scaled, edge = (F.part_descriptor(x, y) for x, y in ((p, n), (big, n), (box, box_n)))
+    cyl, scaled, edge = (part_descriptor(x, y) for x, y in ((p, n), (big, n), (box, box_n)))
     d_scaled, d_box = DS.descriptor_distance(cyl, scaled), DS.descriptor_distance(cyl, edge)
     assert d_scaled < 0.2 * d_box
     # The paper's dissimilarity, as a mean truncated cost per point: the scaled patch is
@@ -93,7 +112,7 @@ def test_distances_are_symmetric_non_negative_and_zero_on_the_diagonal():
             assert DS.descriptor_distance(A[i], A[j]) == DS.descriptor_distance(A[j], A[i])
             assert DS.descriptor_distance(A[i], A[j]) == pytest.approx(D[i, j], abs=1e-6)
     # The batch gives each part what it gives alone (parts never see each other's points).
-    np.testing.assert_allclose(F.part_descriptor(*parts[2]), A[2], atol=1e-9)
+    np.testing.assert_allclose(part_descriptor(*parts[2]), A[2], atol=1e-9)
 
 
 def test_a_part_of_too_few_points_has_no_descriptor_and_is_far_from_all():
@@ -118,7 +137,7 @@ def test_large_parts_are_subsampled_for_the_histogram_only():
     (lambda: F.part_descriptors([np.zeros((10, 2))]), "(n, 3)"),
     (lambda: F.part_descriptors([np.full((10, 3), np.nan)]), "NaN"),
     (lambda: F.part_descriptors([]), "no parts"),
-    (lambda: F.part_descriptor(np.zeros((10, 3)), radius=0.0), "radius"),
+    (lambda: part_descriptor(np.zeros((10, 3)), radius=0.0), "radius"),
     (lambda: F.part_descriptors([np.zeros((10, 3))], [np.zeros((9, 3))]), "normals"),
     (lambda: DS.descriptor_distance_matrix(np.zeros((2, 5))), "shape"),
     (lambda: DS.descriptor_distance_matrix(np.zeros((2, 42)), weights={"colour": 1}), "colour"),
@@ -222,7 +241,7 @@ def test_rerank_blends_the_descriptor_distance_and_favours_the_same_shape_at_ano
 
 
 def test_matcher_rejects_bad_options(poc_learner):
-    from partgrasp_drake.plan.pipeline import planner_config_from_mapping
+    from partgrasp_drake.plan.config import planner_config_from_mapping
 
     templates = prototype_templates(poc_learner.dictionary_)
     with pytest.raises(ValueError, match="matching.dissimilarity: expected one of"):

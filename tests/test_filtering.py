@@ -3,30 +3,14 @@
 import numpy as np
 import pytest
 
+import plan_reference as REF
 from partgrasp_drake.plan.candidates import GraspCandidate
-from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter, StaticScene, _swept_box_mask
+from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter, StaticScene
 from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, Box, GripperModel
 from partgrasp_drake.world.models import TABLE_URI
-from partgrasp_drake.plan.scoring import in_gripper
 from partgrasp_drake.world.transforms import make_pose
 
-
-def box_cloud(center, size, spacing=0.004):
-    """Points on the surface of an axis-aligned box."""
-    c, s = np.asarray(center, float), np.asarray(size, float)
-    g = [np.arange(-v / 2, v / 2 + 1e-9, spacing) for v in s]
-    pts = []
-    for ax in range(3):
-        a, b = [i for i in range(3) if i != ax]
-        A, B = np.meshgrid(g[a], g[b], indexing="ij")
-        for sign in (-1, 1):
-            p = np.zeros((A.size, 3))
-            p[:, a], p[:, b], p[:, ax] = A.ravel(), B.ravel(), sign * s[ax] / 2
-            pts.append(p)
-    return np.vstack(pts) + c
-
-
-TOP_DOWN = [np.pi, 0, 0]  # z_G = -z_W, x_G = x_W
+from conftest import TOP_DOWN, box_cloud
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +24,7 @@ def test_swept_box_matches_sampled_sweep():
     d = np.array([0.3, -0.5, 0.8])
     d /= np.linalg.norm(d)
     pts = rng.uniform(-0.02, 0.12, size=(20000, 3))
-    exact = _swept_box_mask(pts, box, d, 0.1, 0.0)
+    exact = REF.swept_box_mask(pts, box, d, 0.1, 0.0)
     sampled = np.zeros(len(pts), bool)
     for s in np.linspace(0, 0.1, 801):
         sampled |= np.all(np.abs(pts - s * d - box.center) <= box.half_extents, axis=1)
@@ -135,8 +119,8 @@ def test_filter_stops_after_enough_accepted(grasp_filter):
     r = grasp_filter.filter(c, cloud, max_accepted=2)
     assert [x.prototype for x in r.accepted] == [1, 2]
     assert r.counts == {"collision_at_grasp": 1}
-    inside = in_gripper(np.array([[0, 0, -0.09], [0, 0, 0.0], [0.051, 0, 0.0]]), 0.08,
-                        DEFAULT_GRIPPER)
+    inside = REF.in_gripper(np.array([[0, 0, -0.09], [0, 0, 0.0], [0.051, 0, 0.0]]), 0.08,
+                            DEFAULT_GRIPPER)
     assert inside.tolist() == [True, False, True]  # palm, between the pads, a finger
 
 

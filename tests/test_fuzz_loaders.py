@@ -43,8 +43,8 @@ from partgrasp_drake.world.object_sets import load_objects_file
 from partgrasp_drake.learn.parts import load_roi_config
 from partgrasp_drake.sim.results import ResultsFile, read_records
 
-ROOT = Path(__file__).resolve().parents[1]
-POC_DEMOS = ROOT / "examples" / "poc" / "demos.yaml"
+from conftest import POC_DEMOS, ROOT
+
 SCENE_EXAMPLE = ROOT / "examples" / "sim_scene.yaml"
 
 EXAMPLES = int(os.environ.get("PARTGRASP_FUZZ_EXAMPLES", "20"))

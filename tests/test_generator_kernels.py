@@ -6,9 +6,10 @@ import numpy as np
 
 import plan_reference as REF
 import partgrasp_drake.plan.kernels as K
-from partgrasp_drake.plan.generators.baselines import antipodal_grasps, edge_pinch_grasps
+from partgrasp_drake.plan.generators.antipodal import antipodal_grasps
+from partgrasp_drake.plan.generators.edge_pinch import edge_pinch_grasps
 
-from test_matching import observed, single_view
+from conftest import observed, single_view
 
 OBJECTS = ["novel/stock_pot", "novel/casserole", "novel/kettle", "novel/frying_pan",
            "poc/cylinder_medium"]

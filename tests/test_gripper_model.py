@@ -12,12 +12,28 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
-from partgrasp_drake.world import gripper
 from partgrasp_drake.errors import ModelError
-from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, GripperModel
+from partgrasp_drake.world.gripper import DEFAULT_GRIPPER, MAX_OPENING, GripperModel
 from partgrasp_drake.world.models import GRIPPER_URI, add_package, models_dir, resolve_uri
 
 OUR_SDF = models_dir() / "gripper" / "wsg50_style.sdf"
+#: Our pads' studs (only the SDF has them): radius, rows (y) x columns (z).
+STUD_RADIUS = 0.0025
+STUD_GRID_YZ = (3, 4)
+
+
+def stud_centers(width: float, gripper: GripperModel = DEFAULT_GRIPPER) -> np.ndarray:
+    """Centres (N, 3) in G of our pads' studs of both fingers at opening ``width``."""
+    width = gripper.check_width(width)
+    ny, nz = STUD_GRID_YZ
+    ys = np.linspace(-gripper.pad_width_y / 2 + STUD_RADIUS,
+                     gripper.pad_width_y / 2 - STUD_RADIUS, ny)
+    zs = np.linspace(-gripper.pad_length_z / 2 + STUD_RADIUS,
+                     gripper.pad_length_z / 2 - STUD_RADIUS, nz)
+    yy, zz = np.meshgrid(ys, zs, indexing="ij")
+    x = width / 2 + STUD_RADIUS
+    return np.vstack([np.column_stack([np.full(yy.size, s * x), yy.ravel(), zz.ravel()])
+                      for s in (-1.0, 1.0)])
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +63,7 @@ def _collision_geometry(plant, scene_graph, instance, width):
     return out
 
 
-@pytest.mark.parametrize("width", [0.0, 0.047, gripper.MAX_OPENING])
+@pytest.mark.parametrize("width", [0.0, 0.047, MAX_OPENING])
 def test_collision_geometry_matches_gripper_py(gripper_plant, width):
     _, plant, scene_graph, instance = gripper_plant
     geometry = _collision_geometry(plant, scene_graph, instance, width)
@@ -69,15 +85,15 @@ def test_collision_geometry_matches_gripper_py(gripper_plant, width):
         np.testing.assert_allclose(shape.size(), 2 * expected_boxes[name].half_extents, atol=1e-9)
         np.testing.assert_allclose(X[:3, 3], expected_boxes[name].center, atol=1e-7)
         for s, X in spheres:
-            assert s.radius() == pytest.approx(gripper.STUD_RADIUS)
+            assert s.radius() == pytest.approx(STUD_RADIUS)
             stud_centres.append(X[:3, 3])
-    expected = gripper.stud_centers(width)
+    expected = stud_centers(width)
     got = np.array(stud_centres)
     assert got.shape == expected.shape
     order = lambda p: np.lexsort(np.round(p, 6).T)  # noqa: E731
     np.testing.assert_allclose(got[order(got)], expected[order(expected)], atol=1e-7)
     # The studs' inner points are the pad surfaces: ``width`` apart.
-    inner = np.abs(got[:, 0]) - gripper.STUD_RADIUS
+    inner = np.abs(got[:, 0]) - STUD_RADIUS
     np.testing.assert_allclose(inner, width / 2, atol=1e-7)
 
 
@@ -85,7 +101,7 @@ def test_joints_actuators_frame_and_friction(gripper_plant):
     _, plant, scene_graph, instance = gripper_plant
     left = plant.GetJointByName("left_finger_sliding_joint", instance)
     right = plant.GetJointByName("right_finger_sliding_joint", instance)
-    half = gripper.MAX_OPENING / 2
+    half = MAX_OPENING / 2
     np.testing.assert_allclose([left.position_lower_limits()[0], left.position_upper_limits()[0]],
                                [-half, 0.0])
     np.testing.assert_allclose([right.position_lower_limits()[0],

@@ -11,10 +11,9 @@ from pydrake.perception import PointCloud
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantValueSource
 
-from partgrasp_drake import PartGraspPlanner
-from partgrasp_drake.systems.planner import INVALID_INPUT, NO_GRASP, PLANNED, PlannerConfig
+from partgrasp_drake.systems.planner import INVALID_INPUT, NO_GRASP, PLANNED
 
-from test_matching import CAMERA, single_view
+from conftest import single_view
 
 CAN = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
 RNG = np.random.default_rng(7)
@@ -49,11 +48,6 @@ CLOUDS = {
                                            np.linspace(0.01, 0.2, 400)]),
                   {PLANNED, NO_GRASP}, ""),
 }
-
-
-@pytest.fixture(scope="module")
-def planner(poc_learner):
-    return PartGraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
 
 
 def _through_ports(planner, points):

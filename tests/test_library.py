@@ -3,7 +3,6 @@
 import importlib.util
 import sys
 from collections import Counter
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,7 +12,8 @@ from partgrasp_drake.learn.demos import GRASP_TYPES, load_demos
 from partgrasp_drake.world.gripper import DEFAULT_GRIPPER as GRIP
 from partgrasp_drake.world.objects import load_object
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
+
 LIB = ROOT / "examples" / "library"
 DEMOS = LIB / "demos_raw.yaml"
 

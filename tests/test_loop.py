@@ -3,14 +3,14 @@
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 from partgrasp_drake.cli import main
 from partgrasp_drake.plan.ranking import FallbackConfig
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
+
 LAMP = "package://partgrasp_drake/objects/novel/table_lamp.sdf"
 
 

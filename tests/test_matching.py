@@ -4,43 +4,21 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+import plan_reference as REF
 from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.plan.matching import MatchingConfig, PartMatcher
-from partgrasp_drake.plan.observation import DistanceGrid, cloud_from_drake, observe
+from partgrasp_drake.plan.observation import DistanceGrid, observe
 from partgrasp_drake.plan.scoring import grasp_contacts, score_pose, upright_penalty
 from partgrasp_drake.plan.templates import prepare_template, prototype_templates
 from partgrasp_drake.world.objects import load_object
-from partgrasp_drake.world.transforms import make_pose, rotate_vectors, transform_points
+from partgrasp_drake.world.transforms import make_pose
 
-CAMERA = np.array([0.45, 0.0, 0.45])
-
-
-def single_view(uri, X_WO=None, camera=CAMERA, spacing=0.003, noise=0.001, seed=0):
-    """Surface samples of a model that face the camera (a convex object's visible side)."""
-    m = load_object(uri)
-    p, n = m.sample_surface(spacing, seed=seed)
-    if X_WO is None:
-        X_WO = np.eye(4)
-        X_WO[2, 3] = -m.lowest_point_z(np.eye(3))
-    p_W, n_W = transform_points(X_WO, p), rotate_vectors(X_WO, n)
-    vis = np.einsum("ij,ij->i", n_W, camera - p_W) > 0
-    rng = np.random.default_rng(seed)
-    return p_W[vis] + rng.normal(scale=noise, size=(vis.sum(), 3)), X_WO
-
-
-def observed(cloud, views=(CAMERA,), table_z=0.0):
-    """The ObservedCloud the planner would make of ``cloud`` (None if too few points)."""
-    return observe(cloud, table_z=table_z, view_points=np.reshape(views, (-1, 3)))[0]
+from conftest import CAMERA, observed, single_view  # noqa: F401 (CAMERA: test_planner's)
 
 
 @pytest.fixture(scope="module")
 def dictionary(poc_learner):
     return poc_learner.dictionary_
-
-
-@pytest.fixture(scope="module")
-def matcher(dictionary):
-    return PartMatcher(prototype_templates(dictionary), MatchingConfig())
 
 
 def test_distance_grid_matches_kd_tree():
@@ -50,7 +28,7 @@ def test_distance_grid_matches_kd_tree():
     q = rng.uniform(-0.06, 0.06, size=(2000, 3))
     d, _ = cKDTree(pts).query(q)
     exact = np.minimum(d / 0.02, 1)
-    assert np.abs(grid.lookup(q) - exact).max() <= 0.004 * np.sqrt(3) / 2 / 0.02 + 1e-6
+    assert np.abs(REF.lookup(grid, q) - exact).max() <= 0.004 * np.sqrt(3) / 2 / 0.02 + 1e-6
 
 
 def test_upright_cylinder_is_grasped_around_its_axis(matcher, dictionary):
@@ -120,8 +98,9 @@ def test_matching_is_deterministic_and_accepts_drake_clouds(matcher):
     b = matcher.match(observed(cloud))
     pc = PointCloud(len(cloud))
     pc.mutable_xyzs()[:] = cloud.T
-    c = matcher.match(observed(cloud_from_drake(pc)))
-    np.testing.assert_array_equal(cloud_from_drake(pc), cloud.astype(np.float32))
+    from_drake = np.asarray(pc.xyzs(), dtype=float).T.copy()  # as the planner's port reads it
+    c = matcher.match(observed(from_drake))
+    np.testing.assert_array_equal(from_drake, cloud.astype(np.float32))
     assert [x.prototype for x in a] == [x.prototype for x in b]
     np.testing.assert_array_equal(a[0].X_WG, b[0].X_WG)
     np.testing.assert_allclose(a[0].X_WG, c[0].X_WG, atol=1e-5)
@@ -191,7 +170,7 @@ def test_the_batched_shortlist_score_equals_the_per_template_one():
     """The fast path (all templates at once) against its reference, template by template."""
     from partgrasp_drake.learn.dictionary import PartDictionary
     from partgrasp_drake.plan.observation import surface_seeds
-    from partgrasp_drake.plan.scoring import CoarseView, prescore_visible, prescore_visible_all
+    from partgrasp_drake.plan.scoring import CoarseView, prescore_visible_all
 
     m = PartMatcher(prototype_templates(PartDictionary.default()), MatchingConfig())
     obs = observed(single_view("package://partgrasp_drake/objects/novel/saucepan.sdf")[0])
@@ -204,6 +183,6 @@ def test_the_batched_shortlist_score_equals_the_per_template_one():
     for i, pt in enumerate(m._templates):
         k = min(len(pt.sub_points), cfg.shortlist_points)
         pt.sub_points32, pt.sub_normals32 = pt.sub_points32[:k], pt.sub_normals32[:k]
-        ref = prescore_visible(pt, view, *m._hypotheses(frames, obs.points[seeds], pt), cfg,
-                               obs.view_points)
+        ref = REF.prescore_visible(pt, view, *m._hypotheses(frames, obs.points[seeds], pt),
+                                   cfg, obs.view_points)
         np.testing.assert_allclose(batched[i], ref, atol=1e-5, err_msg=f"template {i}")

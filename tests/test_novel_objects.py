@@ -5,7 +5,6 @@ import importlib.util
 import json
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,7 +15,8 @@ from partgrasp_drake.world.models import add_package, resolve_uri
 from partgrasp_drake.world.objects import load_object
 from partgrasp_drake.world.transforms import invert, make_pose, transform_points
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import ROOT
+
 OBJECTS_YAML = ROOT / "examples" / "novel" / "objects.yaml"
 GENERATOR = ROOT / "examples" / "novel" / "make_objects.py"
 

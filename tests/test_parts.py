@@ -18,7 +18,7 @@ from partgrasp_drake.world.transforms import transform_points
 
 def test_default_roi_sets_are_shaped_like_the_papers():
     cfg = load_roi_config()
-    cyl, par, pin = (cfg.rois_for(t) for t in ("cylindrical", "parallel", "pinch"))
+    cyl, par, pin = (cfg[t].rois for t in ("cylindrical", "parallel", "pinch"))
     assert (len(cyl), len(par), len(pin)) == (3, 4, 6)
     # cylindrical: grow perpendicular to the palm (z) only; parallel: along the palm (y) only.
     assert len({r.half_extents[2] for r in cyl}) == 3 and len({r.half_extents[1] for r in cyl}) == 1
@@ -38,7 +38,7 @@ def test_candidates_are_object_surface_inside_the_roi_in_G(poc_demos_path):
     assert len(cands) == 27
     models = {n: load_object(p, n) for n, p in demos.objects.items()}
     configured = {r.name: r for t in ("cylindrical", "parallel", "pinch")
-                  for r in load_roi_config().rois_for(t)}
+                  for r in load_roi_config()[t].rois}
     for c in cands:
         # The candidate keeps its ROI clipped to its grasp's opening.
         assert c.roi == configured[c.roi.name].bounded(c.width)

@@ -8,24 +8,26 @@ float32 sums, the exact score's sums, Kabsch's) they agree to rounding.
 
 import numpy as np
 import pytest
+from numba import njit
 from scipy.spatial import cKDTree
 
 import plan_reference as REF
 import partgrasp_drake.plan.kernels as K
-from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter, _count_in_boxes, _swept_box_mask
+import partgrasp_drake.plan.kernels.grid as KG
+from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter, _count_in_boxes
 from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.plan.matching import MatchingConfig, PartMatcher
-from partgrasp_drake.plan.observation import (DepthBuffer, DistanceGrid, ObservationConfig,
-                                         ObservedCloud, PointGrid, crop_and_voxelize,
-                                         farthest_point_seeds, observe, remove_large_planes,
-                                         surface_seeds, voxel_downsample)
-from partgrasp_drake.plan.refinement import refine_icp
-from partgrasp_drake.plan.scoring import (CoarseView, collision_free, grasp_contacts, prescore,
-                                     prescore_visible_all, score_pose)
+from partgrasp_drake.plan.observation import (DistanceGrid, ObservationConfig, ObservedCloud,
+                                              PointGrid, crop_and_voxelize,
+                                              farthest_point_seeds, observe, remove_large_planes,
+                                              surface_seeds, voxel_downsample)
+from partgrasp_drake.plan.scoring import (CoarseView, collision_free, grasp_contacts,
+                                          observation_args, prescore, prescore_visible_all,
+                                          score_pose)
 from partgrasp_drake.plan.templates import prototype_templates
 from partgrasp_drake.plan.unseen import unseen_points
 
-from test_matching import CAMERA, single_view
+from conftest import CAMERA, single_view
 
 OBJECTS = ["poc/cylinder_medium", "poc/box", "novel/table_lamp", "novel/saucepan"]
 WORKSPACE = (np.full(3, -0.6), np.full(3, 0.6))
@@ -56,9 +58,34 @@ def observations(clouds):
             for name, c in clouds.items()}
 
 
-@pytest.fixture(scope="module")
-def matcher(poc_learner):
-    return PartMatcher(prototype_templates(poc_learner.dictionary_), MatchingConfig())
+@njit
+def nearest_within(sp, lo, cell, dims, starts, order, emin, dlow, queries, r):
+    """(distances, indices) of each query's nearest grid point closer than r (inf, -1:
+    none), as ``cKDTree.query(queries, distance_upper_bound=r)`` gives them."""
+    n = queries.shape[0]
+    d = np.full(n, np.inf)
+    idx = np.full(n, -1, np.int64)
+    nomask = np.zeros(1, np.bool_)
+    for q in range(n):
+        d2, s = KG.nearest(sp, lo, cell, dims, starts, emin, dlow, queries[q, 0],
+                           queries[q, 1], queries[q, 2], r, nomask, False)
+        if s >= 0:
+            d[q] = np.sqrt(d2)
+            idx[q] = order[s]
+    return d, idx
+
+
+def refine_icp(pt, obs, R, t, config):
+    """The compiled ICP of one template from (R, t), as ``PartMatcher`` runs it for many
+    (``K.refine_templates``): the observed points within the ROI's reach (grown by
+    ``icp_reach_margin``) of its centre, correspondences closer than T both ways."""
+    T = float(config.T)
+    c, he = np.asarray(pt.roi.center, float), np.asarray(pt.roi.half_extents, float) + T
+    reach = float(np.linalg.norm(he) + config.icp_reach_margin)
+    _, views, grid, _ = observation_args(obs, T)
+    return K.refine_icp(np.ascontiguousarray(R, float), np.ascontiguousarray(t, float),
+                        c, he, reach, *pt.point_grid(T).args(), pt.icp_points, pt.icp_normals,
+                        views, *grid, T, int(config.icp_iterations), float(config.icp_tolerance))
 
 
 # --- observation -----------------------------------------------------------------------------
@@ -230,7 +257,7 @@ def test_point_grid_nearest_equals_the_kd_tree():
     for bounds in (False, True):
         for cpp in (0.5, 1.0, 4.0):
             g = PointGrid(p, 0.02, bounds=bounds, cells_per_point=cpp)
-            d, i = K.nearest_within(*g.args(), q, 0.02)
+            d, i = nearest_within(*g.args(), q, 0.02)
             np.testing.assert_array_equal(d, ref_d)
             hit = np.isfinite(ref_d)
             np.testing.assert_array_equal(i[hit], ref_i[hit])
@@ -269,7 +296,7 @@ def test_prescores_equal_the_reference(matcher, observations):
         near = view.sorted_neighbourhoods(sp, m._max_reach)
         for pt in m._templates:
             Rs, ts = m._hypotheses(frames, sp, pt)
-            nb = near.within(pt.reach)
+            nb = REF.within(near, pt.reach)
             a = prescore(pt, view, Rs, ts, cfg, obs.view_points, nb, m.gripper)
             b = REF.prescore(pt, rview, Rs, ts, cfg, ref.view_points, np.tile(nb, (4, 1)),
                              m.gripper)
@@ -346,7 +373,7 @@ def test_filter_point_counts_equal_the_masks():
         for d, length in (([0, 0, -1], 0.1), (rng.normal(size=3), 0.3), ([0, 1e-13, 1], 0.2)):
             ref = np.zeros(len(p), bool)
             for b in boxes:
-                ref |= _swept_box_mask(p, b, d, length, margin)
+                ref |= REF.swept_box_mask(p, b, d, length, margin)
             assert _count_in_boxes(p, boxes, margin, d, length) == ref.sum()
 
 
@@ -414,7 +441,7 @@ def test_scene_check_skips_only_poses_that_clear_the_scene(with_table_model):
 
 
 def test_lever_arms_equal_the_cross_product():
-    from partgrasp_drake.plan.pipeline import lever_arm, lever_arms
+    from partgrasp_drake.plan.contacts import lever_arm, lever_arms
 
     rng = np.random.default_rng(14)
     X = np.tile(np.eye(4), (200, 1, 1))

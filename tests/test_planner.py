@@ -18,7 +18,7 @@ from partgrasp_drake.plan.ranking import FallbackConfig
 from partgrasp_drake.systems.planner import (INVALID_INPUT, NO_GRASP, PLANNED, CameraPoseList,
                                              PlannerConfig, planner_config_from_mapping)
 
-from test_matching import CAMERA, single_view
+from conftest import CAMERA, single_view
 
 CYLINDER = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
 BOX = "package://partgrasp_drake/objects/poc/box.sdf"
@@ -33,6 +33,19 @@ def drake_cloud(points):
 
 def camera_pose(eye=CAMERA) -> RigidTransform:
     return RigidTransform(np.asarray(eye, float))  # only the position matters to the planner
+
+
+
+def scripted(planner, part, fallbacks=()):
+    """``planner`` proposing ``part``'s grasps and, as its geometric fallbacks, those of
+    ``fallbacks`` (callables ``ObservedCloud -> list[GraspCandidate]``)."""
+    from partgrasp_drake.plan.object_stages import Propose
+    from partgrasp_drake.plan.pipeline import stages_for
+
+    planner.stages = stages_for(planner.config, [Propose(planner.config.method, generator=part)]
+                                + [Propose(f"scripted-{i}", fallback=True, generator=g)
+                                   for i, g in enumerate(fallbacks)])
+    return planner
 
 
 @pytest.fixture(scope="module")
@@ -96,8 +109,8 @@ def test_plans_once_per_cloud(poc_learner):
     cloud, _ = single_view(BOX)
     inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
     calls = []
-    original = inner.generator
-    inner.generator = lambda obs: calls.append(1) or original(obs)
+    original = inner.generator_for("part")
+    scripted(inner, lambda obs: calls.append(1) or original(obs))
     system = PartGraspPlanner(_planner=inner)
     ctx = system.CreateDefaultContext()
     system.GetInputPort("point_cloud").FixValue(ctx, drake_cloud(cloud))
@@ -191,7 +204,7 @@ def test_points_outside_the_workspace_are_ignored(planner):
 
 def test_an_exception_while_planning_becomes_a_status(poc_learner):
     inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig())
-    inner.generator = lambda obs: 1 / 0
+    scripted(inner, lambda obs: 1 / 0)
     cands, status = PartGraspPlanner(_planner=inner).plan(single_view(BOX)[0])
     assert cands == [] and status.code == INVALID_INPUT and "planning failed" in status.message
 
@@ -235,7 +248,7 @@ def test_planner_config_for_a_scene_takes_every_fact_from_it():
 
 
 def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
-    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
 
     cloud = single_view(BOX)[0]
     d = poc_learner.dictionary_
@@ -265,7 +278,7 @@ def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_i
 
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.plan.filtering import FilterResult
-    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
 
     cloud = single_view(BOX)[0]
 
@@ -289,9 +302,8 @@ def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_i
         p = planner(fallback)
         obs, _ = p.observe(cloud)
         com = obs.points.mean(axis=0)  # about the planner's estimate (unseen space aside)
-        p.generator = lambda o: [candidate(com, [1.0, 0, 0], [0, 0.10, 0], "part", 0.1)]
-        p.fallbacks = [lambda o: [candidate(com, [0, 0, 1.0], [0, 0.10, 0], "edge-pinch",
-                                            0.0)]]
+        scripted(p, lambda o: [candidate(com, [1.0, 0, 0], [0, 0.10, 0], "part", 0.1)], [lambda o: [candidate(com, [0, 0, 1.0], [0, 0.10, 0], "edge-pinch",
+                                            0.0)]])
         cands, status = p.plan(cloud)
         assert status.chosen_method == expected, status
         lever = {c.method: c.lever_arm for c in cands}
@@ -338,7 +350,7 @@ def test_a_part_grasp_closing_obliquely_lets_level_grasps_in(poc_learner, tilt_d
                                                               expected):
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.plan.filtering import FilterResult
-    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
     from partgrasp_drake.world.transforms import make_pose
 
     cloud = single_view(BOX)[0]
@@ -351,8 +363,7 @@ def test_a_part_grasp_closing_obliquely_lets_level_grasps_in(poc_learner, tilt_d
     # Both above the centre of mass: no lever arm either way.
     tilted = make_pose(com, rpy=(np.pi, np.radians(tilt_deg), 0.0))
     level = make_pose(com, rpy=(np.pi, 0.0, 0.0))
-    p.generator = lambda o: [GraspCandidate(tilted, 0.05, 0, 0.1, 0.1, method="part")]
-    p.fallbacks = [lambda o: [GraspCandidate(level, 0.05, -1, 0.0, 0.0, method="top-down")]]
+    scripted(p, lambda o: [GraspCandidate(tilted, 0.05, 0, 0.1, 0.1, method="part")], [lambda o: [GraspCandidate(level, 0.05, -1, 0.0, 0.0, method="top-down")]])
     cands, status = p.plan(cloud)
     assert status.chosen_method == expected, status
     # The level grasp is only asked for when the part grasp is poor.
@@ -367,7 +378,7 @@ def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_le
     its extra penalty is 0 (then its better rank key wins, as before)."""
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.plan.filtering import FilterResult
-    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
     from partgrasp_drake.world.transforms import make_pose
 
     cloud = single_view(BOX)[0]
@@ -379,9 +390,8 @@ def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_le
     com = obs.points.mean(axis=0)
     tilted = make_pose(com, rpy=(np.pi, np.radians(45.0), 0.0))
     levered = make_pose(com + [0.0, 0.08, 0.0], rpy=(np.pi, 0.0, 0.0))  # closing along x
-    p.generator = lambda o: [GraspCandidate(tilted, 0.05, 0, 0.1, 0.1, method="part")]
-    p.fallbacks = [lambda o: [GraspCandidate(levered, 0.05, -1, 0.0, 0.0,
-                                             method="top-down")]]
+    scripted(p, lambda o: [GraspCandidate(tilted, 0.05, 0, 0.1, 0.1, method="part")], [lambda o: [GraspCandidate(levered, 0.05, -1, 0.0, 0.0,
+                                             method="top-down")]])
     cands, status = p.plan(cloud)
     assert status.chosen_method == expected, status
     assert all(fb.poor(k) for k in cands) and {k.method for k in cands} == {"part",
@@ -391,7 +401,7 @@ def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_le
 
 
 def test_the_oblique_band_is_validated():
-    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
 
     with pytest.raises(ConfigError, match="fallback.oblique_band_deg"):
         PlannerConfig(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
@@ -418,8 +428,7 @@ def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_f
     for clearance in (0.01, None):
         p = GraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),),
                                           filtering=FilterConfig(centring_clearance=clearance)))
-        p.generator = lambda o: [GraspCandidate(X, 0.09, 0, 0.1, 0.1, method="part")]
-        p.fallbacks = []
+        scripted(p, lambda o: [GraspCandidate(X, 0.09, 0, 0.1, 0.1, method="part")], [])
         cands, status = p.plan(cloud)
         assert status.code == PLANNED and len(cands) == 1
         got[clearance] = cands[0]
@@ -442,7 +451,7 @@ def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess
     collides only with that guess. With the second look it goes first, marked."""
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.plan.filtering import FilterConfig, FilterResult
-    from partgrasp_drake.plan.pipeline import FallbackConfig
+    from partgrasp_drake.plan.ranking import FallbackConfig
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_,
@@ -465,8 +474,7 @@ def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess
                                                           method="bar-pinch")]
 
     p.filter.filter = filt
-    p.generator = lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")]
-    p.fallbacks = [slot_finder]
+    scripted(p, lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")], [slot_finder])
     cands, status = p.plan(cloud)
     assert status.code == PLANNED and status.chosen_method == expected
     assert cands[0].unseen_ignored == (expected == "bar-pinch")
@@ -499,9 +507,8 @@ def test_the_second_look_keeps_out_grasps_whose_seen_body_fills_the_opening(poc_
     assert fits_between(obs.points, X, p.config.gripper) == (not vertical)
     p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(
         [c for c in cands if unseen is None or c.method == "part"][:k], [])
-    p.generator = lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")]
-    p.fallbacks = [lambda o: [] if len(o.unseen) else [
-        GraspCandidate(X, 0.05 if not vertical else 0.11, -1, 0.0, 0.0, method="bar-pinch")]]
+    scripted(p, lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")], [lambda o: [] if len(o.unseen) else [
+        GraspCandidate(X, 0.05 if not vertical else 0.11, -1, 0.0, 0.0, method="bar-pinch")]])
     cands, status = p.plan(cloud)
     assert status.code == PLANNED
     assert status.chosen_method == ("part" if vertical else "bar-pinch")
@@ -513,6 +520,10 @@ def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
     too, it stays as planned."""
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
+    from partgrasp_drake.plan.object_stages import centred
+    from partgrasp_drake.plan.pipeline import PlanContext
+    from partgrasp_drake.plan.config import PlannerStatus
+    from partgrasp_drake.plan.state import PlanState, Target
 
     p = GraspPlanner(PartDictionary.load(DEFAULT_DICTIONARY), PlannerConfig())
     X = np.eye(4)
@@ -526,7 +537,8 @@ def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
                                   (lambda X, w: False, False, False)):
         p.filter.check = lambda X, w, obstacles, unseen=None, f=passes: None if f(X, w) \
             else "collision_at_grasp"
-        got = p._centred(k, g, g, None)
+        state = PlanState(PlanContext(p), PlannerStatus(PLANNED, ""), target=Target(None, g))
+        got = centred(state, k, g, None)
         assert (got.centred != 0.0) == moved and (got.width > k.width) == opened
         if moved:
             assert got.centred == pytest.approx(-0.01)
@@ -563,8 +575,7 @@ def test_a_grasp_proposed_with_and_without_the_unseen_guess_is_listed_once(poc_l
     X[:3, 3] = [0.0, 0.0, 0.1]
     p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(
         [c for c in cands if unseen is None or c.method == "part"][:k], [])
-    p.generator = lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")]
-    p.fallbacks = [lambda o: [GraspCandidate(X, 0.05, -1, 0.0, 0.0, method="top-down")]]
+    scripted(p, lambda o: [GraspCandidate(X, 0.08, 0, 0.35, 0.35, method="part")], [lambda o: [GraspCandidate(X, 0.05, -1, 0.0, 0.0, method="top-down")]])
     cands, status = p.plan(single_view(BOX)[0])
     assert status.chosen_method == "top-down" and cands[0].unseen_ignored
     assert [k.method for k in cands] == ["top-down", "part"]

@@ -4,15 +4,15 @@ of gravity about the closing line, and the top-down fallback generator."""
 import numpy as np
 import pytest
 
-from partgrasp_drake.plan.generators.baselines import topdown_grasps
+from partgrasp_drake.plan.generators.top_down import topdown_grasps
 from partgrasp_drake.plan.filtering import FilterConfig, GraspFilter
 from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
 from partgrasp_drake.plan.observation import ObservedCloud
 from partgrasp_drake.plan.unseen import UnseenConfig, estimated_view_point, unseen_points
-from partgrasp_drake.plan.pipeline import lever_arm
+from partgrasp_drake.plan.contacts import lever_arm
 from partgrasp_drake.world.transforms import make_pose
 
-TOP_DOWN = [np.pi, 0, 0]  # z_G = -z_W, x_G = x_W
+from conftest import TOP_DOWN
 
 
 def visible_cylinder(view, radius=0.07, height=0.12, spacing=0.004):
@@ -72,7 +72,9 @@ def test_a_grasp_with_a_finger_inside_the_unseen_back_is_rejected():
     # A top-down grasp across x at the body's middle, 8 cm open: fingers at x = +-4 cm,
     # the far one (x = -4 cm) inside the hidden back of the 14 cm-wide body.
     X = make_pose([0.0, 0.0, 0.10], rpy=TOP_DOWN)
-    assert f.check(X, 0.08, p) is None or f.check(X, 0.08, p) != "collision_with_unseen"
+    # Without the guess the seen points alone decide, for what they show (the top disc in
+    # the fingers): nothing tells them of the space behind the body.
+    assert f.check(X, 0.08, p) == "collision_at_grasp"
     assert f.check(X, 0.08, p, q) in ("collision_with_unseen", "collision_at_grasp",
                                       "collision_on_approach")
     # Unseen points alone decide it where the observed ones say nothing: drop the seen

@@ -120,20 +120,6 @@ def normalized_affinity_spectrum(W) -> np.ndarray:
     return eigh(s[:, None] * W * s[None, :], eigvals_only=True)[::-1]
 
 
-def eigengap_n_clusters(W, max_clusters: int | None = None) -> int:
-    """Number of clusters at the largest eigengap of the normalized affinity (k >= 2).
-
-    Give it the full Gram matrix K, not its rank-d approximation: the latter
-    has at most d + 2 non-zero eigenvalues, hence a spurious gap there.
-    """
-    lam = normalized_affinity_spectrum(W)
-    kmax = min(max_clusters or len(lam) - 1, len(lam) - 1)
-    if kmax < 2:
-        return 1
-    gaps = lam[1:kmax] - lam[2:kmax + 1]  # gap after the k-th eigenvalue, k = 2..kmax
-    return int(np.argmax(gaps) + 2)
-
-
 def coverage_n_clusters(D, sizes, tau: float) -> int:
     """How many prototypes cover every candidate within a mean truncated cost ``tau``.
 

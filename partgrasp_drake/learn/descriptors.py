@@ -104,16 +104,6 @@ def descriptor_distance(a, b, weights: dict | None = None) -> float:
     return float(d)
 
 
-def component_distances(A) -> dict:
-    """The four unweighted terms (each (N, N)) of the distance matrix: for calibration."""
-    A = np.asarray(A, float)
-    out = {}
-    for name in DEFAULT_WEIGHTS:
-        w = {k: (1.0 if k == name else 0.0) for k in DEFAULT_WEIGHTS}
-        out[name] = descriptor_distance_matrix(A, weights=w) / SCALE
-    return out
-
-
 # --- matching -------------------------------------------------------------------------------
 
 @dataclass
@@ -202,6 +192,7 @@ class TemplateDescriptors:
             c = out[k]
             out[k] = replace(c, rank_key=float(c.rank_key + weight * (d - c.score)))
         return out
+
 
 def matching_descriptors(prepared: list, config) -> TemplateDescriptors | None:
     """What ``PartMatcher`` ranks with for a ``MatchingConfig``: ``TemplateDescriptors`` of

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import io
 import json
-import logging
 import zipfile
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -34,8 +33,6 @@ from ..errors import DictionaryFileError
 from ..world.gripper import MAX_OPENING
 from .parts import ROI, PartCandidate
 from ..world.transforms import invert, rotate_vectors, transform_points
-
-log = logging.getLogger(__name__)
 
 FORMAT = "partgrasp_drake.PartDictionary"
 #: 2: each object's cloud once (float32, in O), candidates as point indices into it, the

@@ -11,15 +11,15 @@ from __future__ import annotations
 
 import hashlib
 import logging
+import math
 import os
 import time
+from numbers import Integral, Real
 from pathlib import Path
 
 import numpy as np
 from sklearn.base import BaseEstimator
 from sklearn.utils import check_random_state
-from sklearn.utils._param_validation import (Integral, Interval, InvalidParameterError, Real,
-                                             StrOptions)
 
 from .._io import check_output_path
 from .._progress import progress
@@ -35,6 +35,34 @@ from ..world.objects import DEFAULT_SPACING
 from .parts import DEFAULT_MIN_POINTS, ROIConfig, extract_candidates, load_roi_config
 
 log = logging.getLogger(__name__)
+
+
+class InvalidParameterError(ValueError, TypeError):
+    """A learner parameter of the wrong type or out of range (a ValueError and a TypeError,
+    as scikit-learn's estimators raise them)."""
+
+
+# Parameter checks of ``PartDictionaryLearner``: (what the message says, test) pairs.
+_NONE = ("None", lambda v: v is None)
+_BOOLEAN = ("a bool", lambda v: isinstance(v, (bool, np.bool_)))
+#: A real number in (0, inf): not NaN, not inf.
+_POSITIVE = ("a float in the range (0.0, inf)",
+             lambda v: isinstance(v, Real) and 0 < v < math.inf)
+
+
+def _int_from(lo: int, hi: int | None = None):
+    """An integer in [lo, hi] (hi None: no bound)."""
+    what = f"an int in the range [{lo}, {'inf)' if hi is None else f'{hi}]'}"
+    return what, lambda v: isinstance(v, Integral) and lo <= v and (hi is None or v <= hi)
+
+
+def _one_of(*options: str):
+    what = "a str among {" + ", ".join(repr(o) for o in options) + "}"
+    return what, lambda v: isinstance(v, str) and v in options
+
+
+def _instance_of(kind: type, name: str | None = None):
+    return f"an instance of {name or kind.__name__!r}", lambda v: isinstance(v, kind)
 
 
 def learn_dictionary(demos_path, output, clusters="auto", figures=None, seed=0, rois=None,
@@ -131,22 +159,23 @@ class PartDictionaryLearner(BaseEstimator):
     ``timings_["distance_matrix"]``).
     """
 
-    _parameter_constraints: dict = {
-        "rois": [None, str, os.PathLike, ROIConfig],
-        "spacing": [Interval(Real, 0, None, closed="neither")],
-        "T": [Interval(Real, 0, None, closed="neither")],
-        "sigma": [StrOptions({"auto"}), Interval(Real, 0, None, closed="neither")],
-        "n_components": [StrOptions({"auto"}), Interval(Integral, 1, None, closed="left")],
-        "n_clusters": [StrOptions({"auto"}), Interval(Integral, 1, None, closed="left")],
-        "max_clusters": [None, Interval(Integral, 2, None, closed="left")],
-        "min_points": [Interval(Integral, 1, None, closed="left")],
-        "distance": [StrOptions({"auto", "exact", "fast"})],
-        "n_jobs": [None, Integral],
-        "progress": ["boolean"],
-        "dissimilarity": [StrOptions({"paper", "fpfh"})],
+    #: What each parameter may be: (description, test) pairs, any one of them.
+    _PARAMETERS: dict = {
+        "rois": [_NONE, _instance_of(str), _instance_of(os.PathLike), _instance_of(ROIConfig)],
+        "spacing": [_POSITIVE],
+        "T": [_POSITIVE],
+        "sigma": [_one_of("auto"), _POSITIVE],
+        "n_components": [_one_of("auto"), _int_from(1)],
+        "n_clusters": [_one_of("auto"), _int_from(1)],
+        "max_clusters": [_NONE, _int_from(2)],
+        "min_points": [_int_from(1)],
+        "distance": [_one_of("auto", "exact", "fast")],
+        "n_jobs": [_NONE, _instance_of(Integral, "int")],
+        "progress": [_BOOLEAN],
+        "dissimilarity": [_one_of("paper", "fpfh")],
         # Seeds feed numpy's default_rng too, which takes no negative ints.
-        "random_state": [None, Interval(Integral, 0, 2 ** 32 - 1, closed="both"),
-                         np.random.RandomState],
+        "random_state": [_NONE, _int_from(0, 2 ** 32 - 1),
+                         _instance_of(np.random.RandomState, "numpy.random.RandomState")],
     }
 
     def __init__(self, rois=None, spacing: float = DEFAULT_SPACING, T: float = T_DEFAULT,
@@ -167,6 +196,18 @@ class PartDictionaryLearner(BaseEstimator):
         self.random_state = random_state
         self.progress = progress
         self.dissimilarity = dissimilarity
+
+    def _check_params(self) -> None:
+        """Raises ``InvalidParameterError`` naming the first parameter that is not as
+        ``_PARAMETERS`` says (before any work)."""
+        for name, value in self.get_params(deep=False).items():
+            allowed = self._PARAMETERS[name]
+            if not any(test(value) for _, test in allowed):
+                words = [what for what, _ in allowed]
+                expected = words[0] if len(words) == 1 else \
+                    f"{', '.join(words[:-1])} or {words[-1]}"
+                raise InvalidParameterError(f"The {name!r} parameter of {type(self).__name__} "
+                                            f"must be {expected}. Got {value!r} instead.")
 
     def _seed(self) -> int:
         """The integer seed of this fit: an int ``random_state`` as is (so that a seed keeps
@@ -192,7 +233,7 @@ class PartDictionaryLearner(BaseEstimator):
 
         ``y`` is ignored (scikit-learn's signature for unsupervised estimators).
         """
-        self._validate_params()
+        self._check_params()
         if not isinstance(demos, Demonstrations):
             demos = load_demos(demos)
         rois = self.rois if isinstance(self.rois, ROIConfig) else load_roi_config(self.rois)

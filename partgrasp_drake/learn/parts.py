@@ -80,9 +80,6 @@ class ROIConfig:
         if not self.grasp_types:
             raise ValueError(f"{where}: grasp_types: expected a mapping of grasp type -> ROI set")
 
-    def rois_for(self, grasp_type: str) -> tuple[ROI, ...]:
-        return self[grasp_type].rois
-
     def __getitem__(self, grasp_type: str) -> GraspTypeConfig:
         if grasp_type not in self.grasp_types:
             raise ConfigError(f"ROI config has no ROIs for grasp type {grasp_type!r} "

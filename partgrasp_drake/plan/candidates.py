@@ -9,7 +9,7 @@ generator a planner ``method`` uses.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -24,7 +24,10 @@ class GraspCandidate:
     #: Template index: a prototype (part), candidate (per-example) or grasp (whole-object);
     #: -1 for geometric generators.
     prototype: int
-    score: float          # fit cost: mean truncated cost per point, 0 (perfect) .. ~1
+    #: Fit cost: mean truncated cost per point, 0 (perfect) .. ~1 (the learned methods;
+    #: ``antipodal``: its pair's cost); None for generators that fit nothing (centroid,
+    #: top-down, edge-pinch, bar-pinch). Rules reading it say what None means to them.
+    score: float | None
     rank_key: float       # score plus preferences; candidates are sorted by it
     n_observed: int = 0   # observed points inside the ROI
     n_visible: int = 0    # template points the camera could see
@@ -45,10 +48,7 @@ class GraspCandidate:
     unseen_ignored: bool = False
 
     def to_dict(self) -> dict:
-        return {"X_WG": np.asarray(self.X_WG).tolist(), "width": self.width,
-                "prototype": self.prototype, "score": self.score, "rank_key": self.rank_key,
-                "n_observed": self.n_observed, "n_visible": self.n_visible,
-                "clearance": self.clearance, "distance_to_centroid": self.distance_to_centroid,
-                "method": self.method, "lever_arm": self.lever_arm,
-                "lowered": self.lowered, "centred": self.centred,
-                "unseen_ignored": self.unseen_ignored}
+        """Every field, JSON-ready (``X_WG`` as nested lists)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        out["X_WG"] = np.asarray(self.X_WG).tolist()
+        return out

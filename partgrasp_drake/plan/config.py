@@ -4,12 +4,12 @@ here is re-exported there."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
 from .._config import from_mapping
-from .generators.baselines import BaselineConfig
+from .generators.common import BaselineConfig
 from ..errors import ConfigError
 from .filtering import FilterConfig
 from .generators import METHODS
@@ -53,6 +53,35 @@ class StaticModel:
 
 
 @dataclass
+class ContactConfig:
+    """How the contact judgement (``filtering.max_contact_angle_deg``, ``min_pad_coverage``)
+    reads the observed points between the pads (``contacts.contact_angle``)."""
+
+    #: Points within this of a side's outermost point are where that pad first touches (m).
+    band: float = 0.004
+    #: Only points whose normals lie within this of the closing direction face a pad
+    #: (degrees): a surface seen edge-on is not where a pad presses.
+    max_facing_deg: float = 75.0
+    #: Fewer facing points than this between the pads: the judgement cannot say.
+    min_facing_points: int = 6
+    #: The judgement ranks this many times ``max_candidates`` filtered grasps: those whose
+    #: contacts hold may rank below others that do not.
+    pool: int = 4
+
+    def validate(self, where: str = "contacts") -> None:
+        if not self.band > 0:
+            raise ValueError(f"{where}.band: expected > 0 m, got {self.band}")
+        if not 0 < self.max_facing_deg <= 90:
+            raise ValueError(f"{where}.max_facing_deg: expected in (0, 90] degrees, "
+                             f"got {self.max_facing_deg}")
+        if self.min_facing_points < 1:
+            raise ValueError(f"{where}.min_facing_points: expected >= 1, "
+                             f"got {self.min_facing_points}")
+        if self.pool < 1:
+            raise ValueError(f"{where}.pool: expected >= 1, got {self.pool}")
+
+
+@dataclass
 class PlannerConfig:
     """How the planner plans (lengths in metres), and what it knows of the world."""
 
@@ -81,12 +110,54 @@ class PlannerConfig:
     #: The guess of the space the cameras could not see (for the filter and the ranking).
     unseen: UnseenConfig = field(default_factory=UnseenConfig)
     ranking: RankingConfig = field(default_factory=RankingConfig)
+    #: How the contact judgement reads the points between the pads.
+    contacts: ContactConfig = field(default_factory=ContactConfig)
     #: Clutter: plan on one segment (object) of the cloud at a time, the rest obstacles.
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 5
     #: Check the gripper's Drake model against the static scene with SceneGraph queries.
     check_static_scene: bool = True
+
+    @classmethod
+    def default(cls, **world) -> "PlannerConfig":
+        """What ``PartGraspPlanner()`` plans with: the dictionary's parts, the geometric
+        generators when no part fits well, the refinements and preferences of
+        ``docs/heuristics.md``. ``world``: facts about the world (``table_z``,
+        ``gripper``, ``motion``, ``static_models``, ``workspace``, ``view_points``)."""
+        return cls(**world)
+
+    @classmethod
+    def clutter(cls, **world) -> "PlannerConfig":
+        """``default`` for a table of several objects (``evaluate-clutter``): one segment
+        at a time (the rest obstacles), grasps whose contacts can hold first (pads within
+        25 deg of the surfaces they touch, over 60 % of their length), a stronger
+        preference for short levers (objects lying in a pile twist out more easily)."""
+        c = cls(**world)
+        c.segmentation = replace(c.segmentation, enabled=True)
+        c.filtering = replace(c.filtering, max_contact_angle_deg=25.0, min_pad_coverage=0.6)
+        c.ranking = replace(c.ranking, torque_weight=0.5)
+        return c
+
+    @classmethod
+    def paper(cls, **world) -> "PlannerConfig":
+        """The paper's method and nothing else: the dictionary's prototypes fitted to the
+        cloud, ranked by the paper's fit cost alone, the best that passes the collision
+        filter against the observed cloud and the table executed. No geometric
+        generators, no unseen-space guess, no repairs, centring or lowering, no
+        preferences beyond the fit (lever arm, centroid, clearance, occlusion,
+        alignment, upright), no polish."""
+        c = cls(**{"method": "part", **world})
+        c.matching = replace(c.matching, centroid_weight=0.0, clearance_weight=0.0,
+                             occlusion_weight=0.0, alignment_weight=0.0, upright_weight=0.0,
+                             n_polish=0, adapt_width=False, dissimilarity="paper")
+        c.filtering = replace(c.filtering, check_unseen=False, repair_offsets=(),
+                              centring_clearance=None, max_lowering=0.0,
+                              max_contact_angle_deg=None, min_pad_coverage=None)
+        c.fallback = replace(c.fallback, methods=(), second_look=False)
+        c.ranking = replace(c.ranking, torque_weight=0.0)
+        c.segmentation = replace(c.segmentation, enabled=False)
+        return c
 
     def validate(self, where: str = "planner") -> None:
         """Raises ``ConfigError`` naming the field when a value is out of range."""
@@ -100,14 +171,27 @@ class PlannerConfig:
             raise ConfigError(f"{where}.view_points: expected a list of [x, y, z]")
         if not np.all(np.asarray(self.workspace.half_extents, float) > 0):
             raise ConfigError(f"{where}.workspace.half_extents: expected 3 positive lengths")
-        for name, sub in (("gripper", self.gripper), ("motion", self.motion),
-                          ("observation", self.observation), ("filtering", self.filtering),
-                          ("fallback", self.fallback),
-                          ("ranking", self.ranking), ("segmentation", self.segmentation)):
+        for name in ("gripper", "motion", "observation", "matching", "baselines", "filtering",
+                     "fallback", "unseen", "ranking", "contacts", "segmentation"):
+            sub = getattr(self, name)
+            if not hasattr(sub, "validate"):
+                continue
             try:
                 sub.validate(f"{where}.{name}")
             except ValueError as e:
                 raise ConfigError(str(e)) from None
+
+
+#: The presets by name (``evaluate --preset``): functions of the world's facts.
+PRESETS = {"default": PlannerConfig.default, "clutter": PlannerConfig.clutter,
+           "paper": PlannerConfig.paper}
+
+
+def preset_config(preset: str, **world) -> PlannerConfig:
+    """``PRESETS[preset](**world)``, or a ``ConfigError`` naming the presets."""
+    if preset not in PRESETS:
+        raise ConfigError(f"preset: expected one of {sorted(PRESETS)}, got {preset!r}")
+    return PRESETS[preset](**world)
 
 
 def planner_config_from_mapping(data, where: str = "planner") -> PlannerConfig:
@@ -140,14 +224,19 @@ class PlannerStatus:
     n_segments: int = 0
     segments_planned: int = 0
     clearance: float | None = None
+    #: The stages that ran, in order (``state.StageRecord``: name, ms, counts in and out).
+    stages: tuple = ()
 
     def to_dict(self) -> dict:
-        return {"code": self.code, "message": self.message, "n_points": self.n_points,
-                "n_candidates": self.n_candidates, "rejections": dict(self.rejections),
-                "planning_ms": self.planning_ms, "n_input": self.n_input,
-                "n_object_points": self.n_object_points,
-                "bounds_min": None if self.bounds_min is None else list(self.bounds_min),
-                "bounds_max": None if self.bounds_max is None else list(self.bounds_max),
-                "view_source": self.view_source, "chosen_method": self.chosen_method,
-                "n_segments": self.n_segments, "segments_planned": self.segments_planned,
-                "clearance": self.clearance}
+        """Every field, JSON-ready (tuples as lists, stage records as dicts)."""
+        out = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name == "stages":
+                v = [r.to_dict() for r in v]
+            elif isinstance(v, tuple):
+                v = list(v)
+            elif isinstance(v, dict):
+                v = dict(v)
+            out[f.name] = v
+        return out

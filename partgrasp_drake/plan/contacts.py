@@ -20,23 +20,25 @@ from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 
 
 def contact_angle(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
-                  band: float = 0.004, max_facing_deg: float = 75.0) -> float | None:
+                  band: float = 0.004, max_facing_deg: float = 75.0,
+                  min_facing_points: int = 6) -> float | None:
     """The larger over the two pads of the median angle (degrees) between the closing
     direction and the surface normals of the observed points within ``band`` of the
     pad's first contact: the outermost points of the closing region on its side, among
     those facing the pads (normals within ``max_facing_deg`` of the closing direction).
     A side with none is not judged: a surface seen edge-on to the pads (a top face whose
-    sides the camera did not see) is not where a pad presses. None when fewer than 6
-    points in the closing region face the pads: it cannot say."""
+    sides the camera did not see) is not where a pad presses. None when fewer than
+    ``min_facing_points`` points in the closing region face the pads: it cannot say.
+    The defaults are ``ContactConfig``'s."""
     X_WG = np.asarray(X_WG, float)
     R, t = X_WG[:3, :3], X_WG[:3, 3]
     p_G = (obs.points - t) @ R
     idx = np.flatnonzero(gripper.closing_region(width).contains(p_G))
-    if len(idx) < 6:
+    if len(idx) < min_facing_points:
         return None
     n_x = np.abs(obs.normals_at(idx) @ R[:, 0])
     facing = n_x >= np.cos(np.radians(max_facing_deg))
-    if facing.sum() < 6:
+    if facing.sum() < min_facing_points:
         return None
     x, angles = p_G[idx[facing], 0], np.degrees(np.arccos(np.clip(n_x[facing], 0.0, 1.0)))
     sides = [angles[near] for near in (x <= min(x.min(), 0.0) + band,

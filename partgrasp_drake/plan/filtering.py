@@ -106,32 +106,11 @@ class FilterConfig:
             raise ValueError(f"{where}.min_pad_coverage: expected in [0, 1] or null, got {c}")
 
 
-def _swept_box_mask(p_G, box, direction, length, margin) -> np.ndarray:
-    """Points inside ``box`` (in G) swept by s * direction, s in [0, length], grown by margin.
-
-    For each axis the condition |p - s d - c| <= h is an interval of s; the
-    point is swept over iff the intervals and [0, length] intersect.
-    """
-    d = np.asarray(direction, float)
-    c, h = box.center, box.half_extents + margin
-    lo = np.zeros(len(p_G))
-    hi = np.full(len(p_G), float(length))
-    for a in range(3):
-        r = p_G[:, a] - c[a]
-        if abs(d[a]) < 1e-12:
-            bad = np.abs(r) > h[a]
-            lo[bad], hi[bad] = 1.0, 0.0
-        else:
-            s1, s2 = (r - h[a]) / d[a], (r + h[a]) / d[a]
-            lo = np.maximum(lo, np.minimum(s1, s2))
-            hi = np.minimum(hi, np.maximum(s1, s2))
-    return lo <= hi
-
-
 def _count_in_boxes(p_G, boxes, margin, direction=None, length=0.0) -> int:
     """How many points lie in the union of ``boxes`` grown by ``margin`` (swept by
-    s * direction, s in [0, length], when a direction is given): the tests of
-    ``Box.contains`` and ``_swept_box_mask``, compiled (``_plan_kernels``)."""
+    s * direction, s in [0, length], when a direction is given): ``Box.contains``, and per
+    axis the interval of s where |p - s d - c| <= h, the point swept over iff those
+    intervals and [0, length] meet; compiled (``kernels``)."""
     import partgrasp_drake.plan.kernels as K
 
     p = np.ascontiguousarray(p_G, float)

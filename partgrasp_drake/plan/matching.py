@@ -25,6 +25,8 @@ Templates come from ``templates``; the gripper from ``gripper.GripperModel``.
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 from typing import Literal
 
@@ -33,6 +35,7 @@ import numpy as np
 import partgrasp_drake.plan.kernels as K
 from .candidates import GraspCandidate
 from ..learn.descriptors import matching_descriptors
+from ..learn.features import check_dissimilarity
 from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from ..world.schedule import SequencerConfig
@@ -41,6 +44,15 @@ from .scoring import (CoarseView, Fit, TemplateStack, _fit, _observation_args, _
 from .templates import Template, prepare_template
 
 T_DEFAULT = 0.02
+#: The centroid weights (here and in the geometric generators) are per this distance, 10 cm.
+CENTROID_DISTANCE_UNIT = 0.1
+#: Hypotheses per seed: the template's anchor frame at four quarter turns about the seed's
+#: normal (a tangent direction is only defined up to its sign and the other tangent).
+TURNS_PER_SEED = 4
+#: Added to the pre-score of a hypothesis whose gripper would sit in the observed surface
+#: or the table: more than a fit costs, so that these are refined last (an ordering, not a
+#: preference to tune).
+BLOCKED_PENALTY = 1.0
 
 
 @dataclass
@@ -123,6 +135,63 @@ class MatchingConfig:
     dissimilarity: Literal["paper", "fpfh"] = "paper"
     descriptor_weight: float = 0.5
 
+    def validate(self, where: str = "matching") -> None:
+        """Raises ValueError naming the field when a value has the wrong type or is out of
+        range."""
+        for name in ("T", "coarse_voxel_size", "observed_grid_size", "grid_size",
+                     "anchor_radius", "clearance"):
+            v = getattr(self, name)
+            if not (_is_real(v) and v > 0):
+                raise ValueError(f"{where}.{name}: expected a length > 0 m, got {v!r}")
+        for name in ("seed_shift_radius", "anchor_axis_tolerance", "icp_tolerance",
+                     "icp_reach_margin", "contact_tolerance"):
+            v = getattr(self, name)
+            if not (_is_real(v) and v >= 0):
+                raise ValueError(f"{where}.{name}: expected a length >= 0 m, got {v!r}")
+        for name in ("unrefined_penalty", "collision_weight", "centroid_weight",
+                     "clearance_weight", "occlusion_weight", "alignment_weight",
+                     "upright_weight"):
+            v = getattr(self, name)
+            if not (_is_real(v) and v >= 0):
+                raise ValueError(f"{where}.{name}: expected a number >= 0, got {v!r}")
+        for name in ("n_seeds", "shortlist", "shortlist_points", "n_template_points",
+                     "n_icp_points", "max_refine_per_template"):
+            v = getattr(self, name)
+            if not (_is_integer(v) and v >= 1):
+                raise ValueError(f"{where}.{name}: expected an integer >= 1, got {v!r}")
+        for name in ("n_refine", "icp_iterations", "n_polish", "n_alternatives",
+                     "max_points_in_gripper", "seed"):
+            v = getattr(self, name)
+            if not (_is_integer(v) and v >= 0):
+                raise ValueError(f"{where}.{name}: expected an integer >= 0, got {v!r}")
+        if not isinstance(self.adapt_width, bool):
+            raise ValueError(f"{where}.adapt_width: expected true or false, got "
+                             f"{self.adapt_width!r}")
+        turns = self.polish_turns_deg
+        if not (isinstance(turns, (tuple, list))
+                and all(_is_real(v) and -180 <= v <= 180 for v in turns)):
+            raise ValueError(f"{where}.polish_turns_deg: expected a list of angles in "
+                             f"[-180, 180] degrees, got {turns!r}")
+        slides = self.polish_slides
+        if not (isinstance(slides, (tuple, list)) and all(_is_real(v) and v > 0 for v in slides)
+                and all(a < b for a, b in zip(slides, slides[1:]))):
+            raise ValueError(f"{where}.polish_slides: expected a list of increasing lengths "
+                             f"> 0 m, got {slides!r}")
+        check_dissimilarity(self.dissimilarity, f"{where}.dissimilarity")
+        w = self.descriptor_weight
+        if not (_is_real(w) and 0 <= w <= 1):
+            raise ValueError(f"{where}.descriptor_weight: expected a number in [0, 1], "
+                             f"got {w!r}")
+
+
+def _is_real(v) -> bool:
+    """A finite number, not a bool."""
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _is_integer(v) -> bool:
+    return isinstance(v, numbers.Integral) and not isinstance(v, bool)
+
 
 def _rot_z(a: float) -> np.ndarray:
     return np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1.0]])
@@ -165,13 +234,13 @@ class PartMatcher:
         tng = tng - np.einsum("ij,ij->i", tng, n)[:, None] * n
         tng /= np.linalg.norm(tng, axis=1, keepdims=True)
         Fs = np.stack([tng, np.cross(n, tng), n], axis=2)            # (S, 3, 3)
-        return np.concatenate([Fs @ _rot_z(a) for a in np.arange(4) * np.pi / 2])
+        return np.concatenate([Fs @ _rot_z(a) for a in np.arange(TURNS_PER_SEED) * np.pi / 2])
 
     @staticmethod
     def _hypotheses(frames, seed_points, pt):
         """Rotations (H, 3, 3) and translations (H, 3) putting the anchor on each seed."""
         Rs = frames @ pt.anchor_frame.T
-        return Rs, np.tile(seed_points, (4, 1)) - Rs @ pt.anchor
+        return Rs, np.tile(seed_points, (TURNS_PER_SEED, 1)) - Rs @ pt.anchor
 
     def _shortlist(self, view, frames, seed_points, views) -> list[int]:
         """The templates worth a full pre-score: ranked by their best hypothesis on the
@@ -211,7 +280,7 @@ class PartMatcher:
             np.ascontiguousarray(view.points, float), int(cfg.max_points_in_gripper),
             obs.table_z is not None, float(obs.table_z or 0.0), float(self.pregrasp_distance))
         # (cost, template, hypothesis) in template order, sorted (stably) by cost.
-        key = np.take_along_axis(costs, order, axis=1) + np.where(free, 0.0, 1.0)
+        key = np.take_along_axis(costs, order, axis=1) + np.where(free, 0.0, BLOCKED_PENALTY)
         which = np.argsort(key.ravel(), kind="stable")
         ks, js = np.divmod(which, order.shape[1])
         scored = list(zip(key.ravel()[which].tolist(), ks.tolist(), order[ks, js].tolist()))
@@ -309,7 +378,8 @@ class PartMatcher:
             # An unrefined fallback (its pre-score holds the upright term already), ranked
             # after refined fits of the same cost; contacts and visibility are left to the
             # filter.
-            key = prescored + cfg.unrefined_penalty + cfg.centroid_weight * dist / 0.1
+            key = (prescored + cfg.unrefined_penalty
+                   + cfg.centroid_weight * dist / CENTROID_DISTANCE_UNIT)
             return GraspCandidate(X, g.clip_width(pt.template.width), pt.template.index,
                                   float(prescored), float(key), distance_to_centroid=dist,
                                   method=self.method)
@@ -319,7 +389,8 @@ class PartMatcher:
         deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
         # Fingers in space no camera saw may meet hidden parts of the object there.
         hidden = obs.hidden_fraction(g.finger_samples(width), R, t) if obs.buffers else 0.0
-        key = (fit.cost + cfg.centroid_weight * dist / 0.1 + cfg.clearance_weight * deficit
+        key = (fit.cost + cfg.centroid_weight * dist / CENTROID_DISTANCE_UNIT
+               + cfg.clearance_weight * deficit
                + cfg.occlusion_weight * hidden + cfg.alignment_weight * (1.0 - alignment) + up)
         return GraspCandidate(X, float(width), pt.template.index, fit.cost, float(key),
                               fit.n_obs, fit.n_vis, float(clearance), dist, self.method)

@@ -6,7 +6,7 @@ queries (point grids, depth buffers, distance grids) are in ``point_tables``.
 
 ``observe`` builds one ``ObservedCloud`` per plan; matching, the baselines
 and the collision filter all read that one. Its loops over points are
-compiled (``_plan_kernels``): the raw cloud is cropped and voxel-averaged in
+compiled (``kernels``): the raw cloud is cropped and voxel-averaged in
 one pass, so that the rest costs the same whatever the camera's resolution.
 """
 
@@ -84,7 +84,7 @@ class ObservedCloud:
     n_raw: int = 0
     normal_neighbours: int = 12
     _normals: dict = field(repr=False, default_factory=dict)  # "n", "known": the memo
-    _grids: dict = field(repr=False, default_factory=dict)    # radius -> PointGrid, ...
+    _grids: dict = field(repr=False, default_factory=dict)    # the memo: radius -> PointGrid, ...
     #: The guess of the space behind the seen surface (``unseen_points``), once a planner
     #: made it (None: not made); generators that reason about thickness read it.
     unseen: np.ndarray | None = field(repr=False, default=None)
@@ -116,7 +116,7 @@ class ObservedCloud:
     def normals_at(self, idx) -> np.ndarray:
         """Normals at points ``idx``, each estimated once per observation (memoized)."""
         idx = np.asarray(idx, dtype=np.int64).reshape(-1)
-        n, known = self._normal_memo()
+        n, known = self.normal_memo()
         new = np.unique(idx[~known[idx]])
         if len(new):
             n[new], _ = self.local_frames(new)
@@ -128,7 +128,7 @@ class ObservedCloud:
         return next((g for g in self._grids.values() if isinstance(g, PointGrid)), None) \
             or self.point_grid(0.02)
 
-    def _normal_memo(self):
+    def normal_memo(self):
         """(normals (N, 3), known (N,)): the memo of ``normals_at`` (the kernels fill it too)."""
         memo = self._normals
         if "n" not in memo:
@@ -136,13 +136,18 @@ class ObservedCloud:
             memo["known"] = np.zeros(len(self.points), bool)
         return memo["n"], memo["known"]
 
+    def memo(self, key, make):
+        """``make()``, made once per observation: what is built from the points for the
+        kernels (point grids, their arguments), kept under ``key``."""
+        hit = self._grids.get(key)
+        if hit is None:
+            hit = self._grids[key] = make()
+        return hit
+
     def point_grid(self, radius: float) -> "PointGrid":
         """The points in a ``PointGrid`` for exact neighbours within ``radius`` (memoized)."""
-        g = self._grids.get(radius)
-        if g is None:
-            g = self._grids[radius] = PointGrid(self.points, radius,
-                                                cells_per_point=GRID_CELLS_PER_POINT)
-        return g
+        return self.memo(radius, lambda: PointGrid(self.points, radius,
+                                                   cells_per_point=GRID_CELLS_PER_POINT))
 
     def occluded(self, q) -> np.ndarray:
         """Mask of points hidden from every camera (unknown space); none without cameras."""
@@ -201,11 +206,6 @@ class ObservedCloud:
             toward = p - self.centroid  # no camera known: outward from the centroid
         n = np.where(np.einsum("ij,ij->i", n, toward)[:, None] < 0, -n, n)
         return n, t
-
-
-def cloud_from_drake(point_cloud) -> np.ndarray:
-    """(N, 3) array of the points of a Drake ``PointCloud`` (non-finite points kept)."""
-    return np.asarray(point_cloud.xyzs(), dtype=float).T.copy()
 
 
 def crop_points(p_WQ, lo=None, hi=None, table_z=None, table_margin=0.0):

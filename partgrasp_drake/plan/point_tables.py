@@ -1,8 +1,8 @@
 """Tables over point sets that planning queries many times: ``PointGrid`` (points in cubic
 cells, the compiled kernels' exact neighbours within a radius), ``DistanceGrid`` (the
 truncated distance to a point set, tabulated) and ``DepthBuffer`` (what one camera saw,
-by direction). Built with the compiled kernels (``_plan_kernels``); ``observation``
-builds them for an observed cloud, ``templates`` for the templates.
+by direction). Built with the compiled kernels (``kernels``), which also query them;
+``observation`` builds them for an observed cloud, ``templates`` for the templates.
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ class PointGrid:
         # About this many cells per point in the points' box (the fastest queries on
         # clouds and templates).
         cell = K.grid_cell(self.points, self.radius, float(cells_per_point))
-        # Shells a query within radius looks at: ceil(radius / cell) + 1 (see _nearest).
+        # Shells a query within radius looks at: ceil(radius / cell) + 1 (see nearest).
         cap = int(np.ceil(self.radius / cell)) + 2
-        sp, lo, cell, dims, starts, order, emin = K.build_grid(self.points, cell, K._MAX_CELLS,
+        sp, lo, cell, dims, starts, order, emin = K.build_grid(self.points, cell, K.MAX_CELLS,
                                                                cap)
         dlow = (K.cell_lower_bounds(sp, lo, cell, dims, starts, emin, self.radius) if bounds
                 else np.zeros(0))
@@ -47,8 +47,9 @@ class DistanceGrid:
 
     Built once (for a template, or per observed cloud) so that scoring many
     poses is a gather instead of a nearest-neighbour search. Values are exact
-    at the cell centres and read at the nearest centre (error below
-    ``h * sqrt(3) / 2`` in distance); outside the grid f = 1.
+    at the cell centres; the kernels read them at the nearest centre (error below
+    ``h * sqrt(3) / 2`` in distance), clamped onto the grid, whose border cells
+    (T beyond every point) hold f = 1.
     """
 
     def __init__(self, points, T, h, tree=None):
@@ -61,19 +62,6 @@ class DistanceGrid:
         tree = tree or cKDTree(points)
         d, _ = tree.query(centres, k=1, distance_upper_bound=T)
         self.values = np.minimum(d / T, 1.0).astype(np.float32).reshape(tuple(dims))
-
-    def lookup(self, q) -> np.ndarray:
-        # The grid reaches T beyond every point, so its border cells hold f = 1: points
-        # outside can simply be clamped onto the border.
-        dt = q.dtype.type
-        i = np.rint((q[..., 0] - dt(self.lo[0])) / dt(self.h)).astype(np.int32)
-        j = np.rint((q[..., 1] - dt(self.lo[1])) / dt(self.h)).astype(np.int32)
-        k = np.rint((q[..., 2] - dt(self.lo[2])) / dt(self.h)).astype(np.int32)
-        nx, ny, nz = (int(n) for n in self.dims)
-        np.clip(i, 0, nx - 1, out=i)
-        np.clip(j, 0, ny - 1, out=j)
-        np.clip(k, 0, nz - 1, out=k)
-        return self.values.ravel()[(i * ny + j) * nz + k]
 
     @classmethod
     def from_edt(cls, points, T, h, max_cells: int = 2_000_000) -> "DistanceGrid":
@@ -124,7 +112,7 @@ class DepthBuffer:
         self.lo, self.shape = lo, (int(shape[0]), int(shape[1]))
 
     def kernel_args(self) -> tuple:
-        """(view, lo, bin, shape, buffer, margin) as ``_plan_kernels.occluded`` takes them."""
+        """(view, lo, bin, shape, buffer, margin) as ``kernels.occluded`` takes them."""
         k = self.__dict__.get("_kernel_args")
         if k is None:
             k = self._kernel_args = (self.view, np.asarray(self.lo, float), self.bin,

@@ -61,8 +61,11 @@ class FallbackConfig:
         return self.oblique_band_deg[0] < tilt < self.oblique_band_deg[1]
 
     def poor(self, k) -> bool:
-        """Whether candidate ``k`` fits badly, levers too long or closes obliquely."""
-        return k.score > self.max_score or k.lever_arm > self.max_lever_arm or self.oblique(k)
+        """Whether candidate ``k`` fits badly, levers too long or closes obliquely. A
+        grasp with no fit cost (``score`` None: a geometric generator's) is judged by its
+        lever and tilt alone."""
+        fits_badly = k.score is not None and k.score > self.max_score
+        return fits_badly or k.lever_arm > self.max_lever_arm or self.oblique(k)
 
     def penalty(self, k) -> float:
         """What is added to ``k``'s rank key when geometric grasps join in."""
@@ -96,7 +99,11 @@ class RankingConfig:
     #: the centre of mass estimated from the observed and the guessed unseen points):
     #: pads at low friction let a long lever twist the object out of the hand.
     torque_weight: float = 0.1
+    #: ... per this length of lever arm (m).
+    lever_unit: float = 0.1
 
     def validate(self, where: str = "ranking") -> None:
         if not self.torque_weight >= 0:
             raise ValueError(f"{where}.torque_weight: expected >= 0, got {self.torque_weight}")
+        if not self.lever_unit > 0:
+            raise ValueError(f"{where}.lever_unit: expected > 0 m, got {self.lever_unit}")

@@ -11,16 +11,15 @@ view points (all count when none is known: the paper's symmetric d).
 ``prescore`` estimates it for many poses at once on tabulated fields;
 ``score_pose`` computes it for one. ``grasp_contacts`` looks at where the
 pads would close. The loops over points and poses are compiled
-(``_plan_kernels``; tests/plan_reference.py keeps the numpy code they replaced).
+(``kernels``; tests/plan_reference.py keeps the numpy code they replaced).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import lru_cache
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 import partgrasp_drake.plan.kernels as K
 from ..world.gripper import GripperModel
@@ -32,39 +31,16 @@ from .templates import PreparedTemplate, Template
 _FAR = 1e3
 
 
-def visible(n_W, p_W, views) -> np.ndarray:
-    """Mask of points whose normal faces at least one view point (all, if none are known)."""
-    if len(views) == 0:
-        return np.ones(p_W.shape[:-1], bool)
-    vis = np.zeros(p_W.shape[:-1], bool)
-    for v in views:
-        vis |= np.einsum("...j,...j->...", n_W, v - p_W) > 0
-    return vis
-
-
-def in_gripper(p_G, width, gripper: GripperModel) -> np.ndarray:
-    """Mask of points (..., 3) inside the solid gripper (palm, fingers) opened to ``width``.
-
-    Uses that the boxes are axis-aligned in G and the fingers mirror each other in x.
-    """
-    palm, finger, _ = gripper.boxes(gripper.clip_width(width))
-    ax, ay, z = np.abs(p_G[..., 0]), np.abs(p_G[..., 1]), p_G[..., 2]
-    in_palm = ((ax <= palm.half_extents[0]) & (ay <= palm.half_extents[1])
-               & (np.abs(z - palm.center[2]) <= palm.half_extents[2]))
-    in_finger = ((np.abs(ax - abs(finger.center[0])) <= finger.half_extents[0])
-                 & (ay <= finger.half_extents[1])
-                 & (np.abs(z - finger.center[2]) <= finger.half_extents[2]))
-    return in_palm | in_finger
-
-
-def _views(obs: ObservedCloud) -> np.ndarray:
+def view_array(obs: ObservedCloud) -> np.ndarray:
+    """The observation's view points as the kernels take them: (V, 3) float64, C-ordered."""
     return np.ascontiguousarray(obs.view_points, float).reshape(-1, 3)
 
 
 @lru_cache(maxsize=4096)
 def _gripper_boxes(gripper: GripperModel, width: float) -> np.ndarray:
-    """``in_gripper``'s boxes at ``width`` packed for the kernels: palm half extents, palm
-    centre z, finger centre |x|, finger half extents, finger centre z."""
+    """The solid gripper's boxes at ``width`` packed for the kernels' point-in-gripper tests
+    (the boxes are axis-aligned in G, the fingers mirror each other in x): palm half
+    extents, palm centre z, finger centre |x|, finger half extents, finger centre z."""
     palm, finger, _ = gripper.boxes(gripper.clip_width(width))
     out = np.array([*palm.half_extents, palm.center[2], abs(finger.center[0]),
                     *finger.half_extents, finger.center[2]], float)
@@ -98,10 +74,6 @@ class CoarseView:
         self.weight = len(obs.points) / len(self.points)
         self.grid = DistanceGrid.from_edt(obs.points, config.T, config.observed_grid_size)
 
-    @cached_property
-    def tree(self) -> cKDTree:
-        return cKDTree(self.points)
-
     def sorted_neighbourhoods(self, centres, radius) -> "Neighbourhoods":
         """The coarse points within ``radius`` of each centre, nearest first."""
         idx, dist = K.sorted_neighbourhoods(
@@ -111,17 +83,12 @@ class CoarseView:
 
 @dataclass
 class Neighbourhoods:
-    """Per centre, point indices sorted by distance (padded with ``far``)."""
+    """Per centre, point indices sorted by distance (padded with ``far``, at distance inf):
+    those within a radius are a prefix of each row."""
 
     idx: np.ndarray
     dist: np.ndarray
     far: int
-
-    def within(self, radius) -> np.ndarray:
-        """(S, K) indices within ``radius`` (a prefix of each row), padded with ``far``."""
-        inside = self.dist <= radius
-        k = max(1, int(inside.sum(axis=1).max()))
-        return np.where(inside[:, :k], self.idx[:, :k], self.far)
 
 
 def upright_penalty(template: Template, Rs, config) -> np.ndarray:
@@ -130,20 +97,6 @@ def upright_penalty(template: Template, Rs, config) -> np.ndarray:
         return np.zeros(len(Rs))
     up_W = np.asarray(Rs) @ template.up  # (H, 3)
     return config.upright_weight * (1.0 - np.abs(up_W[:, 2]))
-
-
-def prescore_visible(pt: PreparedTemplate, view: CoarseView, Rs, ts, config,
-                     views) -> np.ndarray:
-    """The template-to-cloud half of ``prescore`` alone, per pose: the mean truncated cost
-    of the template's visible pre-score points to the observed cloud, plus the upright
-    penalty (a cheap ranking of which templates can fit at all)."""
-    Rs32, ts32 = Rs.astype(np.float32), ts.astype(np.float32)
-    Rt = np.transpose(Rs32, (0, 2, 1))
-    p_W = np.matmul(pt.sub_points32[None], Rt) + ts32[:, None, :]
-    vis = visible(np.matmul(pt.sub_normals32[None], Rt), p_W, views)
-    f = np.where(vis, view.grid.lookup(p_W), 0.0).sum(axis=1)
-    n = vis.sum(axis=1)
-    return np.where(n > 0, f / np.maximum(n, 1), 1.0) + upright_penalty(pt.template, Rs, config)
 
 
 @dataclass
@@ -181,9 +134,12 @@ class TemplateStack:
 
 def prescore_visible_all(stack: TemplateStack, view: CoarseView, frames, seed_points, config,
                          views) -> np.ndarray:
-    """``prescore_visible`` of every template at every seed hypothesis at once: (T, H).
+    """The template-to-cloud half of ``prescore`` alone, of every template at every seed
+    hypothesis at once: (T, H), the mean truncated cost of the template's visible pre-score
+    points to the observed cloud, plus the upright penalty (a cheap ranking of which
+    templates can fit at all).
 
-    ``frames`` (H, 3, 3) are the seed frames (``PartMatcher._seed_frames``) and
+    ``frames`` (H, 3, 3) are the seed frames (``PartMatcher``'s, per seed) and
     ``seed_points`` (H/4, 3) the seeds; a template's hypothesis h has rotation
     ``frames[h] @ anchor_frame.T`` and puts its anchor on the seed.
     """
@@ -230,16 +186,16 @@ def score_pose(pt: PreparedTemplate, obs: ObservedCloud, R, t, config, gripper: 
                width=None) -> Fit:
     """The exact fit cost of template ``pt`` with G at (R, t) in W (see the module doc)."""
     width = pt.template.width if width is None else width
-    return _fit(pt, obs, R, t, config, gripper, float(width))[0]
+    return fit_with_contacts(pt, obs, R, t, config, gripper, float(width))[0]
 
 
-def _fit(pt: PreparedTemplate, obs: ObservedCloud, R, t, config, gripper: GripperModel,
-         score_width: float = -1.0):
+def fit_with_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
+                      gripper: GripperModel, score_width: float = -1.0):
     """``(Fit, clearance, width, alignment)``: ``grasp_contacts`` and then ``score_pose`` at
     ``score_width`` (< 0: at the width ``grasp_contacts`` opens to), in one compiled pass."""
     T = float(config.T)
     tpre, tpost = _template_args(pt, T, gripper)
-    points, views, grid, memo = _observation_args(obs, T)
+    points, views, grid, memo = observation_args(obs, T)
     fit, n_o, n_vis, clearance, width, alignment = K.fit_pose(
         points, np.ascontiguousarray(R, float), np.ascontiguousarray(t, float), *tpre, views,
         *grid, T, float(config.collision_weight), *tpost, float(config.clearance),
@@ -267,7 +223,7 @@ def _template_args(pt: PreparedTemplate, T: float, gripper: GripperModel):
 
 def template_bank(templates: list[PreparedTemplate], config, gripper: GripperModel) -> tuple:
     """Every template's arrays end to end, with offsets, for the kernels that score many
-    templates or poses in one call (the layout is listed in ``_plan_matching_kernels``)."""
+    templates or poses in one call (the layout is listed in ``kernels.matching``)."""
     T = float(config.T)
     f32 = np.float32
 
@@ -308,19 +264,17 @@ def template_bank(templates: list[PreparedTemplate], config, gripper: GripperMod
             np.array([float(np.linalg.norm(he) + config.icp_reach_margin) for he in he_icp]))
 
 
-def _observation_args(obs: ObservedCloud, T: float):
+def observation_args(obs: ObservedCloud, T: float):
     """What the kernels take of an observation: points, view points, the point grid and the
     normals' memo (normals, known, neighbours, centroid); once per observation."""
-    key = ("kernel_args", T)
-    hit = obs._grids.get(key)
-    if hit is None:
+    def make():
         g = obs.point_grid(T)
-        n, known = obs._normal_memo()
-        hit = obs._grids[key] = (
-            g.points, _views(obs), g.args(),
-            (n, known, int(min(obs.normal_neighbours, len(obs.points))),
-             np.asarray(obs.centroid, float)))
-    return hit
+        n, known = obs.normal_memo()
+        return (g.points, view_array(obs), g.args(),
+                (n, known, int(min(obs.normal_neighbours, len(obs.points))),
+                 np.asarray(obs.centroid, float)))
+
+    return obs.memo(("kernel_args", T), make)
 
 
 def collision_free(points, Rs, ts, width, config, gripper: GripperModel, table_z,
@@ -346,5 +300,9 @@ def grasp_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
     the pads close square onto the surface, small when they would squeeze an
     edge or a corner.
     """
-    _, clearance, width, alignment = _fit(pt, obs, R, t, config, gripper)
+    _, clearance, width, alignment = fit_with_contacts(pt, obs, R, t, config, gripper)
     return clearance, width, alignment
+
+
+# The names plan/matching.py imports (to go once it imports the public ones above).
+_fit, _observation_args, _views = fit_with_contacts, observation_args, view_array

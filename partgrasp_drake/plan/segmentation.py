@@ -12,6 +12,8 @@ No ground-truth labels are used.
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,10 +44,25 @@ class SegmentationConfig:
     avoid_radius: float = 0.03
 
     def validate(self, where: str = "segmentation") -> None:
-        if not self.radius > 0:
-            raise ValueError(f"{where}.radius: expected > 0 m, got {self.radius}")
-        if self.min_points < 3 or self.max_segments < 1:
-            raise ValueError(f"{where}.min_points/max_segments: expected >= 3 and >= 1")
+        """Raises ValueError naming the field when a value has the wrong type or is out of
+        range."""
+        if not isinstance(self.enabled, bool):
+            raise ValueError(f"{where}.enabled: expected true or false, got {self.enabled!r}")
+        if not (_is_real(self.radius) and self.radius > 0):
+            raise ValueError(f"{where}.radius: expected a length > 0 m, got {self.radius!r}")
+        if not (_is_real(self.avoid_radius) and self.avoid_radius >= 0):
+            raise ValueError(f"{where}.avoid_radius: expected a length >= 0 m, got "
+                             f"{self.avoid_radius!r}")
+        # Fewer than 3 points span no surface: such a segment is never an object.
+        for name, least in (("min_points", 3), ("max_segments", 1)):
+            v = getattr(self, name)
+            if not (isinstance(v, numbers.Integral) and not isinstance(v, bool) and v >= least):
+                raise ValueError(f"{where}.{name}: expected an integer >= {least}, got {v!r}")
+
+
+def _is_real(v) -> bool:
+    """A finite number, not a bool."""
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
 
 
 def segment_labels(points: np.ndarray, radius: float) -> np.ndarray:

@@ -60,7 +60,12 @@ def per_example_templates(dictionary) -> list[Template]:
     return out
 
 
-def whole_object_templates(dictionary, margin: float = 0.005) -> list[Template]:
+#: How much a whole-object template's ROI is grown beyond the object's box (about one 5 mm
+#: observation voxel), so that the voxel-averaged points of its surface lie inside.
+WHOLE_OBJECT_MARGIN = 0.005
+
+
+def whole_object_templates(dictionary, margin: float = WHOLE_OBJECT_MARGIN) -> list[Template]:
     """Each demonstrated grasp's whole object as one template (index = grasp index); its ROI
     is the object's box grown by ``margin``, not clipped to the opening."""
     out = []
@@ -115,6 +120,11 @@ class PreparedTemplate:
         return g
 
 
+#: A template normal faces the palm when its z in G is below this (within 60 degrees of
+#: -z of G: the approach meets that surface head on, not along it).
+FACING_PALM_MAX_Z = -0.5
+
+
 def template_anchor(points, normals, axis_tolerance: float = 0.01, radius: float = 0.025):
     """The template point where the approach axis first meets the part, and a frame there.
 
@@ -123,7 +133,7 @@ def template_anchor(points, normals, axis_tolerance: float = 0.01, radius: float
     frame's normal is the mean normal within ``radius``, its tangent the
     direction of largest spread there.
     """
-    facing = normals[:, 2] < -0.5
+    facing = normals[:, 2] < FACING_PALM_MAX_Z
     cand = np.flatnonzero(facing) if facing.any() else np.arange(len(points))
     r2 = points[cand, 0] ** 2 + points[cand, 1] ** 2
     near_axis = cand[r2 <= r2.min() + axis_tolerance ** 2]

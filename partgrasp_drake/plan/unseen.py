@@ -10,6 +10,8 @@ camera most likely stood when nobody says (blind planning). Compiled loops:
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,6 +38,26 @@ class UnseenConfig:
     #: Blind, the planner plans as if that guessed camera had taken the cloud (normals,
     #: what a camera saw, unseen space); False: with no camera at all.
     guess_view_when_blind: bool = True
+
+    def validate(self, where: str = "unseen") -> None:
+        """Raises ValueError naming the field when a value has the wrong type or is out of
+        range."""
+        for name in ("voxel_size", "radius", "max_depth", "blind_distance"):
+            v = getattr(self, name)
+            if not (_is_real(v) and v > 0):
+                raise ValueError(f"{where}.{name}: expected a length > 0 m, got {v!r}")
+        e = self.blind_min_elevation_deg
+        if not (_is_real(e) and -90 <= e <= 90):
+            raise ValueError(f"{where}.blind_min_elevation_deg: expected an elevation in "
+                             f"[-90, 90] degrees, got {e!r}")
+        if not isinstance(self.guess_view_when_blind, bool):
+            raise ValueError(f"{where}.guess_view_when_blind: expected true or false, got "
+                             f"{self.guess_view_when_blind!r}")
+
+
+def _is_real(v) -> bool:
+    """A finite number, not a bool."""
+    return isinstance(v, numbers.Real) and not isinstance(v, bool) and math.isfinite(v)
 
 
 def estimated_view_point(points: np.ndarray, normals: np.ndarray,

@@ -27,7 +27,7 @@ def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int =
 
     from ..world.object_sets import load_objects_file
     from ..systems.visualization import frame_workspace
-    from .clutter_eval import CLUTTER_OPTIONS, run_scene
+    from .clutter_eval import PRESET, run_scene
     from .evaluate import Protocol, make_planner
 
     t0 = time.perf_counter()
@@ -35,7 +35,7 @@ def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int =
     output.mkdir(parents=True, exist_ok=True)
     objects_path = objects_path or default_clutter_objects()
     objects = load_objects_file(objects_path)
-    planner = make_planner(dictionary_path, method, False, CLUTTER_OPTIONS)
+    planner = make_planner(dictionary_path, method, False, preset=PRESET)
     meshcat = Meshcat()
     frame_workspace(meshcat, 0.0, np.eye(4), distance=0.75, elevation_deg=40.0,
                     target_height=0.05)

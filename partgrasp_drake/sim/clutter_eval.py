@@ -34,13 +34,8 @@ from .stats import wilson_interval
 
 log = logging.getLogger(__name__)
 
-#: The clutter protocol's planner options: the cloud is split into objects; grasps whose
-#: contacts cannot hold (tilted more than the friction cone at mu = 0.5, 27 deg, or with
-#: pads on the object over less than 60 % of their length) go last, and gravity's lever
-#: arm weighs more (objects lying in a pile, taken off their centre, twist out of the pads).
-CLUTTER_OPTIONS = {"segmentation": {"enabled": True},
-                   "filtering": {"max_contact_angle_deg": 25.0, "min_pad_coverage": 0.6},
-                   "ranking": {"torque_weight": 0.5}}
+#: The planner preset of the clutter protocol (``PlannerConfig.clutter``).
+PRESET = "clutter"
 
 
 def run_scene(objects, layout: str, k: int, seed: int, scene: int, planner, protocol,
@@ -76,7 +71,7 @@ def _run_task(task) -> list[dict]:
 
     def make():
         from .evaluate import make_planner
-        return make_planner(dictionary_path, method, protocol.blind, CLUTTER_OPTIONS)
+        return make_planner(dictionary_path, method, protocol.blind, preset=PRESET)
 
     planner = process_cache(("clutter", dictionary_path, method, protocol.blind), make)
     return run_scene(objects, layout, k, seed, scene, planner, protocol)[0]
@@ -173,8 +168,8 @@ def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: 
                           f"objects, asked for {objects_per_scene} per scene")
     run = {"command": "evaluate-clutter", "seed": seed, "layout": layout, "planner": planner,
            "objects_per_scene": objects_per_scene, "objects_sha256": file_sha256(objects_path),
-           "protocol": asdict(protocol), "planner_options": CLUTTER_OPTIONS,
-           **config_digests(planner, CLUTTER_OPTIONS)}
+           "protocol": asdict(protocol), "preset": PRESET,
+           **config_digests(planner, preset=PRESET)}
     if planner in LEARNED:
         dictionary_path = dictionary_path or DEFAULT_DICTIONARY
         PartDictionary.load(dictionary_path)  # fail now, with a clear message

@@ -70,13 +70,16 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
 
     picture = output / "fig10_grasp_on_cloud.png"
     cloud = result.snapshot_cloud if result.snapshot_cloud is not None else np.zeros((1, 3))
-    if best:
+    if best and best["prototype"] >= 0:
         proto = dictionary[best["prototype"]]
         X_WG = np.asarray(best["X_WG"])
         title = (f"prototype {best['prototype']} ({proto.grasp_type}, {proto.roi.name}) on the "
                  f"observed cloud: fit cost {best['score']:.3f}")
         plot_grasp_on_cloud(cloud, X_WG, best["width"], picture, title,
                             transform_points(X_WG, proto.points))
+    elif best:  # a geometric generator's grasp: no prototype, no fit cost
+        plot_grasp_on_cloud(cloud, np.asarray(best["X_WG"]), best["width"], picture,
+                            f"{best['method']} grasp on the observed cloud")
     else:
         plot_grasp_on_cloud(cloud, np.eye(4), pc.gripper.stroke, picture,
                             f"no grasp: {status.get('message', 'not planned')}")
@@ -92,8 +95,9 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
         if status else "plan: -",
     ]
     if best:
-        lines.append(f"chosen grasp: prototype {best['prototype']}, fit cost "
-                     f"{best['score']:.3f}, opening {best['width'] * 1000:.0f} mm")
+        by = (f"prototype {best['prototype']}, fit cost {best['score']:.3f}"
+              if best["score"] is not None else f"{best['method']} (no fit cost)")
+        lines.append(f"chosen grasp: {by}, opening {best['width'] * 1000:.0f} mm")
     lines += [
         f"trial: {'SUCCESS' if result.success else 'FAILED (' + str(result.failure_reason) + ')'}"
         f", lifted {result.lift_height * 100:.1f} cm -> {output / 'trial.json'}",

@@ -115,7 +115,7 @@ def apply_options(config, options: dict | None, where: str = "planner"):
     return config
 
 
-def config_digests(method: str, options=None) -> dict:
+def config_digests(method: str, options=None, preset: str = "default") -> dict:
     """Hashes of the planner's effective configuration (its defaults, the evaluation
     scene's facts, ``options``) and of the simulated scene's defaults, for ``run``: a
     results file is resumed only by a run whose defaults are the same."""
@@ -123,18 +123,19 @@ def config_digests(method: str, options=None) -> dict:
     from ..systems.scene_config import SceneConfig
 
     return {"planner_config_sha256": config_sha256(
-                apply_options(planner_config_for(SceneConfig(), method), options)),
+                apply_options(planner_config_for(SceneConfig(), method, preset), options)),
             "scene_config_sha256": config_sha256(SceneConfig())}
 
 
-def make_planner(dictionary_path, method: str, blind: bool = False, options=None):
+def make_planner(dictionary_path, method: str, blind: bool = False, options=None,
+                 preset: str = "default"):
     """The planner system for evaluation trials, configured for the evaluation's scene
-    (blind: told no camera position; ``options``: see ``apply_options``)."""
+    from ``preset`` (blind: told no camera position; ``options``: see ``apply_options``)."""
     from ..plan.generators import LEARNED
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
 
-    config = apply_options(planner_config_for(SceneConfig(), method), options)
+    config = apply_options(planner_config_for(SceneConfig(), method, preset), options)
     if blind:
         config.view_points = ()
     return PartGraspPlanner(dictionary_path if method in LEARNED else None, config)
@@ -193,6 +194,7 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
         "plan_status": plan.get("code"),
         "plan_message": plan.get("message"),
         "rejections": plan.get("rejections", {}),
+        "stages": plan.get("stages", []),
         "n_object_points": plan.get("n_object_points"),
         "success": bool(result.success), "failure_reason": result.failure_reason,
         "message": result.message,
@@ -213,19 +215,21 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
 
 def _run_task(task) -> dict:
     """One trial in whatever process runs it; the planner is prepared once per process."""
-    obj, trial, seed, method, dictionary_path, protocol, options = task
-    key = ("planner", dictionary_path, method, protocol.blind, repr(options))
+    obj, trial, seed, method, dictionary_path, protocol, options, preset = task
+    key = ("planner", dictionary_path, method, protocol.blind, repr(options), preset)
     planner = process_cache(key, lambda: make_planner(dictionary_path, method, protocol.blind,
-                                                      options))
+                                                      options, preset))
     return run_one(obj, trial, seed, method, planner, protocol=protocol)
 
 
 def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: int = 0,
              planner: str = "part", output=None, summary_json=None, resume: bool = False,
              workers: int = 1, protocol: Protocol = Protocol(), scheduler: str | None = None,
-             show_progress: bool = True, planner_options: dict | None = None) -> dict:
+             show_progress: bool = True, planner_options: dict | None = None,
+             preset: str = "default") -> dict:
     """Runs the evaluation; returns the summary (see ``stats.summarize``).
 
+    ``preset``: the planner's preset (``PlannerConfig.default``, ``clutter``, ``paper``).
     ``planner_options`` override fields of the planner's config (``apply_options``; e.g.
     ``{"matching": {"dissimilarity": "fpfh"}}``); they are part of the run's parameters.
     """
@@ -243,11 +247,14 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     run = {"command": "evaluate", "seed": seed, "planner": planner,
            "trials_per_object": trials_per_object, "objects_sha256": file_sha256(objects_path),
            "protocol": {k: v for k, v in asdict(protocol).items()}}
+    from ..plan.config import preset_config
+    base = preset_config(preset)  # an unknown preset fails now
+    if preset != "default":  # so that results files made before presets still resume
+        run["preset"] = preset
     if planner_options:
         run["planner_options"] = planner_options
-        from ..plan.pipeline import PlannerConfig
-        apply_options(PlannerConfig(), planner_options).validate()  # a bad option fails now
-    run.update(config_digests(planner, planner_options))
+        apply_options(base, planner_options).validate()  # a bad option fails now
+    run.update(config_digests(planner, planner_options, preset))
     if planner in LEARNED:
         if dictionary_path is None:  # the shipped default
             from ..learn.dictionary import DEFAULT_DICTIONARY
@@ -258,7 +265,8 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     keys = [(o, t) for o in objects for t in range(trials_per_object)]
     sink = ResultsFile(output, run, resume) if output else None
     done = {(r["object"], r["trial"]): r for r in (sink.records if sink else [])}
-    todo = [(o, t, seed, planner, dictionary_path, protocol, planner_options) for o, t in keys
+    todo = [(o, t, seed, planner, dictionary_path, protocol, planner_options, preset)
+            for o, t in keys
             if (o.name, t) not in done]
     if done:
         log.info("resuming: %d trials already done, %d to run", len(done), len(todo))

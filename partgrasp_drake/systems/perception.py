@@ -2,8 +2,9 @@
 
 Each camera is a Drake ``CameraConfig`` added with ``ApplyCameraConfig`` (an
 ``RgbdSensor`` rendered by ``RenderEngineVtk``, headless, and no LCM publisher),
-optionally followed by ``DepthNoise`` (our ``DepthNoiseConfig``, per camera name),
-then ``DepthImageToPointCloud`` (points in the camera's depth frame D). ``PointCloudProcessor`` removes the invalid points
+optionally followed by ``DepthNoise`` (``depth_noise``: our ``DepthNoiseConfig``, per
+camera name), then ``DepthImageToPointCloud`` (points in the camera's depth frame D).
+``PointCloudProcessor`` removes the invalid points
 (non-finite, or at non-positive depth: ``DepthImageToPointCloud`` passes
 negative depths through as points behind the camera), moves the rest to W,
 crops them to a workspace box and fuses all cameras into one cloud.
@@ -17,7 +18,7 @@ cost. Camera frame convention (Drake's): +z forward along the optical axis,
 # No ``from __future__ import annotations``: the config dataclasses here are loaded by
 # ``pydrake.common.yaml.yaml_load_typed``, which needs their field types as real types.
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.common.schema import Transform
@@ -28,27 +29,18 @@ from pydrake.perception import BaseField, DepthImageToPointCloud, Fields, PointC
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.lcm import ApplyLcmBusConfig
 from pydrake.systems.primitives import ZeroOrderHold
-from pydrake.systems.sensors import ApplyCameraConfig, CameraConfig, ImageDepth32F, PixelType
+from pydrake.systems.sensors import ApplyCameraConfig, CameraConfig, PixelType
+
+# The noise has its own module; ``apply_depth_noise`` is importable from here too.
+from .depth_noise import DepthNoise, DepthNoiseConfig, apply_depth_noise  # noqa: F401
 
 FovDegrees = CameraConfig.FovDegrees
 # A periodic event that should fire once: at its offset, then never again.
 _NEVER_AGAIN = 1e9
-
-
-@dataclass
-class DepthNoiseConfig:
-    """Per-pixel depth noise: Gaussian (``sigma``, metres) and dropout (``dropout``, a fraction
-    of the pixels made invalid). The same ``seed`` gives the same noise on the same image."""
-
-    sigma: float = 0.0
-    dropout: float = 0.0
-    seed: int = 0
-
-    def validate(self, where: str) -> None:
-        if not self.sigma >= 0:
-            raise ValueError(f"{where}.sigma: expected >= 0 m, got {self.sigma}")
-        if not 0 <= self.dropout < 1:
-            raise ValueError(f"{where}.dropout: expected in [0, 1), got {self.dropout}")
+#: ``look_at_camera_config``'s ranges (metres), for a table-top scene seen from under a
+#: metre away: rendering clipped to [near, far], depth returned within [near, far].
+TABLE_TOP_CLIPPING = (0.05, 3.0)
+TABLE_TOP_DEPTH_RANGE = (0.1, 2.0)
 
 
 @dataclass
@@ -74,10 +66,11 @@ class PerceptionConfig:
                                  f"{len(getattr(self, name))}")
         if not np.all(np.less(self.crop_min, self.crop_max)):
             raise ValueError(f"{where}.crop_min/crop_max: expected min < max on every axis")
-        if not self.voxel_size >= 0:
-            raise ValueError(f"{where}.voxel_size: expected >= 0 m, got {self.voxel_size}")
+        for name in ("min_depth", "voxel_size"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{where}.{name}: expected >= 0 m, got {getattr(self, name)}")
         if not self.snapshot_time >= 0:
-            raise ValueError(f"{where}.snapshot_time: expected >= 0 s")
+            raise ValueError(f"{where}.snapshot_time: expected >= 0 s, got {self.snapshot_time}")
 
 
 def camera_pose_look_at(eye, target, up=(0.0, 0.0, 1.0)) -> RigidTransform:
@@ -103,12 +96,14 @@ def look_at_camera_config(eye, target, *, name: str = "camera0", width: int = 64
 
     The default is our scene's camera when given eye (0.45, 0, 0.45) and target
     (0, 0, 0.05). Only the depth image is used (``rgb=False``); clipping and depth
-    ranges suit a table-top scene (depth 0.1 to 2 m).
+    ranges suit a table-top scene (``TABLE_TOP_CLIPPING``, ``TABLE_TOP_DEPTH_RANGE``:
+    depth 0.1 to 2 m).
     """
     X_WC = camera_pose_look_at(eye, target, up)
+    (near, far), (z_near, z_far) = TABLE_TOP_CLIPPING, TABLE_TOP_DEPTH_RANGE
     return CameraConfig(name=name, width=int(width), height=int(height),
-                        focal=FovDegrees(y=float(fov_y_deg)), clipping_near=0.05,
-                        clipping_far=3.0, z_near=0.1, z_far=2.0, X_PB=Transform(X_WC),
+                        focal=FovDegrees(y=float(fov_y_deg)), clipping_near=near,
+                        clipping_far=far, z_near=z_near, z_far=z_far, X_PB=Transform(X_WC),
                         rgb=False, depth=True)
 
 
@@ -154,56 +149,6 @@ def validate_camera_config(config: CameraConfig, where: str) -> None:
         if not np.all(np.isfinite(X.GetDeterministicValue().GetAsMatrix4())):
             raise ValueError(f"{where}.{name}: expected a finite pose")
 
-
-def apply_depth_noise(depth: np.ndarray, config: DepthNoiseConfig) -> np.ndarray:
-    """A noisy copy of a depth image (metres; inf/0 = no return). Deterministic in ``seed``."""
-    rng = np.random.default_rng(config.seed)
-    out = np.array(depth, dtype=np.float32, copy=True)
-    valid = np.isfinite(out) & (out > 0)
-    if config.sigma > 0:
-        noise = rng.normal(0.0, config.sigma, size=out.shape).astype(np.float32)
-        out[valid] += noise[valid]
-    if config.dropout > 0:
-        out[valid & (rng.uniform(size=out.shape) < config.dropout)] = np.inf
-    return out
-
-
-class DepthNoise(LeafSystem):
-    """Adds seeded per-pixel Gaussian noise and dropout to a 32-bit depth image.
-
-    .. pydrake_system::
-
-        name: DepthNoise
-        input_ports:
-        - depth_image
-        output_ports:
-        - depth_image
-
-    Dropped pixels become +inf ("no return"), as the camera reports them. The
-    seed is a parameter of the context (``set_seed``), so one diagram serves
-    trials with different noise.
-    """
-
-    def __init__(self, width: int, height: int, config: DepthNoiseConfig):
-        super().__init__()
-        config.validate("noise")
-        self._config = config
-        model = AbstractValue.Make(ImageDepth32F(width, height))
-        self._in = self.DeclareAbstractInputPort("depth_image", model)
-        self._seed = self.DeclareAbstractParameter(AbstractValue.Make(int(config.seed)))
-        self.DeclareAbstractOutputPort("depth_image", lambda: model.Clone(), self._calc)
-
-    def set_seed(self, context, seed: int) -> None:
-        """Sets the noise seed in this system's ``context``."""
-        context.get_mutable_abstract_parameter(self._seed).set_value(int(seed))
-
-    def _calc(self, context, output):
-        image = self._in.Eval(context)
-        seed = context.get_abstract_parameter(self._seed).get_value()
-        noisy = apply_depth_noise(image.data, replace(self._config, seed=seed))
-        out = output.get_mutable_value()
-        out.resize(image.width(), image.height())
-        out.mutable_data[:] = noisy
 
 
 def clean_cloud(p_CQ: np.ndarray, X_WC: np.ndarray, crop_min, crop_max,

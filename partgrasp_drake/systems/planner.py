@@ -15,8 +15,9 @@ from pydrake.systems.framework import (AbstractParameterIndex, BasicVector, Leaf
                                        ValueProducer)
 
 from ..learn.dictionary import PartDictionary
-from ..plan.pipeline import (INVALID_INPUT, NO_GRASP, PLANNED, GraspPlanner, PlannerConfig,
-                        PlannerStatus, StaticModel, planner_config_from_mapping)
+from ..plan.config import (INVALID_INPUT, NO_GRASP, PLANNED, PlannerConfig, PlannerStatus,
+                           StaticModel, planner_config_from_mapping, preset_config)
+from ..plan.pipeline import GraspPlanner
 from ..world.transforms import rpy_from_rotation
 from .perception import CameraPoseList, camera_poses_model
 from .scene_config import camera_poses, static_models
@@ -150,11 +151,13 @@ class PartGraspPlanner(LeafSystem):
         output.set_value(status if status is not None else PlannerStatus(NO_GRASP, "not planned"))
 
 
-def planner_config_for(scene_config, method: str = "part", **fields) -> PlannerConfig:
+def planner_config_for(scene_config, method: str = "part", preset: str = "default",
+                       **fields) -> PlannerConfig:
     """The ``PlannerConfig`` that fits a ``SceneConfig``: its table (height and model),
     its sequencer's motion, its camera positions (used when ``camera_poses`` is not
-    connected) and our gripper. ``fields`` set further ``PlannerConfig`` fields."""
-    config = PlannerConfig(method=method, **fields)
+    connected) and our gripper, on top of ``preset`` (``PlannerConfig.default``,
+    ``clutter`` or ``paper``). ``fields`` set further ``PlannerConfig`` fields."""
+    config = preset_config(preset, method=method, **fields)
     config.table_z = float(scene_config.table.top_z)
     config.static_models = [StaticModel(url, tuple(np.asarray(X)[:3, 3]),
                                         tuple(np.degrees(rpy_from_rotation(np.asarray(X)[:3, :3]))))

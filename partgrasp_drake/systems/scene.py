@@ -10,10 +10,10 @@ The plant holds the table (``SceneConfig.table``: its top at ``table.top_z``,
 placed as ``scene_config.static_models`` says), one object (placed so that the
 lowest point of its collision geometry touches the table top), our gripper
 (``models/gripper/wsg50_style.sdf``) welded to a PD gantry (``systems.gantry``).
-Without a grasp source the grasp comes from a ``ScriptedGrasp`` (a scripted
-``X_OG``, held as context parameters). A ``TrialMonitor`` samples the trial into
-a ``VectorLogSink`` (the log is in the context: ``Scene.samples``). ``build_scene`` returns a ``Scene`` handle;
-the configuration types live in ``scene_config``.
+Without a grasp source the grasp comes from a ``ScriptedGrasp`` (``grasp_sources``: a
+scripted ``X_OG``, held as context parameters). A ``TrialMonitor`` samples the trial into
+a ``VectorLogSink`` (the log is in the context: ``Scene.samples``). ``build_scene``
+returns a ``Scene`` handle; the configuration types live in ``scene_config``.
 """
 
 from __future__ import annotations
@@ -22,15 +22,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.common.value import AbstractValue
 from pydrake.geometry import (Meshcat, MeshcatVisualizer, MeshcatVisualizerParams,
                               ProximityProperties, Role, RoleAssign)
 from pydrake.manipulation import SchunkWsgPositionController
-from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction
-from pydrake.systems.framework import (AbstractParameterIndex, BasicVector, Diagram,
-                                       DiagramBuilder, LeafSystem, NumericParameterIndex)
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import VectorLogSink
 
 from ..errors import ConfigError, ModelError
@@ -40,6 +37,7 @@ from ..world.objects import ObjectModel, load_object
 from ..world.transforms import make_pose
 from .gantry import add_gantry, set_gantry_default_pose
 from .clutter_monitor import add_clutter_monitor
+from .grasp_sources import GraspOkFromStatus, ScriptedGrasp, rigid_transform
 from .monitor import Sample, TrialMonitor, add_trial_monitor, samples_from_log
 from .perception import CameraRig, add_cameras
 from .scene_config import (ObjectConfig, SceneConfig, TableConfig, WsgConfig,  # noqa: F401
@@ -63,90 +61,6 @@ def object_config_pose(object_model: ObjectModel, oc: ObjectConfig,
     X = object_rest_pose(object_model, oc.x, oc.y, oc.yaw_deg, oc.rest_rpy_deg, table_top_z)
     X[2, 3] += oc.drop_height
     return X
-
-
-def _rigid_transform(X: np.ndarray) -> RigidTransform:
-    X = np.asarray(X, float)
-    return RigidTransform(RotationMatrix(X[:3, :3]), X[:3, 3])
-
-
-class GraspOkFromStatus(LeafSystem):
-    """Turns a planner's abstract ``status`` output into ``grasp_ok`` (1.0 when planned).
-
-    .. pydrake_system::
-
-        name: GraspOkFromStatus
-        input_ports:
-        - status
-        output_ports:
-        - grasp_ok
-
-    A status counts as planned when it is truthy for ``is_planned`` (default:
-    the value itself, or its ``code``/``name``/``status`` attribute, equals
-    ``"planned"``, or it is a true bool or a number >= 0.5).
-    """
-
-    def __init__(self, status_model: AbstractValue, is_planned=None):
-        super().__init__()
-        self._is_planned = is_planned or status_is_planned
-        self._in = self.DeclareAbstractInputPort("status", status_model)
-        self.DeclareVectorOutputPort("grasp_ok", 1, self._calc)
-
-    def _calc(self, context, output: BasicVector):
-        output.SetAtIndex(0, 1.0 if self._is_planned(self._in.Eval(context)) else 0.0)
-
-
-class ScriptedGrasp(LeafSystem):
-    """A fixed grasp for the sequencer, held as parameters of the context.
-
-    .. pydrake_system::
-
-        name: ScriptedGrasp
-        output_ports:
-        - X_WG
-        - grasp_width
-        - grasp_ok
-
-    ``set_grasp`` changes it in a context, so one diagram serves many scripted
-    trials (``sim.trial.TrialWorld``).
-    """
-
-    def __init__(self, X_WG=None, grasp_width: float = 0.0, ok: float = 1.0):
-        super().__init__()
-        X = RigidTransform() if X_WG is None else _rigid_transform(X_WG)
-        self._X = self.DeclareAbstractParameter(AbstractValue.Make(X))
-        self._w_ok = self.DeclareNumericParameter(BasicVector([float(grasp_width), float(ok)]))
-        self.DeclareAbstractOutputPort(
-            "X_WG", lambda: AbstractValue.Make(RigidTransform()),
-            lambda c, out: out.set_value(c.get_abstract_parameter(self._X).get_value()),
-            {self.abstract_parameter_ticket(AbstractParameterIndex(self._X))})
-        deps = {self.numeric_parameter_ticket(NumericParameterIndex(self._w_ok))}
-        self.DeclareVectorOutputPort(
-            "grasp_width", 1, lambda c, out: out.SetAtIndex(
-                0, c.get_numeric_parameter(self._w_ok)[0]), deps)
-        self.DeclareVectorOutputPort(
-            "grasp_ok", 1, lambda c, out: out.SetAtIndex(
-                0, c.get_numeric_parameter(self._w_ok)[1]), deps)
-
-    def set_grasp(self, context, X_WG, grasp_width: float, ok: float = 1.0) -> None:
-        """Sets the grasp (4x4 or RigidTransform) in this system's ``context``."""
-        X = X_WG if isinstance(X_WG, RigidTransform) else _rigid_transform(X_WG)
-        context.get_mutable_abstract_parameter(self._X).set_value(X)
-        context.get_mutable_numeric_parameter(self._w_ok).SetFromVector(
-            [float(grasp_width), float(ok)])
-
-
-def status_is_planned(status) -> bool:
-    """Whether a planner status means "a grasp was planned" (see ``GraspOkFromStatus``)."""
-    for attr in ("code", "name", "status"):
-        if hasattr(status, attr) and not isinstance(status, (str, bytes)):
-            status = getattr(status, attr)
-            break
-    if isinstance(status, str):
-        return status.lower() == "planned"
-    if isinstance(status, (bool, int, float, np.floating, np.integer)):
-        return float(status) >= 0.5
-    return False
 
 
 @dataclass
@@ -304,7 +218,7 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     for inst, model, c in zip(objects, [object_model] + [m for _, m in extra],
                               [oc, *config.objects]):
         base = plant.get_body(plant.GetBodyIndices(inst)[0])
-        plant.SetDefaultFloatingBaseBodyPose(base, _rigid_transform(
+        plant.SetDefaultFloatingBaseBodyPose(base, rigid_transform(
             object_config_pose(model, c, config.table.top_z)))
         bases.append((base, c.model))
     plant.Finalize()

@@ -125,11 +125,6 @@ class GripperModel:
         return Box("closing_region", np.zeros(3),
                    np.array([width / 2, self.pad_width_y / 2, self.pad_length_z / 2]))
 
-    @property
-    def palm_face_z(self) -> float:
-        """z of the palm's face toward the object (the fingers' base when they meet it)."""
-        return float(self.palm_center[2] + self.palm_size[2] / 2)
-
     def finger_samples(self, width: float, step: float = 0.006) -> np.ndarray:
         """Points (N, 3) filling both finger boxes at opening ``width`` (to the mm), in G."""
         return _finger_samples(self, int(round(width * 1000)), step)
@@ -171,22 +166,3 @@ def _finger_samples(gripper: GripperModel, width_mm: int, step: float) -> np.nda
 DEFAULT_GRIPPER = GripperModel()
 #: Its stroke: the widest demonstrated opening our training data may ask for.
 MAX_OPENING = DEFAULT_GRIPPER.stroke
-
-#: Our pads' studs (only the SDF and its test need them): radius, rows (y) x columns (z).
-STUD_RADIUS = 0.0025
-STUD_GRID_YZ = (3, 4)
-
-
-def stud_centers(width: float, gripper: GripperModel = DEFAULT_GRIPPER) -> np.ndarray:
-    """Centres (N, 3) in G of our pads' studs of both fingers at opening ``width``."""
-    width = gripper.check_width(width)
-    ny, nz = STUD_GRID_YZ
-    ys = np.linspace(-gripper.pad_width_y / 2 + STUD_RADIUS,
-                     gripper.pad_width_y / 2 - STUD_RADIUS, ny)
-    zs = np.linspace(-gripper.pad_length_z / 2 + STUD_RADIUS,
-                     gripper.pad_length_z / 2 - STUD_RADIUS, nz)
-    yy, zz = np.meshgrid(ys, zs, indexing="ij")
-    x = width / 2 + STUD_RADIUS
-    return np.vstack([np.column_stack([np.full(yy.size, s * x), yy.ravel(), zz.ravel()])
-                      for s in (-1.0, 1.0)])
-

@@ -7,21 +7,27 @@ Every generator is a callable ``ObservedCloud -> list[GraspCandidate]``
 ``part``           the dictionary's prototypes fitted by ``matching.PartMatcher`` (the method)
 ``per-example``    every training candidate as a template (no clustering: the paper's [15, 37])
 ``whole-object``   each demonstrated grasp's whole object as a template (Fig. 1's far end)
-``antipodal``      ``baselines.antipodal_grasps``: opposing normals, no learning
-``centroid``       ``baselines.centroid_grasps``: top-down at the bounding box's centre
-``top-down``       ``baselines.topdown_grasps``: top-down across the minor axis, along the major
-``edge-pinch``     ``baselines.edge_pinch_grasps``: thin horizontal parts pinched vertically
+``antipodal``      ``antipodal.antipodal_grasps``: opposing normals, no learning
+``centroid``       ``centroid.centroid_grasps``: top-down at the bounding box's centre
+``top-down``       ``top_down.topdown_grasps``: top-down across the minor axis, along the major
+``edge-pinch``     ``edge_pinch.edge_pinch_grasps``: thin horizontal parts pinched vertically
 ``bar-pinch``      ``bar_pinch.bar_pinch_grasps``: top-down across narrow raised features
 =================  ======================================================================
+
+The geometric generators share their configuration (``common.BaselineConfig``) and
+helpers (``common``).
 """
 
 from __future__ import annotations
 
 from functools import partial
 
+from .antipodal import antipodal_grasps
 from .bar_pinch import bar_pinch_grasps
-from .baselines import (BaselineConfig, antipodal_grasps, centroid_grasps, edge_pinch_grasps,
-                        topdown_grasps)
+from .centroid import centroid_grasps
+from .common import BaselineConfig
+from .edge_pinch import edge_pinch_grasps
+from .top_down import topdown_grasps
 from ...world.gripper import DEFAULT_GRIPPER, GripperModel
 from ..matching import MatchingConfig, PartMatcher
 from ...world.schedule import SequencerConfig

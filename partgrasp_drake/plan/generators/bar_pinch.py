@@ -22,12 +22,13 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 import partgrasp_drake.plan.kernels as K
-from .baselines import BaselineConfig
 from ..candidates import GraspCandidate
+from ..matching import CENTROID_DISTANCE_UNIT
 from ...world.gripper import DEFAULT_GRIPPER, GripperModel
 from ..observation import ObservedCloud
 from ...world.transforms import look_at_rotation
 from ..unseen import unseen_points
+from .common import BaselineConfig
 
 
 def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
@@ -55,7 +56,7 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
     xy = solid[:, :2] - mean
     _, vecs = np.linalg.eigh((pts[:, :2] - mean).T @ (pts[:, :2] - mean))
     major = np.arctan2(vecs[1, 1], vecs[0, 1])
-    m = 4  # rows per finger depth
+    m = cfg.bar_rows_per_finger
     row_w = gripper.finger_depth_y / m
     kr = np.rint(radius / row_w).astype(np.int64)
     kc = np.rint(radius / b).astype(np.int64)
@@ -81,9 +82,9 @@ def bar_pinch_grasps(obs: ObservedCloud, config: BaselineConfig | None = None,
             X = np.eye(4)
             X[:3, :3], X[:3, 3] = R, [centre[0], centre[1], g]
             dc = float(np.linalg.norm(centre - obs.centroid[:2]))
-            out.append(GraspCandidate(X, span + 2 * clear, -1, 0.0,
-                                      cfg.centroid_weight * dc / 0.1, distance_to_centroid=dc,
-                                      method="bar-pinch"))
+            out.append(GraspCandidate(X, span + 2 * clear, -1, None,
+                                      cfg.centroid_weight * dc / CENTROID_DISTANCE_UNIT,
+                                      distance_to_centroid=dc, method="bar-pinch"))
     # Across a bar, the crossing at right angles is the narrowest run at that place.
     out.sort(key=lambda k: k.width)
     kept = []

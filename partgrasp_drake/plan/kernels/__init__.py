@@ -1,17 +1,19 @@
 """Compiled inner loops of planning (numba): the loops over points of ``observation``,
-``scoring``, ``refinement``, ``matching``, ``filtering`` and the geometric generators, in six
-parts by concern:
+``unseen``, ``point_tables``, ``scoring``, ``matching``, ``filtering`` and the geometric
+generators, in eight parts by concern:
 
-- ``grid``: the raw cloud cropped and voxel-averaged in one pass; point
-  grids (the other kernels' KD-tree: exact neighbours within a radius);
-- ``observation``: local frames, depth buffers and occlusion, outlier
-  counts, the unseen space, RANSAC inlier counts, the truncated distance transform, seeds;
+- ``voxels``: the raw cloud cropped and voxel-averaged in one pass;
+- ``grid``: point grids (the other kernels' KD-tree: exact neighbours within a radius,
+  one walk over growing shells of cells for all of them) and the compile settings;
+- ``observation``: local frames, depth buffers and occlusion, outlier counts;
+- ``cloud``: the unseen space, RANSAC inlier counts, the truncated distance
+  transform, seeds;
 - ``scoring``: the coarse view's neighbourhoods, the pre-score, the
   matcher's collision check, the exact score with the grasp contacts;
 - ``matching``: many templates at once (a bank of their arrays) and ICP;
 - ``filter``: the filter's point counts and the scene's box pre-check;
 - ``generators``: the raised runs of height profiles (``bar_pinch``), the
-  antipodal pair search and the edge pinch's columns (``baselines``).
+  antipodal pair search and the edge pinch's columns.
 
 Callers import this module (``import partgrasp_drake.plan.kernels as K``) and call
 ``K.<kernel>``.
@@ -38,7 +40,8 @@ from pathlib import Path
 
 
 #: The kernel modules, stamped together (``_drop_stale_caches``).
-_PARTS = ("filter", "generators", "grid", "matching", "observation", "scoring")
+_PARTS = ("cloud", "filter", "generators", "grid", "matching", "observation", "scoring",
+          "voxels")
 
 
 def _drop_stale_caches() -> None:
@@ -68,23 +71,25 @@ def _drop_stale_caches() -> None:
 
 _drop_stale_caches()
 
+import partgrasp_drake.plan.kernels.cloud as _C  # noqa: E402
 import partgrasp_drake.plan.kernels.filter as _F  # noqa: E402
 import partgrasp_drake.plan.kernels.generators as _Gen  # noqa: E402
 import partgrasp_drake.plan.kernels.grid as _G  # noqa: E402
 import partgrasp_drake.plan.kernels.matching as _M  # noqa: E402
 import partgrasp_drake.plan.kernels.observation as _O  # noqa: E402
 import partgrasp_drake.plan.kernels.scoring as _S  # noqa: E402
+import partgrasp_drake.plan.kernels.voxels as _V  # noqa: E402
 
-_MAX_CELLS = _G._MAX_CELLS
+MAX_CELLS = _G.MAX_CELLS
 
-# Grids.
-crop_voxelize, grid_cell, build_grid = _G.crop_voxelize, _G.grid_cell, _G.build_grid
-cell_lower_bounds, nearest_within = _G.cell_lower_bounds, _G.nearest_within
+# Voxels, grids.
+crop_voxelize = _V.crop_voxelize
+grid_cell, build_grid, cell_lower_bounds = _G.grid_cell, _G.build_grid, _G.cell_lower_bounds
 # Observation.
 knn_frames, depth_buffer, occluded = _O.knn_frames, _O.depth_buffer, _O.occluded
-count_within, plane_inlier_counts = _O.count_within, _O.plane_inlier_counts
-neighbourhood_covariances, shadow_depths = _O.neighbourhood_covariances, _O.shadow_depths
-truncated_edt, farthest_points, shift_seeds = _O.truncated_edt, _O.farthest_points, _O.shift_seeds
+count_within, plane_inlier_counts = _O.count_within, _C.plane_inlier_counts
+neighbourhood_covariances, shadow_depths = _C.neighbourhood_covariances, _C.shadow_depths
+truncated_edt, farthest_points, shift_seeds = _C.truncated_edt, _C.farthest_points, _C.shift_seeds
 # Scoring.
 sorted_neighbourhoods, prescore = _S.sorted_neighbourhoods, _S.prescore
 prescore_visible_all, collision_free, fit_pose = (_S.prescore_visible_all, _S.collision_free,

@@ -1,8 +1,8 @@
-"""Compiled planning kernels (numba), part 5: the filter's (``filtering``): points in the
+"""Compiled planning kernels (numba): the filter's (``filtering``): points in the
 gripper's boxes, in the boxes swept along the approach and the descent, and the static
 scene's box pre-check.
 
-``_plan_kernels`` says what the kernels promise and lists the other parts.
+``plan.kernels`` (its ``__init__``) says what the kernels promise and lists the other parts.
 """
 
 from __future__ import annotations
@@ -12,10 +12,10 @@ from numba import njit
 
 import partgrasp_drake.plan.kernels.grid as G
 
-_JIT = G._JIT
+JIT = G.JIT
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def count_in_boxes(p, centers, halves):
     """How many points (N, 3) lie in the union of the boxes: all |p - c| <= h (``Box.contains``
     with h = half extents + margin)."""
@@ -30,10 +30,10 @@ def count_in_boxes(p, centers, halves):
     return n
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def count_in_swept_boxes(p, centers, halves, d, length):
     """How many points lie in the union of the boxes swept by s * d, s in [0, length]
-    (``filtering._swept_box_mask``, term by term)."""
+    (tests/plan_reference.py's ``swept_box_mask``, term by term)."""
     nb = centers.shape[0]
     # Each swept box lies in an axis-aligned box (grown by 1e-9 for rounding): points outside
     # all of those are outside the swept boxes, without the slab test.
@@ -68,7 +68,7 @@ def count_in_swept_boxes(p, centers, halves, d, length):
     return n
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def boxes_clear(c0, slope, R_G, halves, spheres, lo, hi, X, width, limit):
     """``StaticScene._clear``: True if every gripper shape's box (centre c0 + width * slope in
     G, orientation R_G, half extents; spheres as they are), placed by X (4x4) and made

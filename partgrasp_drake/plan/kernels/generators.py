@@ -1,8 +1,8 @@
-"""Compiled planning kernels (numba), part 6: the geometric generators' loops: the runs
+"""Compiled planning kernels (numba): the geometric generators' loops: the runs
 of a height profile around its local tops (``bar_pinch``), the antipodal pair search and
-the edge pinch's columns (``baselines``).
+the edge pinch's columns.
 
-``_plan_kernels`` says what the kernels promise and lists the other parts.
+``plan.kernels`` (its ``__init__``) says what the kernels promise and lists the other parts.
 """
 
 from __future__ import annotations
@@ -12,10 +12,10 @@ from numba import njit
 
 import partgrasp_drake.plan.kernels.grid as G
 
-_JIT = G._JIT
+JIT = G.JIT
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max_bins):
     """The raised runs of height profiles (``bar_pinch``), ``rows`` (R, C) the profiles of
     thin rows, -inf where empty, padded with at least ``n_slot`` + 1 empty columns on each
@@ -84,7 +84,7 @@ def bar_runs(rows, m, window, depth, g_min, tip_z, margin, n_slot, min_bins, max
     return out[:k].copy(), gs[:k].copy()
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def antipodal_pairs(p, n, idx, radius, min_span, cos_max):
     """Per sample i of ``idx``: its most antipodal partner q among the points within
     ``radius`` (squared distance <= radius**2) farther than ``min_span``, both normals
@@ -114,7 +114,7 @@ def antipodal_pairs(p, n, idx, radius, min_span, cos_max):
     return js, c1s, c2s, ds
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def column_extents(solid, centres, radius):
     """Per centre, the highest and lowest z of the points of ``solid`` within ``radius``
     horizontally (dx*dx + dy*dy <= radius**2); -inf and inf where there are none."""
@@ -131,7 +131,7 @@ def column_extents(solid, centres, radius):
     return top, bottom
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def spread_max(grid, row, col, z, kr, kc):
     """``grid`` (R, C) raised in place to each point's z over the cells within ``kr[k]``
     rows and ``kc[k]`` columns of its own (``row[k]``, ``col[k]``), clipped to the grid."""

@@ -1,8 +1,8 @@
-"""Compiled planning kernels (numba), part 4: a matcher's templates at once (a "bank" of their
+"""Compiled planning kernels (numba): a matcher's templates at once (a "bank" of their
 arrays: pre-scores with the shortlist's collision check, exact scores, ICP of many
-templates in one call) and the truncated symmetric ICP (``refinement``).
+templates in one call) and the truncated symmetric ICP that refines a fit.
 
-``_plan_kernels`` says what the kernels promise and lists the other parts.
+``plan.kernels`` (its ``__init__``) says what the kernels promise and lists the other parts.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from numba import njit
 import partgrasp_drake.plan.kernels.grid as G
 import partgrasp_drake.plan.kernels.scoring as S
 
-_JIT = G._JIT
+JIT = G.JIT
 
 
 # --- a matcher's templates at once ----------------------------------------------------------
@@ -27,7 +27,7 @@ _JIT = G._JIT
 #  offsets, 23 emin, 24 dlow, 25 offsets (cells); 26 ICP points, 27 normals, 28 offsets;
 #  29 gripper scalars; 30 reach (pre-score); 31 ICP's reach (ROI + T, plus its margin).
 
-@njit(**_JIT)
+@njit(**JIT)
 def _template_grid(bank, t):
     sp = bank[15][bank[17][t]:bank[17][t + 1]]
     order = bank[16][bank[17][t]:bank[17][t + 1]]
@@ -37,7 +37,7 @@ def _template_grid(bank, t):
     return sp, bank[18][t], bank[19][t], bank[20][t], starts, order, emin, dlow
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def prescore_templates(bank, tis, Rs32, ts32, Rs, ts, up, pts32, nb, nbd, views, ovals, olo,
                        oh, odims, weight, cw, ntop, cpoints, max_points, use_table, table_z,
                        pregrasp):
@@ -78,7 +78,7 @@ def prescore_templates(bank, tis, Rs32, ts32, Rs, ts, up, pts32, nb, nbd, views,
     return costs, order, free
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def fit_templates(bank, tis, Rs, ts, obs, views, og_sp, og_lo, og_cell, og_dims, og_starts,
                   og_order, og_emin, og_dlow, T, cw, clearance, tol, adapt, score_width, nrm,
                   known, k_nn, centroid):
@@ -104,7 +104,7 @@ def fit_templates(bank, tis, Rs, ts, obs, views, og_sp, og_lo, og_cell, og_dims,
     return fit, n_o, n_v, clear, width, align
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def refine_templates(bank, tis, Rs, ts, views, og_sp, og_lo, og_cell, og_dims, og_starts,
                      og_order, og_emin, og_dlow, T, iterations, tolerance):
     """``refine_icp`` of template tis[b] (of the bank) from pose b: (Rs, ts) refined."""
@@ -132,7 +132,7 @@ def refine_templates(bank, tis, Rs, ts, views, og_sp, og_lo, og_cell, og_dims, o
 
 # --- refinement -------------------------------------------------------------------------------
 
-@njit(**_JIT)
+@njit(**JIT)
 def _kabsch(A, B, m):
     ca = np.zeros(3)
     cb = np.zeros(3)
@@ -155,11 +155,11 @@ def _kabsch(A, B, m):
     return R, cb - R @ ca
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def refine_icp(R, t, roi_c, he, reach, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_order,
                tg_emin, tg_dlow, P, N, views, og_sp, og_lo, og_cell, og_dims, og_starts,
                og_order, og_emin, og_dlow, T, iterations, tolerance):
-    """``refinement.refine_icp``: truncated symmetric ICP from (R, t) on the observed points
+    """Truncated symmetric ICP (Kabsch steps) from (R, t) on the observed points
     (their grid og_*) and the template's (tg_*). ``he`` are the ROI's half extents grown by
     T, ``reach`` the radius (about the ROI's centre at the start) of the observed points
     it sees."""
@@ -195,7 +195,7 @@ def refine_icp(R, t, roi_c, he, reach, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts
             y = dx * r01 + dy * r11 + dz * r21
             z = dx * r02 + dy * r12 + dz * r22
             if (abs(x - rc0) <= e0) & (abs(y - rc1) <= e1) & (abs(z - rc2) <= e2):
-                _, j = G._nearest(tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_emin, tg_dlow,
+                _, j = G.nearest(tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_emin, tg_dlow,
                                   x, y, z, T, nomask, False)
                 if j >= 0:
                     A[m, 0], A[m, 1], A[m, 2] = tg_sp[j, 0], tg_sp[j, 1], tg_sp[j, 2]
@@ -210,8 +210,8 @@ def refine_icp(R, t, roi_c, he, reach, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts
             nx = mx * r00 + my * r01 + mz * r02
             ny = mx * r10 + my * r11 + mz * r12
             nz = mx * r20 + my * r21 + mz * r22
-            if S._visible(nx, ny, nz, px, py, pz, views):
-                _, j = G._nearest(og_sp, og_lo, og_cell, og_dims, og_starts, og_emin, og_dlow,
+            if S.visible(nx, ny, nz, px, py, pz, views):
+                _, j = G.nearest(og_sp, og_lo, og_cell, og_dims, og_starts, og_emin, og_dlow,
                                   px, py, pz, T, inO, True)
                 if j >= 0:
                     A[m, 0], A[m, 1], A[m, 2] = sx, sy, sz

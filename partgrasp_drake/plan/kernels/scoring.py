@@ -1,8 +1,8 @@
-"""Compiled planning kernels (numba), part 3: scoring (``scoring``): the coarse view's sorted
+"""Compiled planning kernels (numba): scoring (``scoring``): the coarse view's sorted
 neighbourhoods, the pre-score and the batched shortlist, the matcher's collision check,
 the exact score with the grasp contacts.
 
-``_plan_kernels`` says what the kernels promise and lists the other parts.
+``plan.kernels`` (its ``__init__``) says what the kernels promise and lists the other parts.
 """
 
 from __future__ import annotations
@@ -13,10 +13,10 @@ from numba import njit
 import partgrasp_drake.plan.kernels.grid as G
 import partgrasp_drake.plan.kernels.observation as O
 
-_JIT = G._JIT
+JIT = G.JIT
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def sorted_neighbourhoods(p, centres, radius):
     """Per centre the points within radius (a KD-tree's ball: squared distance <=
     radius**2), nearest first by ``np.linalg.norm`` distance, ties by index (a stable
@@ -76,7 +76,7 @@ def sorted_neighbourhoods(p, centres, radius):
 
 @njit(inline='always')
 def _lookup32(values, lo, h, dims, x, y, z):
-    """``DistanceGrid.lookup`` of one float32 point: the value at the nearest cell centre."""
+    """A ``DistanceGrid``'s value at one float32 point: that of the nearest cell centre."""
     fi = np.rint((x - lo[0]) / h)
     fj = np.rint((y - lo[1]) / h)
     fk = np.rint((z - lo[2]) / h)
@@ -87,18 +87,7 @@ def _lookup32(values, lo, h, dims, x, y, z):
 
 
 @njit(inline='always')
-def _in_gripper(x, y, z, g):
-    """``scoring.in_gripper`` of one point (float64) for the packed boxes g (see
-    scoring._gripper_boxes): palm half extents, palm centre z, finger centre |x|, finger
-    half extents, finger centre z."""
-    ax, ay = abs(x), abs(y)
-    if ax <= g[0] and ay <= g[1] and abs(z - g[3]) <= g[2]:
-        return True
-    return abs(ax - g[4]) <= g[5] and ay <= g[6] and abs(z - g[8]) <= g[7]
-
-
-@njit(inline='always')
-def _visible(nx, ny, nz, px, py, pz, views):
+def visible(nx, ny, nz, px, py, pz, views):
     if views.shape[0] == 0:
         return True
     for v in range(views.shape[0]):
@@ -107,13 +96,13 @@ def _visible(nx, ny, nz, px, py, pz, views):
     return False
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def prescore(pts32, nb, nbd, reach, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims, grip,
              weight, sub, subn, views, ovals, olo, oh, odims, scale, cw, up):
     """``scoring.prescore`` (float32 steps as there); nb (S, K) are the neighbours of the
     seeds, hypothesis h using row h % S (S = H: a row each); those farther than reach
     (their distances nbd) and index len(pts32) - 1, the far pad which no ROI or gripper
-    holds, do not count (``Neighbourhoods.within``).
+    holds, do not count (a row of ``scoring.Neighbourhoods`` cut at reach).
 
     The loops are split so that the compiler vectorizes the transform and the gripper
     test; the template field is read only at the points in the ROI.
@@ -159,7 +148,7 @@ def prescore(pts32, nb, nbd, reach, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims
                 X[k] = dx * r00 + dy * r10 + dz * r20
                 Y[k] = dx * r01 + dy * r11 + dz * r21
                 Z[k] = dx * r02 + dy * r12 + dz * r22
-            hit = 0  # in_gripper, on the float32 coordinates promoted to float64 as numpy does
+            hit = 0  # in the gripper's boxes, on float32 coordinates promoted to float64
             for k in range(kv):
                 ax, ay, zz = abs(np.float64(X[k])), abs(np.float64(Y[k])), np.float64(Z[k])
                 hit += np.int64(((ax <= g0) & (ay <= g1) & (abs(zz - g3) <= g2)) | (
@@ -186,7 +175,7 @@ def prescore(pts32, nb, nbd, reach, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims
             f_p = 0.0
             n_v = 0
             for k in range(P):
-                if _visible(np.float64(NX[k]), np.float64(NY[k]), np.float64(NZ[k]),
+                if visible(np.float64(NX[k]), np.float64(NY[k]), np.float64(NZ[k]),
                             np.float64(PX[k]), np.float64(PY[k]), np.float64(PZ[k]), views):
                     f_p += _lookup32(ovals, olo, oh, odims, PX[k], PY[k], PZ[k])
                     n_v += 1
@@ -199,7 +188,7 @@ def prescore(pts32, nb, nbd, reach, Rs, ts, roi_c, roi_he, tvals, tlo, th, tdims
     return out
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def prescore_visible_all(F, A, seeds, anchors, points, normals, weight, views, ovals, olo,
                          oh, odims, uw, up, has_up):
     """``scoring.prescore_visible_all``: (T, H) costs; F (H, 3, 3) seed frames, A (T, 3, 3)
@@ -236,7 +225,7 @@ def prescore_visible_all(F, A, seeds, anchors, points, normals, weight, views, o
                 nx = mx * r00 + my * r01 + mz * r02
                 ny = mx * r10 + my * r11 + mz * r12
                 nz = mx * r20 + my * r21 + mz * r22
-                if _visible(np.float64(nx), np.float64(ny), np.float64(nz), np.float64(px),
+                if visible(np.float64(nx), np.float64(ny), np.float64(nz), np.float64(px),
                             np.float64(py), np.float64(pz), views):
                     fs += _lookup32(ovals, olo, oh, odims, px, py, pz)
                     n += 1
@@ -248,7 +237,7 @@ def prescore_visible_all(F, A, seeds, anchors, points, normals, weight, views, o
     return out
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def collision_free(points, Rs, ts, grip, max_points, use_table, table_z, corners, pregrasp):
     """``scoring.collision_free``: per pose, at most max_points points in the gripper
     (p_G in float32 as there) and every box corner above the table at grasp and pre-grasp."""
@@ -288,7 +277,7 @@ def collision_free(points, Rs, ts, grip, max_points, use_table, table_z, corners
     return ok
 
 
-@njit(**_JIT)
+@njit(**JIT)
 def fit_pose(obs, R, t, roi_c, roi_he, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_order,
              tg_emin, tg_dlow, P, N, scale, views, og_sp, og_lo, og_cell, og_dims, og_starts,
              og_order, og_emin, og_dlow, T, cw, grip0, gsc, width0, clearance, tol, adapt,
@@ -361,7 +350,7 @@ def fit_pose(obs, R, t, roi_c, roi_he, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts
             for u in range(counts[side]):
                 q = sides[side, u]
                 if not known[q]:
-                    nrm[q, 0], nrm[q, 1], nrm[q, 2], _, _, _ = O._frame_at(
+                    nrm[q, 0], nrm[q, 1], nrm[q, 2], _, _, _ = O.frame_at(
                         obs, q, k_nn, og_sp, og_lo, og_cell, og_dims, og_starts, views,
                         centroid, bd, bi, C)
                     known[q] = True
@@ -381,7 +370,7 @@ def fit_pose(obs, R, t, roi_c, roi_he, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts
     for q in range(n):
         x, y, z = pg[q, 0], pg[q, 1], pg[q, 2]
         if (abs(x - c0) <= e0) & (abs(y - c1) <= e1) & (abs(z - c2) <= e2):
-            d2, _ = G._nearest(tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_emin, tg_dlow,
+            d2, _ = G.nearest(tg_sp, tg_lo, tg_cell, tg_dims, tg_starts, tg_emin, tg_dlow,
                                x, y, z, T, nomask, False)
             cost_o += min(np.sqrt(d2) / T, 1.0)
             n_o += 1
@@ -399,8 +388,8 @@ def fit_pose(obs, R, t, roi_c, roi_he, tg_sp, tg_lo, tg_cell, tg_dims, tg_starts
         nx = mx * r00 + my * r01 + mz * r02
         ny = mx * r10 + my * r11 + mz * r12
         nz = mx * r20 + my * r21 + mz * r22
-        if _visible(nx, ny, nz, px, py, pz, views):
-            d2, _ = G._nearest(og_sp, og_lo, og_cell, og_dims, og_starts, og_emin, og_dlow,
+        if visible(nx, ny, nz, px, py, pz, views):
+            d2, _ = G.nearest(og_sp, og_lo, og_cell, og_dims, og_starts, og_emin, og_dlow,
                                px, py, pz, T, nomask, False)
             cost_p += min(np.sqrt(d2) / T, 1.0)
             n_v += 1

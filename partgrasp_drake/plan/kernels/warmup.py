@@ -38,7 +38,7 @@ def warm_up() -> None:
     from ...learn.parts import ROI
     from ..scoring import (CoarseView, TemplateStack, collision_free, grasp_contacts,
                           prescore_visible_all, score_pose)
-    from ..templates import Template
+    from ..templates import Template, prepare_template
 
     view = np.array([[0.45, 0.0, 0.45]])
     p, _ = _cylinder()
@@ -63,11 +63,11 @@ def warm_up() -> None:
     cfg = MatchingConfig()
     m = PartMatcher([t], cfg, DEFAULT_GRIPPER)
     cands = m.match(obs)
-    pt = m._templates[0]
+    pt = prepare_template(t, cfg, np.random.default_rng(cfg.seed))  # the matcher's, again
     # The batched shortlist (run only with many templates) and single-pose scores.
     view_c = CoarseView(obs, cfg)
     seeds = np.arange(min(4, len(obs.points)))
-    frames = m._seed_frames(obs, seeds)
+    frames = np.repeat(np.eye(3)[None], 4 * len(seeds), axis=0)  # seed frames' type, (4S, 3, 3)
     prescore_visible_all(TemplateStack.of([pt], cfg.shortlist_points), view_c, frames,
                          obs.points[seeds], cfg, obs.view_points)
     R, tr = (cands[0].X_WG[:3, :3], cands[0].X_WG[:3, 3]) if cands else (np.eye(3), obs.centroid)
@@ -86,7 +86,8 @@ def warm_up() -> None:
     StaticScene().collides(X, 0.07)
     # The geometric generators' loops.
     from ..generators.bar_pinch import bar_pinch_grasps
-    from ..generators.baselines import antipodal_grasps, edge_pinch_grasps
+    from ..generators.antipodal import antipodal_grasps
+    from ..generators.edge_pinch import edge_pinch_grasps
 
     bar_pinch_grasps(obs)
     antipodal_grasps(obs)
