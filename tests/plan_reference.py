@@ -997,7 +997,8 @@ def edge_pinch_grasps(obs, config=None, gripper=None):
         for zdir in _horizontal_approaches(x_axis, centre, obs.centroid, toward):
             X = np.eye(4)
             X[:3, :3], X[:3, 3] = look_at_rotation(zdir, x_axis), centre
-            out.append(GraspCandidate(X, width, -1, 0.0, config.centroid_weight * dc / 0.1,
+            # score None: a geometric grasp has no fit cost (the package's since 9cf4a61).
+            out.append(GraspCandidate(X, width, -1, None, config.centroid_weight * dc / 0.1,
                                       distance_to_centroid=dc, method="edge-pinch"))
     out.sort(key=lambda c: c.rank_key)
     return _dedupe(out, config)

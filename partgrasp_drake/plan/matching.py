@@ -39,8 +39,8 @@ from ..learn.features import check_dissimilarity
 from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 from .observation import ObservedCloud, surface_seeds
 from ..world.schedule import SequencerConfig
-from .scoring import (CoarseView, Fit, TemplateStack, _fit, _observation_args, _views,
-                      prescore_visible_all, template_bank, upright_penalty)
+from .scoring import (CoarseView, Fit, TemplateStack, fit_with_contacts, observation_args,
+                      prescore_visible_all, template_bank, upright_penalty, view_array)
 from .templates import Template, prepare_template
 
 T_DEFAULT = 0.02
@@ -275,7 +275,7 @@ class PartMatcher:
         costs, order, free = K.prescore_templates(
             self._bank, np.asarray(tis, np.int64), Rs.astype(np.float32),
             ts.astype(np.float32), Rs, ts, up, view.points32, near.idx, near.dist,
-            _views(obs), *view.grid.kernel_args(), float(view.weight),
+            view_array(obs), *view.grid.kernel_args(), float(view.weight),
             float(cfg.collision_weight), max(cfg.n_refine, cfg.n_alternatives),
             np.ascontiguousarray(view.points, float), int(cfg.max_points_in_gripper),
             obs.table_z is not None, float(obs.table_z or 0.0), float(self.pregrasp_distance))
@@ -315,7 +315,7 @@ class PartMatcher:
         """``refine_icp`` of templates tis from poses (Rs, ts), in one compiled call."""
         cfg = self.config
         T = float(cfg.T)
-        _, views, grid, _ = _observation_args(obs, T)
+        _, views, grid, _ = observation_args(obs, T)
         return K.refine_templates(self._bank, np.asarray(tis, np.int64),
                                   np.ascontiguousarray(Rs, float), np.ascontiguousarray(ts, float),
                                   views, *grid, T, int(cfg.icp_iterations),
@@ -356,7 +356,7 @@ class PartMatcher:
             return []
         cfg, g = self.config, self.gripper
         T = float(cfg.T)
-        points, views, grid, memo = _observation_args(obs, T)
+        points, views, grid, memo = observation_args(obs, T)
         Rs, ts = np.ascontiguousarray(Rs, float), np.ascontiguousarray(ts, float)
         # grasp_contacts, then score_pose at the width it opens to, in one pass each.
         fits = K.fit_templates(self._bank, np.asarray(tis, np.int64), Rs, ts, points, views,
@@ -385,7 +385,7 @@ class PartMatcher:
                                   method=self.method)
         up = float(upright_penalty(pt.template, R[None], cfg)[0])
         # grasp_contacts, then score_pose at the width it opens to (given, or here).
-        fit, clearance, width, alignment = fit or _fit(pt, obs, R, t, cfg, g)
+        fit, clearance, width, alignment = fit or fit_with_contacts(pt, obs, R, t, cfg, g)
         deficit = max(0.0, cfg.clearance - clearance) / cfg.clearance
         # Fingers in space no camera saw may meet hidden parts of the object there.
         hidden = obs.hidden_fraction(g.finger_samples(width), R, t) if obs.buffers else 0.0

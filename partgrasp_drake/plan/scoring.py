@@ -302,7 +302,3 @@ def grasp_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
     """
     _, clearance, width, alignment = fit_with_contacts(pt, obs, R, t, config, gripper)
     return clearance, width, alignment
-
-
-# The names plan/matching.py imports (to go once it imports the public ones above).
-_fit, _observation_args, _views = fit_with_contacts, observation_args, view_array
