@@ -11,8 +11,8 @@ returns ``GraspCandidate``s ranked by how well a template fits there:
    observed side. Each is pre-scored on tabulated distance fields
    (``scoring.prescore``); those whose gripper would sit in the observed
    surface or the table go last.
-2. Refine the best with truncated symmetric ICP (``refinement``), score them
-   exactly (``scoring.score_pose``) and polish the best by small turns about
+2. Refine the best with truncated symmetric ICP (``kernels.matching.refine_templates``),
+   score them exactly (``scoring.score_pose``) and polish the best by small turns about
    z_G and slides toward the centroid.
 3. Rank by cost plus small preferences: near the observed centroid (across
    the approach), clearance beside the open fingers, pads closing square onto

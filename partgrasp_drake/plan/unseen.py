@@ -5,7 +5,7 @@ that surface is wide. ``unseen_points`` lays points in that shadow (for the
 collision filter, the planner's centre-of-mass estimate and the edge-pinch
 generator); ``estimated_view_point`` and ``guess_view_point`` say where the
 camera most likely stood when nobody says (blind planning). Compiled loops:
-``_plan_kernels``.
+``plan.kernels``.
 """
 
 from __future__ import annotations

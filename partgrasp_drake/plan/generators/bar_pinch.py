@@ -12,7 +12,7 @@ it is a candidate when it fits the stroke with ``bar_finger_clearance`` per
 side, the finger's slot beside it on both sides is lower than the tips, and the
 feature continues past the finger on both sides (a bar, not a corner); the narrowest
 crossing at each place is kept. The profiles and their runs are compiled loops
-(``_plan_kernels``: ``spread_max``, ``bar_runs``); the collision filter checks every
+(``plan.kernels``: ``spread_max``, ``bar_runs``); the collision filter checks every
 candidate in 3-D afterwards.
 """
 
