@@ -207,17 +207,18 @@ def fit_with_contacts(pt: PreparedTemplate, obs: ObservedCloud, R, t, config,
 def _template_args(pt: PreparedTemplate, T: float, gripper: GripperModel):
     """What ``fit_pose`` and ``refine_icp`` take of a template, computed once per template
     (and gripper): ROI, point grid, ICP subsample, scale; the gripper's boxes."""
-    memo = pt.__dict__.setdefault("_kernel_args", {})
-    key = (T, id(gripper))
-    hit = memo.get(key)
-    if hit is None or hit[0] is not gripper:
+    def make():
         # The template side is estimated on its ICP subsample, scaled to all its points.
         scale = len(pt.template.points) / len(pt.icp_points)
         tpre = (np.asarray(pt.roi.center, float), np.asarray(pt.roi.half_extents, float),
                 *pt.point_grid(T).args(), pt.icp_points, pt.icp_normals, float(scale))
         tpost = (_gripper_boxes(gripper, pt.template.width), _gripper_scalars(gripper),
                  gripper.clip_width(pt.template.width))
-        hit = memo[key] = (gripper, tpre, tpost)
+        return gripper, tpre, tpost
+
+    # Keyed by the gripper's identity: the value keeps the gripper alive, so that no other
+    # gripper takes its id while the memo lives.
+    hit = pt.memo(("kernel_args", T, id(gripper)), make)
     return hit[1], hit[2]
 
 

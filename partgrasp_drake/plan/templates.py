@@ -104,11 +104,19 @@ class PreparedTemplate:
         self.icp_points = np.ascontiguousarray(self.icp_points, float)
         self.icp_normals = np.ascontiguousarray(self.icp_normals, float)
         self._grids = {}
+        self._memo = {}
         # Farthest ROI corner from the anchor. (The pre-score sees collisions with the
         # gripper only inside this reach; the exact score and the filter see all.)
         signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
         pts = np.asarray(self.roi.center) + signs * np.asarray(self.roi.half_extents)
         self.reach = float(np.max(np.linalg.norm(pts - self.anchor, axis=1)))
+
+    def memo(self, key, make):
+        """``make()`` computed once per ``key`` for this template (what the kernels take of
+        it, per scale and gripper: ``scoring``)."""
+        if key not in self._memo:
+            self._memo[key] = make()
+        return self._memo[key]
 
     def point_grid(self, radius: float) -> PointGrid:
         """All template points in a ``PointGrid`` (exact neighbours within ``radius``), built

@@ -98,21 +98,21 @@ class TrialResult:
     snapshot_cloud: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def to_dict(self) -> dict:
-        return {f.name: _jsonable(getattr(self, f.name)) for f in fields(self)
+        return {f.name: jsonable(getattr(self, f.name)) for f in fields(self)
                 if f.name != "snapshot_cloud"}
 
 
-def _jsonable(v):
+def jsonable(v):
     if isinstance(v, np.ndarray):
-        return _jsonable(v.tolist())
+        return jsonable(v.tolist())
     if isinstance(v, (np.floating, np.integer, np.bool_)):
-        return _jsonable(v.item())
+        return jsonable(v.item())
     if isinstance(v, float) and not math.isfinite(v):
         return None
     if isinstance(v, dict):
-        return {k: _jsonable(x) for k, x in v.items()}
+        return {k: jsonable(x) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
-        return [_jsonable(x) for x in v]
+        return [jsonable(x) for x in v]
     return v
 
 

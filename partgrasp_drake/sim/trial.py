@@ -7,7 +7,6 @@ once and resets its Context per trial.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -17,7 +16,7 @@ import numpy as np
 from .._io import write_text_atomic
 from ..world.schedule import phase_name
 from .judge import (FAILURE_REASONS, TrialCriteria, TrialResult,  # noqa: F401 (exported)
-                    _first_touch, _jsonable, judge)
+                    jsonable, judge)
 
 log = logging.getLogger(__name__)
 
@@ -258,7 +257,7 @@ def plan_record(source, root_context) -> dict:
     out = {}
     if source.HasOutputPort("status"):
         status = source.GetOutputPort("status").Eval(context)
-        out = dict(status.to_dict()) if hasattr(status, "to_dict") else {"code": _jsonable(
+        out = dict(status.to_dict()) if hasattr(status, "to_dict") else {"code": jsonable(
             status if isinstance(status, (str, int, float, bool)) else str(status))}
     if source.HasOutputPort("grasp_candidates"):
         candidates = list(source.GetOutputPort("grasp_candidates").Eval(context))

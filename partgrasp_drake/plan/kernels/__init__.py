@@ -40,7 +40,7 @@ from pathlib import Path
 
 
 #: The kernel modules, stamped together (``_drop_stale_caches``).
-_PARTS = ("cloud", "filter", "generators", "grid", "matching", "observation", "scoring",
+_PARTS = ("cloud", "filter", "fit", "generators", "grid", "matching", "observation", "scoring",
           "voxels")
 
 
@@ -73,6 +73,7 @@ _drop_stale_caches()
 
 import partgrasp_drake.plan.kernels.cloud as _C  # noqa: E402
 import partgrasp_drake.plan.kernels.filter as _F  # noqa: E402
+import partgrasp_drake.plan.kernels.fit as _Fit  # noqa: E402
 import partgrasp_drake.plan.kernels.generators as _Gen  # noqa: E402
 import partgrasp_drake.plan.kernels.grid as _G  # noqa: E402
 import partgrasp_drake.plan.kernels.matching as _M  # noqa: E402
@@ -92,8 +93,8 @@ neighbourhood_covariances, shadow_depths = _C.neighbourhood_covariances, _C.shad
 truncated_edt, farthest_points, shift_seeds = _C.truncated_edt, _C.farthest_points, _C.shift_seeds
 # Scoring.
 sorted_neighbourhoods, prescore = _S.sorted_neighbourhoods, _S.prescore
-prescore_visible_all, collision_free, fit_pose = (_S.prescore_visible_all, _S.collision_free,
-                                                  _S.fit_pose)
+prescore_visible_all, collision_free = _S.prescore_visible_all, _S.collision_free
+fit_pose = _Fit.fit_pose
 # Many templates at once, ICP.
 prescore_templates, fit_templates = _M.prescore_templates, _M.fit_templates
 refine_templates, refine_icp = _M.refine_templates, _M.refine_icp

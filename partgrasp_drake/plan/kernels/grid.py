@@ -87,39 +87,49 @@ def build_grid(p, cell, max_cells, cap):
     for s in range(n):
         for a in range(3):
             sp[s, a] = p[order[s], a]
-    emin = np.zeros(ncell if cap > 0 else 1, np.int16)
-    if cap > 0:
-        # Chebyshev distance transform, one axis at a time: g = min_d max(|d|, f(x + d)).
-        for c in range(ncell):
-            emin[c] = 0 if starts[c + 1] > starts[c] else cap
-        tmp = np.empty(max(dims[0], max(dims[1], dims[2])), np.int16)
-        nx, ny, nz = dims[0], dims[1], dims[2]
-        for ax in range(3):
-            L = dims[ax]
-            if L == 1:
-                continue
-            st = ny * nz if ax == 0 else (nz if ax == 1 else 1)
-            # the lines along ax: every cell whose ax coordinate is 0
-            na = 1 if ax == 0 else nx
-            nb_ = 1 if ax == 1 else ny
-            nc = 1 if ax == 2 else nz
-            for a in range(na):
-                for b in range(nb_):
-                    for cc in range(nc):
-                        base = (a * ny + b) * nz + cc
-                        for x in range(L):
-                            tmp[x] = emin[base + x * st]
-                        for x in range(L):
-                            g = np.int64(tmp[x])
-                            d = 1
-                            while d < g:
-                                if x - d >= 0 and tmp[x - d] < g:
-                                    g = max(d, np.int64(tmp[x - d]))
-                                if x + d < L and tmp[x + d] < g:
-                                    g = max(d, np.int64(tmp[x + d]))
-                                d += 1
-                            emin[base + x * st] = g
+    emin = _empty_cell_distances(starts, dims, cap)
     return sp, lo, cell, dims, starts, order, emin
+
+
+@njit(**JIT)
+def _empty_cell_distances(starts, dims, cap):
+    """``build_grid``'s ``emin``: per cell the Chebyshev distance, in cells, to the nearest
+    occupied cell, capped at ``cap`` (cap 0: not computed, one zero)."""
+    ncell = dims[0] * dims[1] * dims[2]
+    emin = np.zeros(ncell if cap > 0 else 1, np.int16)
+    if cap <= 0:
+        return emin
+    # Chebyshev distance transform, one axis at a time: g = min_d max(|d|, f(x + d)).
+    for c in range(ncell):
+        emin[c] = 0 if starts[c + 1] > starts[c] else cap
+    tmp = np.empty(max(dims[0], max(dims[1], dims[2])), np.int16)
+    nx, ny, nz = dims[0], dims[1], dims[2]
+    for ax in range(3):
+        L = dims[ax]
+        if L == 1:
+            continue
+        st = ny * nz if ax == 0 else (nz if ax == 1 else 1)
+        # the lines along ax: every cell whose ax coordinate is 0
+        na = 1 if ax == 0 else nx
+        nb_ = 1 if ax == 1 else ny
+        nc = 1 if ax == 2 else nz
+        for a in range(na):
+            for b in range(nb_):
+                for cc in range(nc):
+                    base = (a * ny + b) * nz + cc
+                    for x in range(L):
+                        tmp[x] = emin[base + x * st]
+                    for x in range(L):
+                        g = np.int64(tmp[x])
+                        d = 1
+                        while d < g:
+                            if x - d >= 0 and tmp[x - d] < g:
+                                g = max(d, np.int64(tmp[x - d]))
+                            if x + d < L and tmp[x + d] < g:
+                                g = max(d, np.int64(tmp[x + d]))
+                            d += 1
+                        emin[base + x * st] = g
+    return emin
 
 
 @njit(inline='always')

@@ -11,6 +11,7 @@ import numpy as np
 from numba import njit
 
 import partgrasp_drake.plan.kernels.grid as G
+import partgrasp_drake.plan.kernels.fit as F
 import partgrasp_drake.plan.kernels.scoring as S
 
 JIT = G.JIT
@@ -96,7 +97,7 @@ def fit_templates(bank, tis, Rs, ts, obs, views, og_sp, og_lo, og_cell, og_dims,
         tg = _template_grid(bank, t)
         P = bank[26][bank[28][t]:bank[28][t + 1]]
         N = bank[27][bank[28][t]:bank[28][t + 1]]
-        fit[b], n_o[b], n_v[b], clear[b], width[b], align[b] = S.fit_pose(
+        fit[b], n_o[b], n_v[b], clear[b], width[b], align[b] = F.fit_pose(
             obs, Rs[b], ts[b], bank[4][t, :3], bank[4][t, 3:], tg[0], tg[1], tg[2], tg[3],
             tg[4], tg[5], tg[6], tg[7], P, N, bank[14][t], views, og_sp, og_lo, og_cell,
             og_dims, og_starts, og_order, og_emin, og_dlow, T, cw, bank[10][t], bank[29],
