@@ -175,3 +175,11 @@ def test_the_paper_preset_is_the_fit_and_the_collision_filter_alone(can_cloud):
 def test_an_unknown_preset_is_refused_naming_the_presets():
     with pytest.raises(ConfigError, match="preset: expected one of"):
         preset_config("fast")
+
+
+@pytest.mark.parametrize("args, kwargs, named", [
+    ((3.0,), {}, "dictionary"), ((PlannerConfig(),), {}, "dictionary"),
+    ((None, {"table_z": 0.0}), {}, "config"), ((None, None), {"stages": [object()]}, "stages")])
+def test_the_planner_names_an_argument_it_cannot_take(args, kwargs, named):
+    with pytest.raises(TypeError, match=f"GraspPlanner: {named}: expected"):
+        GraspPlanner(*args, **kwargs)

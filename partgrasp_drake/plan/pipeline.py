@@ -86,6 +86,7 @@ class GraspPlanner:
 
     def __init__(self, dictionary=None, config: PlannerConfig | None = None, *,
                  stages=None):
+        _check_arguments(dictionary, config, stages)
         self.config = config or PlannerConfig()
         self.config.validate()
         c = self.config
@@ -167,6 +168,21 @@ class GraspPlanner:
                 break
         return state.but(results=tuple(results), stages=records,
                          accepted=results[-1].accepted if len(results) == 1 else ())
+
+
+def _check_arguments(dictionary, config, stages) -> None:
+    """A ``TypeError`` naming the argument that is not what ``GraspPlanner`` takes."""
+    if dictionary is not None and not isinstance(dictionary, PartDictionary):
+        raise TypeError(f"GraspPlanner: dictionary: expected a PartDictionary or None (the "
+                        f"default), got {type(dictionary).__name__}")
+    if config is not None and not isinstance(config, PlannerConfig):
+        raise TypeError(f"GraspPlanner: config: expected a PlannerConfig or None, got "
+                        f"{type(config).__name__} (a mapping: planner_config_from_mapping)")
+    for s in stages or ():
+        if not (callable(getattr(s, "run", None)) and isinstance(getattr(s, "name", None), str)
+                and getattr(s, "scope", None) in ("scene", "object")):
+            raise TypeError(f"GraspPlanner: stages: expected stages (a name, a scope 'scene' "
+                            f"or 'object' and run(state)), got {s!r}")
 
 
 def _timed(stage, state: PlanState) -> PlanState:
