@@ -98,3 +98,19 @@ def write_yaml(tmp_path):
         return path
 
     return write
+
+
+#: Fields of trial records and results that measure time, not what happened.
+TIMINGS = {"planning_ms", "sim_wall_s", "wall_time", "build_time", "ms"}
+
+
+def without_timings(value):
+    """``value`` (a record: nested dicts and lists) without its timing fields (``TIMINGS``
+    and any key ending in ``_ms``, the planner's stage times included)."""
+    if isinstance(value, dict):
+        return {k: without_timings(v) for k, v in value.items()
+                if k not in TIMINGS and not k.endswith("_ms")}
+    if isinstance(value, list):
+        return [without_timings(v) for v in value]
+    return value
+

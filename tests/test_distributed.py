@@ -7,6 +7,8 @@ distributed = pytest.importorskip("distributed")
 from partgrasp_drake.learn.learning import learn_dictionary  # noqa: E402
 from partgrasp_drake.sim.evaluate import evaluate  # noqa: E402
 
+from conftest import without_timings  # noqa: E402
+
 #: Fields of a trial record that measure time, not what happened.
 TIMES = {"planning_ms", "sim_wall_s"}
 
@@ -41,7 +43,7 @@ def test_evaluate_on_a_cluster_gives_the_same_trials(cluster, poc_learner, tmp_p
     from partgrasp_drake.sim.results import read_records
 
     def strip(r):
-        return {k: v for k, v in r.items() if k not in TIMES}
+        return without_timings({k: v for k, v in r.items() if k not in TIMES})
 
     a = sorted(map(strip, read_records(tmp_path / "local.jsonl")), key=lambda r: r["object"])
     b = sorted(map(strip, read_records(tmp_path / "dask.jsonl")), key=lambda r: r["object"])

@@ -13,7 +13,7 @@ import yaml
 
 from partgrasp_drake.sim.results import read_records
 
-from conftest import POC_DEMOS
+from conftest import POC_DEMOS, without_timings
 
 #: Fields that measure time, not what happened.
 TIMES = {"planning_ms", "sim_wall_s", "run"}
@@ -41,7 +41,8 @@ def _kill_after_first_record(cmd, records, timeout=240):
 
 
 def _strip(records, key):
-    return sorted(({k: v for k, v in r.items() if k not in TIMES} for r in records), key=key)
+    return sorted((without_timings({k: v for k, v in r.items() if k not in TIMES})
+                   for r in records), key=key)
 
 
 @pytest.mark.sim

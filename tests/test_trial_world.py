@@ -10,19 +10,18 @@ from partgrasp_drake.sim.trial import TrialWorld, run_trial, world_key
 from partgrasp_drake.systems.scene import SceneConfig
 from partgrasp_drake.world.transforms import make_pose
 
+from conftest import without_timings
+
 POC = "package://partgrasp_drake/objects/poc/"
 SIDE = make_pose((0, 0, 0), rpy=np.radians([90.0, 0.0, 90.0]))
-TIMING = {"wall_time", "build_time"}
+TIMING = {"wall_time", "build_time"}  # not in to_dict when absent: popped first
 
 
 def _same(a, b):
     da, db = a.to_dict(), b.to_dict()
     for k in TIMING:
         da.pop(k), db.pop(k)
-    for d in (da, db):
-        if d["plan"]:
-            d["plan"] = {k: v for k, v in d["plan"].items() if not k.endswith("_ms")}
-    assert da == db
+    assert without_timings(da) == without_timings(db)
 
 
 def _config(x, y, yaw):
