@@ -69,13 +69,14 @@ def test_summary_per_object_and_group():
     rows = ([{"object": "a", "group": "easy", "trial": i, "success": True, "planning_ms": 10.0,
               "failure_reason": None} for i in range(4)]
             + [{"object": "b", "group": "hard", "trial": i, "success": i == 0,
-                "planning_ms": 30.0, "failure_reason": None if i == 0 else "missed"}
-               for i in range(4)])
+                "planning_ms": 30.0, "failure_reason": None if i == 0 else "missed",
+                "pushed_before_close": i < 2} for i in range(4)])
     s = summarize(rows, "part")
     assert (s["trials"], s["successes"], s["success_rate"]) == (8, 5, 5 / 8)
     assert s["planning_ms_median"] == 20.0
     assert s["per_object"]["b"]["failures"] == {"missed": 3}
     assert s["per_group"]["easy"]["success_rate"] == 1.0
     assert s["per_group"]["hard"]["successes"] == 1
+    assert (s["pushed"], s["per_group"]["hard"]["pushed_share"]) == (2, 0.5)
     text = format_summary(s)
-    assert "[hard]" in text and "ALL" in text and "5/8" in text
+    assert "[hard]" in text and "ALL" in text and "5/8" in text and "pushed" in text

@@ -210,11 +210,7 @@ def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False, closed_wi
     # Fingertips jammed at full opening (on a rim) and raised the body: not a grasp.
     (_timeline(closed_width=0.088), "jammed"),
     ([_sample(0, Phase.WAIT), _sample(0.09, Phase.WAIT, x=0.03)], "object_unstable"),
-    # A push on the way in is the gripper's doing even if no sample caught the contact.
-    ([_sample(0, Phase.WAIT), _sample(1, Phase.TO_PREGRASP, x=0.03)], "collision_on_approach"),
     ([_sample(0, Phase.WAIT), _sample(1, Phase.APPROACH, table=True)], "collision_with_table"),
-    ([_sample(0, Phase.WAIT), _sample(1, Phase.APPROACH, pads=(True, False)),
-      _sample(1.1, Phase.APPROACH, x=0.02, pads=(True, False))], "collision_on_approach"),
     ([_sample(0, Phase.WAIT), _sample(1, Phase.CLOSE, pads=(True, False), width=0.0)], "missed"),
     ([_sample(0, Phase.WAIT), _sample(1, Phase.ABORTED)], "no_grasp"),
 ])
@@ -226,8 +222,30 @@ def test_judge(samples, reason):
     assert reason is None or reason in FAILURE_REASONS
 
 
+@pytest.mark.parametrize("samples", [
+    # A push on the way in is the gripper's doing even if no sample caught the contact.
+    [_sample(0, Phase.WAIT), _sample(1, Phase.TO_PREGRASP, x=0.03)],
+    [_sample(0, Phase.WAIT), _sample(1, Phase.APPROACH, pads=(True, False)),
+     _sample(1.1, Phase.APPROACH, x=0.02, pads=(True, False))]])
+def test_the_strict_protocol_fails_a_push_before_closing(samples):
+    v = judge(samples, make_pose((0, 0, 0.05)), TrialCriteria(push_fails=True))
+    assert v.failure_reason == "collision_on_approach" and v.pushed_before_close
+    assert judge(samples, make_pose((0, 0, 0.05)), TrialCriteria()).failure_reason \
+        != "collision_on_approach"
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_a_push_before_closing_is_recorded_and_the_trial_goes_on(hold):
+    s = _timeline(drop_at_end=not hold)
+    s[2] = _sample(1.0, Phase.APPROACH, x=0.02, pads=(True, False), width=0.09)
+    v = judge(s, make_pose((0, 0, 0.05)), TrialCriteria())
+    assert v.pushed_before_close and v.push_distance == pytest.approx(0.02)
+    assert v.success == hold and v.failure_reason == (None if hold else "dropped")
+    assert json.loads(json.dumps(v.to_dict()))["pushed_before_close"] is True
+
+
 def test_judge_tolerates_a_touch_that_does_not_push():
     s = _timeline()
     s[2] = _sample(1.0, Phase.APPROACH, x=0.002, pads=(True, False), width=0.09)
     v = judge(s, make_pose((0, 0, 0.05)), TrialCriteria())
-    assert v.success and v.touched_object_before_close
+    assert v.success and v.touched_object_before_close and not v.pushed_before_close

@@ -12,9 +12,8 @@ both fingers) at every monitor sample of the 1 s hold. Otherwise
 ``object_unstable``        the object moved by itself (> ``unstable_distance``) before the
                            grasp was latched: it does not rest stably where it was put
 ``collision_with_table``   the gripper touched the table before closing (on the way in)
-``collision_on_approach``  the object was pushed before closing, by more than
-                           ``approach_distance`` / ``approach_angle_deg`` from where it
-                           rested (only the gripper moves then)
+``collision_on_approach``  only with ``TrialCriteria.push_fails``: the object was pushed
+                           before closing (see below)
 ``missed``                 when closing ended, the object was not between the pads
 ``jammed``                 both fingers touch the object but closed by less than
                            ``min_closure`` from their opening: not held between the pads
@@ -23,9 +22,14 @@ both fingers) at every monitor sample of the 1 s hold. Otherwise
                            ``min_lift`` or lost contact with a finger during the hold
 =========================  ==============================================================
 
-A touch of the object before closing that does not move it is recorded
-(``touched_object_before_close``) but is not a failure. The lift height is
-measured from where the object rested when the grasp was latched.
+A push before closing -- the object moved by more than ``approach_distance`` or
+``approach_angle_deg`` from where it rested, while only the gripper moves -- is recorded
+(``pushed_before_close``, with the largest ``push_distance`` and ``push_angle_deg``) and the
+trial goes on: success is lifted and held, as grasping benchmarks count it (VGN, GIGA),
+whatever the approach did. ``TrialCriteria(push_fails=True)`` is the stricter protocol that
+fails the trial there (``collision_on_approach``). A touch that does not move the object is
+recorded too (``touched_object_before_close``). The lift height is measured from where the
+object rested when the grasp was latched.
 """
 
 
@@ -48,8 +52,13 @@ class TrialCriteria:
     """Thresholds used to judge a trial (metres, degrees)."""
 
     min_lift: float = 0.10
+    #: A push before closing: the object moved more than this (m) or turned more than this
+    #: (degrees) from where it rested.
     approach_distance: float = 0.005
     approach_angle_deg: float = 5.0
+    #: A push before closing fails the trial (``collision_on_approach``) instead of being
+    #: recorded while the trial goes on.
+    push_fails: bool = False
     unstable_distance: float = 0.01
     #: The fingers must close at least this much (sum of both, from their opening before
     #: the close) for a grasp: fingertips jammed on a rim at full opening can raise a
@@ -81,6 +90,11 @@ class TrialResult:
     object_displacement_before_close: float = 0.0
     #: ... and its rotation then (degrees).
     object_rotation_before_close_deg: float = 0.0
+    #: The gripper pushed the object before closing (see the module doc), by at most this
+    #: far (m) and this much (degrees) from where it rested.
+    pushed_before_close: bool = False
+    push_distance: float = 0.0
+    push_angle_deg: float = 0.0
     #: Where the gripper first touched the object: ``{"t", "phase", "by"`` (left, right,
     #: palm or several joined by +), ``"p_W"``, ``"p_O"`` (in the object's rest frame)}``;
     #: None if it never did.
@@ -139,10 +153,16 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
               if Phase.TO_SAFE_HEIGHT <= s.phase < Phase.CLOSE or s.phase == Phase.ABORTED]
     touched = any(s.gripper_touches_object for s in before)
     disp, turn = moved(before[-1], X_WO_rest) if before else (0.0, 0.0)
+    pushes = [moved(s, X_WO_rest) for s in before]
+    push_d = max((d for d, _ in pushes), default=0.0)
+    push_a = max((a for _, a in pushes), default=0.0)
     base = dict(lift_height=0.0, held_through_hold=False, slip_distance=0.0, slip_angle_deg=0.0,
                 phase_reached=reached, finger_width_after_close=None,
                 touched_object_before_close=touched, object_displacement_before_close=disp,
                 object_rotation_before_close_deg=turn,
+                pushed_before_close=bool(push_d > criteria.approach_distance
+                                         or push_a > criteria.approach_angle_deg),
+                push_distance=push_d, push_angle_deg=push_a,
                 first_touch=_first_touch(samples, X_WO_rest))
 
     def fail(reason, message, **kw):
@@ -164,7 +184,8 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
         if s.gripper_touches_table:
             return fail("collision_with_table",
                         f"the gripper hit the table at t = {s.t:.2f} s ({phase_name(s.phase)})")
-        if d > criteria.approach_distance or a > criteria.approach_angle_deg:
+        if criteria.push_fails and (d > criteria.approach_distance
+                                    or a > criteria.approach_angle_deg):
             return fail("collision_on_approach",
                         f"the gripper pushed the object {d * 100:.1f} cm / {a:.0f} deg before "
                         f"closing (t = {s.t:.2f} s, {phase_name(s.phase)})")

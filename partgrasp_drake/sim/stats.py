@@ -27,8 +27,10 @@ def _stats(rows) -> dict:
     for r in rows:
         if not r["success"]:
             reasons[r["failure_reason"]] = reasons.get(r["failure_reason"], 0) + 1
+    # Pushed before closing (the trial went on; see sim.judge): reported beside the rate.
+    pushed = sum(1 for r in rows if r.get("pushed_before_close"))
     return {"trials": n, "successes": k, "success_rate": k / n if n else 0.0,
-            "wilson_95": [lo, hi],
+            "wilson_95": [lo, hi], "pushed": pushed, "pushed_share": pushed / n if n else 0.0,
             "planning_ms_median": float(np.median(ms)) if ms else None,
             "planning_ms_mean": float(np.mean(ms)) if ms else None,
             "failures": reasons}
@@ -45,13 +47,15 @@ def summarize(rows, planner: str | None = None) -> dict:
 
 
 def format_summary(summary) -> str:
-    rows = [("object", "group", "success", "rate", "95% interval", "plan ms (median)")]
+    rows = [("object", "group", "success", "rate", "95% interval", "pushed",
+             "plan ms (median)")]
 
     def line(name, group, s):
         lo, hi = s["wilson_95"]
         ms = "-" if s["planning_ms_median"] is None else f"{s['planning_ms_median']:.0f}"
         rows.append((name, group, f"{s['successes']}/{s['trials']}",
-                     f"{100 * s['success_rate']:.0f}%", f"[{100 * lo:.0f}, {100 * hi:.0f}]", ms))
+                     f"{100 * s['success_rate']:.0f}%", f"[{100 * lo:.0f}, {100 * hi:.0f}]",
+                     f"{s.get('pushed', 0)}", ms))
 
     obj_group = summary.get("_object_groups", {})
     for name, s in summary["per_object"].items():
