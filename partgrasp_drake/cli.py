@@ -120,6 +120,10 @@ def _sqrt_sigma(sigma: float) -> str:
 def _cmd_learn(args) -> int:
     from .learn.learning import learn_dictionary
 
+    if args.figures:  # -o is checked by learn_dictionary, before any learning too
+        from .sim.results import check_output_dir
+
+        check_output_dir(args.figures)
     learner, figures = learn_dictionary(args.demos, args.output, _parse_clusters(args.clusters),
                                         args.figures, args.seed, args.rois, args.spacing,
                                         args.distance, show_progress=not args.no_progress,
@@ -216,6 +220,14 @@ def _simulate_grasp(args, config) -> dict:
 def _cmd_simulate(args) -> int:
     from .sim.trial import run_trial
 
+    if args.record:  # written after the trial: checked before it
+        from ._io import check_output_path
+        from .sim.results import check_distinct
+
+        check_output_path(args.record)
+        check_distinct({"--record": args.record}, {"--object": args.object,
+                                                   "--config": args.config,
+                                                   "--dictionary": args.dictionary})
     config = _simulate_config(args)
     grasp = _simulate_grasp(args, config)
     meshcat = None

@@ -95,8 +95,12 @@ def _add_evaluate_clutter(sub):
 
 def _cmd_evaluate_clutter(args) -> int:
     from .sim.clutter_eval import evaluate_clutter, format_clutter_summary
-    from .sim.evaluate import Protocol
+    from .sim.evaluate import Protocol, check_evaluation_outputs
 
+    # Every output path, before any scene is drawn (evaluate_clutter writes them at the end
+    # of each scene and of the run).
+    check_evaluation_outputs(args.output, args.summary_json, args.resume, args.objects,
+                             args.dictionary)
     protocol = Protocol(camera=args.camera, pad_friction=args.pad_friction)
     summary = evaluate_clutter(args.objects, args.layout, args.scenes, args.objects_per_scene,
                                args.seed, args.method, args.dictionary, args.output,
@@ -132,12 +136,18 @@ def _add_demo(sub):
     p.set_defaults(func=_cmd_demo)
 
 
+#: What ``demo --clutter`` writes into its output folder.
+CLUTTER_DEMO_FILES = ("clutter.html", "clutter.json")
+
+
 def _cmd_demo(args) -> int:
     from .sim.demo import run_demo
 
     if args.clutter:
         from .sim.clutter_demo import run_clutter_demo
+        from .sim.results import check_output_dir
 
+        check_output_dir(args.output, CLUTTER_DEMO_FILES)  # before the scene is run
         print(run_clutter_demo(Path(args.output), args.objects, args.layout, seed=args.seed,
                                dictionary_path=args.dictionary))
         return 0

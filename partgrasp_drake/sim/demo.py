@@ -33,6 +33,22 @@ def poc_demos_path() -> Path:
     raise FileNotFoundError("the proof-of-concept demos.yaml is missing from this installation")
 
 
+#: What ``run_demo`` writes into its output folder: files, and the figures' folder.
+DEMO_FILES = ("dictionary.npz", "trial.json", "trial.html", "fig10_grasp_on_cloud.png")
+DEMO_DIRS = ("figures",)
+
+
+def check_demo_output(output, dictionary_path=None) -> Path:
+    """Refuses, before any work and with one line, an output folder ``run_demo`` cannot
+    write into (a file, under a file, read-only, one of its files a folder) or one whose
+    ``dictionary.npz`` is the ``--dictionary`` to grasp with."""
+    from .results import check_distinct, check_output_dir
+
+    output = check_output_dir(output, DEMO_FILES, DEMO_DIRS)
+    check_distinct({"--output": output / "dictionary.npz"}, {"--dictionary": dictionary_path})
+    return output
+
+
 def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
              dictionary_path=None) -> str:
     from ..learn.dictionary import PartDictionary
@@ -40,19 +56,23 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
     from ..learn.learning import learn_dictionary
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
+    from ..world.objects import load_object
     from ..world.transforms import transform_points
     from .trial import run_trial
 
-    output = Path(output)
-    output.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
+    output = check_demo_output(output, dictionary_path)
+    # The inputs of the grasp, too, fail now rather than after the learning.
+    dictionary = (PartDictionary.load(dictionary_path) if dictionary_path
+                  else PartDictionary.default())
+    load_object(object_model)
+    output.mkdir(parents=True, exist_ok=True)
+    t_start = time.perf_counter()
     log.info("learning the proof-of-concept dictionary ...")
     learner, figures = learn_dictionary(poc_demos_path(), output / "dictionary.npz",
                                         figures=output / "figures", seed=seed)
     poc = learner.dictionary_
-    t_learn = time.perf_counter() - t0
-    dictionary = (PartDictionary.load(dictionary_path) if dictionary_path
-                  else PartDictionary.default())
+    t_learn = time.perf_counter() - t_start
 
     config = SceneConfig()
     config.object.model = object_model
@@ -108,4 +128,4 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
     return "\n".join(lines)
 
 
-__all__ = ["run_demo", "poc_demos_path"]
+__all__ = ["run_demo", "check_demo_output", "poc_demos_path"]

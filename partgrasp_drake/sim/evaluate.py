@@ -33,11 +33,13 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .._io import write_json_atomic
+from .._io import check_output_path, write_json_atomic
 from .._progress import progress
 from ..errors import ConfigError
 from ..world.object_sets import EvalObject, load_objects_file
-from .results import ResultsFile, config_sha256, file_sha256
+from .judge import TrialCriteria
+from .results import (ResultsFile, check_distinct, check_results_path, config_sha256,
+                      file_sha256, models_sha256)
 from .runner import process_cache, run_tasks
 from .stats import format_summary, summarize, wilson_interval  # noqa: F401 (re-exported)
 
@@ -205,6 +207,8 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
         "centred": best.get("centred") if best else None,
         "unseen_ignored": best.get("unseen_ignored") if best else None,
         "touched_object_before_close": result.touched_object_before_close,
+        "pushed_before_close": result.pushed_before_close,
+        "push_distance": result.push_distance, "push_angle_deg": result.push_angle_deg,
         "object_displacement_before_close": result.object_displacement_before_close,
         "object_rotation_before_close_deg": result.object_rotation_before_close_deg,
         "first_touch": result.first_touch,
@@ -220,6 +224,20 @@ def _run_task(task) -> dict:
     planner = process_cache(key, lambda: make_planner(dictionary_path, method, protocol.blind,
                                                       options, preset))
     return run_one(obj, trial, seed, method, planner, protocol=protocol)
+
+
+def check_evaluation_outputs(output, summary_json, resume: bool, objects_path=None,
+                             dictionary_path=None) -> None:
+    """Refuses, before any work and with one line, a results file (``--output``) or a
+    summary (``--summary-json``) that cannot be written (a directory, under a regular
+    file, in a read-only folder; an existing results file without ``resume``) or that
+    is an input (``--objects``, ``--dictionary``) or the other output."""
+    check_distinct({"--output": output, "--summary-json": summary_json},
+                   {"--objects": objects_path, "--dictionary": dictionary_path})
+    if output:
+        check_results_path(output, resume)
+    if summary_json:
+        check_output_path(summary_json)
 
 
 def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: int = 0,
@@ -242,11 +260,15 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
         raise ConfigError(f"--trials-per-object: expected >= 1, got {trials_per_object}")
     if workers < 1:
         raise ConfigError(f"--workers: expected >= 1, got {workers}")
+    check_evaluation_outputs(output, summary_json, resume, objects_path, dictionary_path)
     protocol.validate()
     objects = load_objects_file(objects_path)
     run = {"command": "evaluate", "seed": seed, "planner": planner,
            "trials_per_object": trials_per_object, "objects_sha256": file_sha256(objects_path),
-           "protocol": {k: v for k, v in asdict(protocol).items()}}
+           "models_sha256": models_sha256(objects),
+           "protocol": {k: v for k, v in asdict(protocol).items()},
+           # How trials are judged: a results file is resumed only under the same verdicts.
+           "criteria": asdict(TrialCriteria())}
     from ..plan.config import preset_config
     base = preset_config(preset)  # an unknown preset fails now
     if preset != "default":  # so that results files made before presets still resume
@@ -294,5 +316,6 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     return summary
 
 
-__all__ = ["evaluate", "Protocol", "run_one", "trial_seed", "trial_placement", "random_camera",
+__all__ = ["evaluate", "check_evaluation_outputs", "Protocol", "run_one", "trial_seed",
+           "trial_placement", "random_camera",
            "make_planner", "format_summary", "summarize", "wilson_interval"]

@@ -27,7 +27,8 @@ from ..learn.demos import Demonstrations, dump_demos, load_demos
 from ..errors import ConfigError
 from ..learn.parts import load_roi_config
 from ..world.transforms import make_pose
-from .results import ResultsFile, file_sha256
+from .results import (ResultsFile, check_distinct, check_results_path, file_sha256,
+                      models_sha256)
 from .runner import run_tasks
 
 log = logging.getLogger(__name__)
@@ -82,11 +83,17 @@ def validate_demos(demos_path, output, trials: int = 1, workers: int = 1,
     if workers < 1:
         raise ConfigError(f"--workers: expected >= 1, got {workers}")
     output = Path(output)
+    results = Path(results) if results else output.with_name(output.name + ".trials.jsonl")
+    # The kept demonstrations replace neither the input nor the trial records.
+    check_distinct({"-o": output, "the trial records": results}, {"DEMOS": demos_path})
     check_output_path(output)
+    check_results_path(results, resume)
     demos = load_demos(demos_path)
     rois = load_roi_config()
-    results = Path(results) if results else output.with_name(output.name + ".trials.jsonl")
+    used = {name: path for name, path in demos.objects.items()
+            if any(g.object == name for g in demos.grasps)}
     run = {"command": "validate-demos", "demos_sha256": file_sha256(demos_path),
+           "models_sha256": models_sha256(used),
            "trials": trials, "seed": seed, "noise": [noise.position_sigma,
                                                      noise.angle_sigma_deg]}
     tasks = []

@@ -5,7 +5,8 @@ in a ``LeafSystem`` whose plan is a cache entry of its context.
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
+from collections.abc import Mapping
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -71,15 +72,20 @@ class PartGraspPlanner(LeafSystem):
             ``None`` (the default) is the dictionary shipped with the package,
             learned from its training library (``PartDictionary.default()``).
         config: a ``PlannerConfig`` (``planner_config_for(scene_config)`` makes
-            the one that fits a ``SceneConfig``).
+            the one that fits a ``SceneConfig``), a mapping of its fields (read by
+            ``planner_config_from_mapping``: ``{"table_z": 0.75}``), or ``None`` (the
+            defaults).
+
+    Raises:
+        TypeError: ``dictionary`` or ``config`` of another type (naming the argument).
+        PartGraspError: a dictionary file that cannot be read, a config's bad field.
     """
 
     def __init__(self, dictionary=None, config: PlannerConfig | None = None, *,
                  _planner: GraspPlanner | None = None):
         super().__init__()
         if _planner is None:
-            if isinstance(dictionary, (str, Path)):
-                dictionary = PartDictionary.load(dictionary)
+            dictionary, config = _checked_arguments(dictionary, config)
             _planner = GraspPlanner(dictionary, config)
         self._planner = _planner
         self._cloud = self.DeclareAbstractInputPort("point_cloud",
@@ -149,6 +155,31 @@ class PartGraspPlanner(LeafSystem):
     def _calc_status(self, context, output):
         status = self._plan.Eval(context)[1]
         output.set_value(status if status is not None else PlannerStatus(NO_GRASP, "not planned"))
+
+
+def _describe(value) -> str:
+    text = repr(value)
+    return f"{type(value).__name__} {text if len(text) <= 60 else text[:57] + '...'}"
+
+
+def _checked_arguments(dictionary, config):
+    """``PartGraspPlanner``'s ``dictionary`` and ``config`` as ``GraspPlanner`` takes them
+    (a loaded dictionary, a ``PlannerConfig``), or a ``TypeError`` naming the argument."""
+    if isinstance(dictionary, PlannerConfig):
+        raise TypeError("PartGraspPlanner: dictionary: expected a PartDictionary, the path "
+                        "of its .npz file or None, got a PlannerConfig (pass it as "
+                        "config=...)")
+    if isinstance(dictionary, (str, os.PathLike)):
+        dictionary = PartDictionary.load(dictionary)
+    elif dictionary is not None and not isinstance(dictionary, PartDictionary):
+        raise TypeError("PartGraspPlanner: dictionary: expected a PartDictionary, the path "
+                        f"of its .npz file or None, got {_describe(dictionary)}")
+    if isinstance(config, Mapping):
+        config = planner_config_from_mapping(dict(config), "config")
+    elif config is not None and not isinstance(config, PlannerConfig):
+        raise TypeError("PartGraspPlanner: config: expected a PlannerConfig, a mapping of "
+                        f"its fields or None, got {_describe(config)}")
+    return dictionary, config
 
 
 def planner_config_for(scene_config, method: str = "part", preset: str = "default",
