@@ -66,11 +66,10 @@ def phase_name(code) -> str:
 class PhaseDurations:
     """Seconds spent in each moving phase.
 
-    ``to_safe_height`` was 0.8 s: at 0.45 s the gantry's PD loops still settle above the
-    pre-grasp, and a trial simulates 3.55 s instead of 3.9 (issue 10; the novel set before
-    and after: docs/performance.md). ``to_pregrasp`` stays at 0.5 s: at 0.3 s the faster
-    descent to low pre-grasps hit the table in 3 of 66 novel-set trials. Approach, close,
-    lift and hold are unchanged.
+    ``to_safe_height`` 0.45 s: the gantry's PD loops settle above the pre-grasp before it
+    descends (a trial simulates 3.55 s). ``to_pregrasp`` 0.5 s: a faster descent to a low
+    pre-grasp overshoots into the table. Both are properties of our gantry's gains; an
+    arm's controller wants its own.
     """
 
     to_safe_height: float = 0.45
