@@ -15,7 +15,8 @@ objects' poses (those already removed are parked far away), the camera's pose
    settling again; one that fell off the table is gone, and not cleared).
 
 A scene ends when the table is clear, after 2 failures in a row, or when the
-planner returns no grasp (VGN's rule).
+planner returns no grasp (VGN's rule). A scene of one object is judged from the
+trial monitor (``build_scene`` adds the clutter monitor only with further objects).
 """
 
 from __future__ import annotations
@@ -138,14 +139,14 @@ class ClutterWorld:
 
         from .evaluate import random_camera
         from .trial import plan_record
-        from ..systems.clutter_monitor import clutter_samples
         from ..systems.perception import look_at_camera_config
 
         sc, sim = self.scene, self.simulator
         context = sim.get_mutable_context()
         context.SetTimeStateAndParametersFrom(self._defaults)
-        sc.clutter_log.FindMutableLog(context).Clear()
-        sc.monitor_log.FindMutableLog(context).Clear()
+        for logger in (sc.clutter_log, sc.monitor_log):
+            if logger is not None:  # one object: build_scene adds no clutter monitor
+                logger.FindMutableLog(context).Clear()
         pc = sc.plant.GetMyMutableContextFromRoot(context)
         bodies = [sc.plant.get_body(sc.plant.GetBodyIndices(i)[0]) for i in sc.objects]
         for k, body in enumerate(bodies):
@@ -177,7 +178,7 @@ class ClutterWorld:
         if visualizer is not None:
             self.recorded_time += context.get_time() + 0.2
         motion = sc.sequencer.latched_motion(sc.sequencer.GetMyContextFromRoot(context))
-        samples = clutter_samples(sc.clutter_log.FindLog(context), self.n)
+        samples = self.samples(context)
         plan = plan_record(sc.grasp_source, context)
         if error is not None:
             result = AttemptResult(False, "simulation_error", message=error)
@@ -188,6 +189,17 @@ class ClutterWorld:
         plan["camera_eye"] = [round(float(v), 4) for v in eye]
         plan["X_WG"] = None if motion is None or motion.aborted else np.asarray(motion.X_WG)
         return result, poses, plan
+
+    def samples(self, context) -> list:
+        """The attempt's ``ClutterSample``s: the clutter monitor's, or with one object (no
+        clutter monitor) the trial monitor's read as such."""
+        from ..systems.clutter_monitor import clutter_samples, clutter_samples_from_trial
+        from ..systems.monitor import samples_from_log
+
+        sc = self.scene
+        if sc.clutter_log is not None:
+            return clutter_samples(sc.clutter_log.FindLog(context), self.n)
+        return clutter_samples_from_trial(samples_from_log(sc.monitor_log.FindLog(context)))
 
 
 def clear_table(scene, settler, world: ClutterWorld, seed: int, scene_index: int,

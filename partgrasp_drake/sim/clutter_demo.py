@@ -25,16 +25,26 @@ def run_clutter_demo(output, objects_path=None, layout: str = "packed", k: int =
     """Clears one scene with a Meshcat recording; returns a printable summary."""
     from pydrake.geometry import Meshcat
 
+    from ..errors import ConfigError
     from ..world.object_sets import load_objects_file
     from ..systems.visualization import frame_workspace
     from .clutter_eval import PRESET, run_scene
+    from .clutter_scenes import LAYOUTS, check_objects
     from .evaluate import Protocol, make_planner
 
     t0 = time.perf_counter()
-    output = Path(output)
-    output.mkdir(parents=True, exist_ok=True)
+    if layout not in LAYOUTS:
+        raise ConfigError(f"demo --layout: expected one of {list(LAYOUTS)}, got {layout!r}")
     objects_path = objects_path or default_clutter_objects()
     objects = load_objects_file(objects_path)
+    # In the demo's own terms: it has no --objects-per-scene, it places k objects.
+    if len(objects) < k:
+        raise ConfigError(f"demo --clutter: the demo places {k} objects, but --objects "
+                          f"{objects_path} has only {len(objects)}: give a file of at least "
+                          f"{k} objects")
+    check_objects(objects, layout, str(objects_path))
+    output = Path(output)
+    output.mkdir(parents=True, exist_ok=True)
     planner = make_planner(dictionary_path, method, False, preset=PRESET)
     meshcat = Meshcat()
     frame_workspace(meshcat, 0.0, np.eye(4), distance=0.75, elevation_deg=40.0,

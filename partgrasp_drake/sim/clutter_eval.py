@@ -28,7 +28,7 @@ from .._progress import progress
 from ..errors import ConfigError
 from ..world.object_sets import load_objects_file
 from .evaluate import config_digests
-from .results import ResultsFile, file_sha256
+from .results import ResultsFile, file_sha256, models_sha256
 from .runner import process_cache, run_tasks
 from .stats import wilson_interval
 
@@ -149,7 +149,7 @@ def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: 
     """Runs the clutter evaluation; returns the summary (see the module doc)."""
     from ..learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
     from ..plan.generators import LEARNED, METHODS
-    from .clutter_scenes import LAYOUTS
+    from .clutter_scenes import LAYOUTS, check_objects
     from .evaluate import Protocol
 
     protocol = protocol or Protocol(camera="random", pad_friction=0.5)
@@ -168,6 +168,8 @@ def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: 
                           f"objects, asked for {objects_per_scene} per scene")
     run = {"command": "evaluate-clutter", "seed": seed, "layout": layout, "planner": planner,
            "objects_per_scene": objects_per_scene, "objects_sha256": file_sha256(objects_path),
+           # Any object of the file may be drawn into a scene: all their models count.
+           "models_sha256": models_sha256(objects),
            "protocol": asdict(protocol), "preset": PRESET,
            **config_digests(planner, preset=PRESET)}
     if planner in LEARNED:
@@ -175,6 +177,8 @@ def evaluate_clutter(objects_path, layout: str, scenes: int, objects_per_scene: 
         PartDictionary.load(dictionary_path)  # fail now, with a clear message
         run["dictionary_sha256"] = file_sha256(dictionary_path)
     dictionary_path = str(dictionary_path) if dictionary_path else None
+    # Before any scene: an object no draw can place, or one Drake cannot simulate.
+    check_objects(objects, layout, str(objects_path))
     sink = ResultsFile(output, run, resume) if output else None
     done = complete_scenes(sink.records) if sink else {}
     done = {s: r for s, r in done.items() if s < scenes}

@@ -52,6 +52,19 @@ def clutter_samples(log, n_objects: int) -> list[ClutterSample]:
     return out
 
 
+def clutter_samples_from_trial(samples) -> list[ClutterSample]:
+    """``ClutterSample``s of one object from a ``TrialMonitor``'s ``Sample``s
+    (``monitor.samples_from_log``). A scene of one object has no ``ClutterMonitor``
+    (``build_scene`` adds one only with further objects); the trial monitor sees the same:
+    the object's first body's origin, the left finger, right finger and palm touching any
+    of its bodies, and the gripper touching the table."""
+    return [ClutterSample(s.t, s.phase, np.asarray(s.X_WO, float)[:3, 3].reshape(1, 3).copy(),
+                          np.array([[s.left_touches_object, s.right_touches_object,
+                                     s.palm_touches_object]], bool),
+                          bool(s.gripper_touches_table))
+            for s in samples]
+
+
 class ClutterMonitor(LeafSystem):
     """Outputs the positions and gripper contacts of several objects as one vector.
 
