@@ -31,9 +31,10 @@ def build_parser() -> argparse.ArgumentParser:
         description="Learn a dictionary of grasp-predicting parts and grasp novel objects in Drake.")
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    from .cli_evaluate import COMMANDS
+    from .cli_evaluate import COMMANDS as EVALUATION
+    from .cli_experience import COMMANDS as EXPERIENCE
 
-    for add in _SUBCOMMANDS + COMMANDS:
+    for add in _SUBCOMMANDS + EVALUATION + EXPERIENCE:
         add(sub)
     return parser
 

@@ -46,6 +46,9 @@ class GraspCandidate:
     #: Accepted only without the guessed unseen space (``FallbackConfig.second_look``):
     #: every grasp that passed with it was poor.
     unseen_ignored: bool = False
+    #: The grasp-success model's probability that it lifts and holds the object
+    #: (``ranker.PredictedRank``); None: not predicted.
+    predicted_success: float | None = None
 
     def to_dict(self) -> dict:
         """Every field, JSON-ready (``X_WG`` as nested lists)."""

@@ -37,10 +37,12 @@ from .state import PlanState, StageRecord
 log = logging.getLogger(__name__)
 
 
-def stages_for(config: PlannerConfig, propose=None) -> list:
+def stages_for(config: PlannerConfig, propose=None, ranker=None) -> list:
     """The stages that plan with ``config``, in order (see the module doc). ``propose``:
     the proposing stages to use instead of those ``config`` names (its method, then the
-    fallback's geometric methods): e.g. ``[Propose("part", generator=my_generator)]``."""
+    fallback's geometric methods): e.g. ``[Propose("part", generator=my_generator)]``.
+    ``ranker``: a ``ranker.GraspRanker``; the accepted grasps are then ordered by its
+    predicted success before ``choose`` (``ranker.PredictedRank``)."""
     c = config
     if propose is None:
         fallbacks = c.fallback.methods if c.method in LEARNED else ()
@@ -58,6 +60,10 @@ def stages_for(config: PlannerConfig, propose=None) -> list:
         if later and c.fallback.second_look:
             out.append(SecondLook())
         out.append(Refine())
+    if ranker is not None:
+        from .ranker import PredictedRank
+
+        out.append(PredictedRank(ranker))
     return out + [Choose()]
 
 

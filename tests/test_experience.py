@@ -1,0 +1,128 @@
+"""Experience: the grasps executed per snapshot, their features, and the grasp-success
+model fitted to them."""
+
+import json
+
+import numpy as np
+import pytest
+
+from partgrasp_drake.errors import ConfigError
+from partgrasp_drake.plan.candidates import GraspCandidate
+from partgrasp_drake.plan.config import PlannerConfig
+from partgrasp_drake.plan.grasp_features import FEATURE_NAMES, grasp_features
+from partgrasp_drake.plan.pipeline import GraspPlanner, stages_for
+from partgrasp_drake.plan.ranker import GraspRanker, PredictedRank
+from partgrasp_drake.sim.experience import pick
+
+from conftest import CAMERA, single_view
+
+CAN = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
+
+
+def _k(method, x):
+    X = np.eye(4)
+    X[0, 3] = x
+    return GraspCandidate(X, 0.05, -1, None, x, method=method)
+
+
+def test_pick_takes_each_generator_in_turn_and_no_grasp_twice():
+    acc = [_k("part", 0.0), _k("part", 0.1), _k("part", 0.0), _k("top-down", 0.2),
+           _k("bar-pinch", 0.3), _k("top-down", 0.4)]
+    got = pick(acc, 4)
+    assert [(c.method, r) for c, r in got] == [("part", 0), ("top-down", 0), ("bar-pinch", 0),
+                                                ("part", 1)]
+    assert [c.method for c, _ in pick(acc, 2, start=1)] == ["top-down", "bar-pinch"]
+    assert len(pick(acc, 10)) == 5  # the repeated part grasp is taken once
+
+
+@pytest.fixture(scope="module")
+def planned():
+    c = PlannerConfig.default(view_points=(tuple(CAMERA),))
+    state = GraspPlanner(None, c).run(single_view(CAN)[0])
+    return state.results[0]
+
+
+def test_the_features_of_every_grasp_are_named_finite_or_missing(planned):
+    assert planned.accepted
+    for k in planned.accepted:
+        f = grasp_features(planned, k)
+        assert tuple(f) == FEATURE_NAMES
+        assert all(np.isfinite(v) for n, v in f.items()
+                   if n not in ("fit_cost", "contact_angle_deg"))
+        assert f[f"method={k.method}"] == 1.0 and 0 < f["opening_frac"] <= 1.0
+        assert np.isnan(f["fit_cost"]) == (k.score is None)
+
+
+def _rows(n=200, seed=0):
+    rng = np.random.default_rng(seed)
+    X = rng.normal(size=(n, len(FEATURE_NAMES)))
+    X[rng.random(n) < 0.3, 0] = np.nan  # a feature that is sometimes missing
+    y = X[:, 3] + 0.5 * rng.normal(size=n) > 0
+    return X, y
+
+
+def test_the_ranker_learns_a_signal_and_saves_and_loads_exactly(tmp_path):
+    X, y = _rows()
+    r = GraspRanker(random_state=0).fit(X, y)
+    p = r.predict_proba(X)[:, 1]
+    assert ((p > 0.5) == y).mean() > 0.8 and np.all((0 <= p) & (p <= 1))
+    back = GraspRanker.load(r.save(tmp_path / "r.npz", {"note": "test"}))
+    np.testing.assert_array_equal(back.predict_proba(X), r.predict_proba(X))
+    again = GraspRanker(random_state=0).fit(X, y)
+    np.testing.assert_array_equal(again.coef_, r.coef_)  # deterministic
+
+
+def test_a_bad_ranker_file_is_refused_naming_the_field(tmp_path):
+    X, y = _rows()
+    path = GraspRanker().fit(X, y).save(tmp_path / "r.npz")
+    with np.load(path) as f:
+        data = {k: f[k] for k in f.files}
+    data["mean"] = data["mean"][:3]
+    np.savez(tmp_path / "bad.npz", **data)
+    with pytest.raises(ConfigError, match="bad.npz: mean: expected"):
+        GraspRanker.load(tmp_path / "bad.npz")
+    (tmp_path / "junk.npz").write_bytes(b"not a zip")
+    with pytest.raises(ConfigError, match="not a ranker file"):
+        GraspRanker.load(tmp_path / "junk.npz")
+    with pytest.raises(ValueError, match="both outcomes"):
+        GraspRanker().fit(X, np.ones(len(X), bool))
+
+
+def test_the_predicted_rank_puts_the_likeliest_grasp_first(planned):
+    feats = [grasp_features(planned, k) for k in planned.accepted]
+    X = np.array([[f[n] for n in FEATURE_NAMES] for f in feats])
+    # A ranker that prefers wide openings: fitted on rows whose outcome is the opening.
+    rng = np.random.default_rng(1)
+    T = np.repeat(np.nan_to_num(X, nan=0.0), 20, axis=0) + rng.normal(scale=1e-3,
+                                                                      size=(20 * len(X),
+                                                                            X.shape[1]))
+    col = FEATURE_NAMES.index("opening_frac")
+    r = GraspRanker().fit(T, T[:, col] > np.median(T[:, col]))
+    out = PredictedRank(r).run(planned)
+    ps = [k.predicted_success for k in out.accepted]
+    assert ps == sorted(ps, reverse=True) and all(0 <= p <= 1 for p in ps)
+    stages = stages_for(planned.config, ranker=r)
+    assert [s.name for s in stages][-2:] == ["rank:predicted", "choose"]
+
+
+@pytest.mark.sim
+def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp_path,
+                                                                             write_yaml):
+    from partgrasp_drake.cli import main
+    from partgrasp_drake.plan.ranker import experience_xy
+
+    objects = write_yaml({"objects": [
+        {"name": "jar", "model": "package://partgrasp_drake/objects/novel/spice_jar.sdf"}]},
+        "objects.yaml")
+    out = tmp_path / "exp"
+    args = ["collect-experience", "--objects", str(objects), "--snapshots-per-object", "1",
+            "--candidates", "2", "-o", str(out), "--no-progress"]
+    assert main(args) == 0
+    X, y = experience_xy([out])
+    assert X.shape == (2, len(FEATURE_NAMES)) and len(y) == 2
+    manifest = json.loads((out / "_manifest.json").read_text())
+    assert manifest["format_version"] == 1 and manifest["candidates"] == 2
+    assert main(args + ["--resume"]) == 0  # nothing left to run
+    assert len(list(out.glob("part-*.parquet"))) == 1
+    other = [a if a != "2" else "3" for a in args]  # --candidates 3
+    assert main(other + ["--resume"]) == 2  # made with other parameters
