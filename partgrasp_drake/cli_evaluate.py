@@ -24,6 +24,9 @@ def _add_evaluate(sub):
     p.add_argument("--trials-per-object", type=int, default=10, metavar="N")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--planner", default="part", choices=planner_choices())
+    p.add_argument("--ranker", metavar="RANKER.npz",
+                   help="order the accepted grasps by this grasp-success model's predicted "
+                        "success (train-ranker)")
     p.add_argument("--preset", default="default", choices=["default", "clutter", "paper"],
                    help="the planner's settings: default (what PartGraspPlanner() uses), "
                         "clutter (what evaluate-clutter uses), paper (the paper's method "
@@ -55,7 +58,8 @@ def _cmd_evaluate(args) -> int:
                         depth_noise=args.depth_noise, dropout=args.dropout)
     summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
                        args.planner, args.output, args.summary_json, args.resume, args.workers,
-                       protocol, args.scheduler, preset=args.preset)
+                       protocol, args.scheduler, preset=args.preset,
+                       ranker_path=args.ranker)
     print(format_summary(summary))
     return 0
 

@@ -126,3 +126,21 @@ def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp
     assert len(list(out.glob("part-*.parquet"))) == 1
     other = [a if a != "2" else "3" for a in args]  # --candidates 3
     assert main(other + ["--resume"]) == 2  # made with other parameters
+
+
+@pytest.mark.sim
+def test_evaluate_with_a_ranker_orders_by_predicted_success(tmp_path, write_yaml):
+    from partgrasp_drake.sim.evaluate import evaluate
+    from partgrasp_drake.sim.results import read_records
+
+    X, y = _rows()
+    ranker = GraspRanker().fit(X, y).save(tmp_path / "r.npz")
+    objects = write_yaml({"objects": [
+        {"name": "jar", "model": "package://partgrasp_drake/objects/novel/spice_jar.sdf"}]},
+        "objects.yaml")
+    evaluate(None, objects, 1, output=tmp_path / "r.jsonl", show_progress=False,
+             ranker_path=ranker)
+    (rec,) = read_records(tmp_path / "r.jsonl")
+    assert rec["plan_status"] == "planned" and "rank:predicted" in [s["name"]
+                                                                    for s in rec["stages"]]
+    assert rec["run"]["ranker_sha256"]

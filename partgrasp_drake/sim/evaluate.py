@@ -130,9 +130,10 @@ def config_digests(method: str, options=None, preset: str = "default") -> dict:
 
 
 def make_planner(dictionary_path, method: str, blind: bool = False, options=None,
-                 preset: str = "default"):
+                 preset: str = "default", ranker_path=None):
     """The planner system for evaluation trials, configured for the evaluation's scene
-    from ``preset`` (blind: told no camera position; ``options``: see ``apply_options``)."""
+    from ``preset`` (blind: told no camera position; ``options``: see ``apply_options``;
+    ``ranker_path``: a ``GraspRanker`` file whose predicted success orders the grasps)."""
     from ..plan.generators import LEARNED
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
@@ -140,7 +141,15 @@ def make_planner(dictionary_path, method: str, blind: bool = False, options=None
     config = apply_options(planner_config_for(SceneConfig(), method, preset), options)
     if blind:
         config.view_points = ()
-    return PartGraspPlanner(dictionary_path if method in LEARNED else None, config)
+    if ranker_path is None:
+        return PartGraspPlanner(dictionary_path if method in LEARNED else None, config)
+    from ..learn.dictionary import PartDictionary
+    from ..plan.pipeline import GraspPlanner, stages_for
+    from ..plan.ranker import GraspRanker
+
+    d = PartDictionary.load(dictionary_path) if method in LEARNED and dictionary_path else None
+    stages = stages_for(config, ranker=GraspRanker.load(ranker_path))
+    return PartGraspPlanner(_planner=GraspPlanner(d, config, stages=stages))
 
 
 def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
@@ -219,10 +228,10 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
 
 def _run_task(task) -> dict:
     """One trial in whatever process runs it; the planner is prepared once per process."""
-    obj, trial, seed, method, dictionary_path, protocol, options, preset = task
-    key = ("planner", dictionary_path, method, protocol.blind, repr(options), preset)
+    obj, trial, seed, method, dictionary_path, protocol, options, preset, ranker = task
+    key = ("planner", dictionary_path, method, protocol.blind, repr(options), preset, ranker)
     planner = process_cache(key, lambda: make_planner(dictionary_path, method, protocol.blind,
-                                                      options, preset))
+                                                      options, preset, ranker))
     return run_one(obj, trial, seed, method, planner, protocol=protocol)
 
 
@@ -244,10 +253,11 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
              planner: str = "part", output=None, summary_json=None, resume: bool = False,
              workers: int = 1, protocol: Protocol = Protocol(), scheduler: str | None = None,
              show_progress: bool = True, planner_options: dict | None = None,
-             preset: str = "default") -> dict:
+             preset: str = "default", ranker_path=None) -> dict:
     """Runs the evaluation; returns the summary (see ``stats.summarize``).
 
-    ``preset``: the planner's preset (``PlannerConfig.default``, ``clutter``, ``paper``).
+    ``preset``: the planner's preset (``PlannerConfig.default``, ``clutter``, ``paper``);
+    ``ranker_path``: a ``GraspRanker`` file ordering the accepted grasps (``--ranker``).
     ``planner_options`` override fields of the planner's config (``apply_options``; e.g.
     ``{"matching": {"dissimilarity": "fpfh"}}``); they are part of the run's parameters.
     """
@@ -273,6 +283,12 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     base = preset_config(preset)  # an unknown preset fails now
     if preset != "default":  # so that results files made before presets still resume
         run["preset"] = preset
+    if ranker_path is not None:
+        from ..plan.ranker import GraspRanker
+
+        GraspRanker.load(ranker_path)  # fail now, with a clear message
+        run["ranker_sha256"] = file_sha256(ranker_path)
+        ranker_path = str(ranker_path)
     if planner_options:
         run["planner_options"] = planner_options
         apply_options(base, planner_options).validate()  # a bad option fails now
@@ -287,8 +303,8 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     keys = [(o, t) for o in objects for t in range(trials_per_object)]
     sink = ResultsFile(output, run, resume) if output else None
     done = {(r["object"], r["trial"]): r for r in (sink.records if sink else [])}
-    todo = [(o, t, seed, planner, dictionary_path, protocol, planner_options, preset)
-            for o, t in keys
+    todo = [(o, t, seed, planner, dictionary_path, protocol, planner_options, preset,
+             ranker_path) for o, t in keys
             if (o.name, t) not in done]
     if done:
         log.info("resuming: %d trials already done, %d to run", len(done), len(todo))
