@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration experience ranker clean
 
 install: $(STAMP)
 
@@ -67,6 +67,21 @@ results: install
 # objects (4 values x 243 trials, about 10 min on 2 cores; records in out/calibration/).
 calibration: install
 	$(BIN)/python docs/calibrate_fallback.py
+
+# Grasps of every generator executed on the training library's objects (train split), one
+# Parquet row each (docs/formats.md#experience); resumable: run again to continue.
+EXPERIENCE_FLAGS ?= --snapshots-per-object 2 --candidates 6 --workers 2
+out/experience/library_objects.yaml: install
+	mkdir -p out/experience
+	$(BIN)/python docs/calibrate_fallback.py --objects-file-only $@
+experience: out/experience/library_objects.yaml
+	$(BIN)/partgrasp collect-experience --objects $< -o out/experience/library \
+		$(EXPERIENCE_FLAGS) --resume
+
+# A grasp-success model fitted to every experience folder in out/experience/.
+ranker: install
+	$(BIN)/partgrasp train-ranker $$(dirname $$(ls out/experience/*/_manifest.json)) \
+		-o out/ranker.npz
 
 bench: install
 	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json

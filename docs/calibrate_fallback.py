@@ -38,7 +38,15 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trials", type=int, default=3, help="trials per object and value")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--objects-file-only", metavar="PATH",
+                    help="only write the library's objects file there (make experience)")
     args = ap.parse_args(argv)
+    if args.objects_file_only:
+        import shutil
+
+        OUT.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(library_objects(), args.objects_file_only)
+        return 0
     from scipy.stats import binomtest
 
     from partgrasp_drake._io import write_text_atomic
