@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import reprlib
 import types
 import typing
 from typing import Annotated, Any, Literal, NamedTuple
@@ -69,11 +70,37 @@ def from_mapping(cls: type[T], data: Any, where: str = "", *, file: str | None =
     return _dataclass(cls, data, where, _Ctx(file, error))
 
 
+#: At most this many characters of a value or a name appear in a message.
+SHOWN = 80
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 3, 8, 8, 6
+_REPR.maxstring, _REPR.maxother, _REPR.maxlong = SHOWN, SHOWN, 40
+
+
+def shown(value, limit: int = SHOWN) -> str:
+    """``repr(value)`` for a one-line message, cut to at most ``limit`` characters (a long
+    list, or one that YAML aliases expanded, is never formatted whole)."""
+    try:
+        s = _REPR.repr(value)
+    except Exception:  # noqa: BLE001 - e.g. an int too long to print
+        s = f"<{type(value).__name__}>"
+    return s if len(s) <= limit else s[:limit - 3] + "..."
+
+
 def printable(name) -> str:
     """``name`` as it may appear in a one-line message: itself, or its repr if it holds line
-    breaks or other non-printable characters."""
+    breaks or other non-printable characters; cut to ``SHOWN`` characters."""
     s = str(name)
-    return s if s.isprintable() else repr(s)
+    s = s if s.isprintable() else repr(s)
+    return s if len(s) <= SHOWN else s[:SHOWN - 3] + "..."
+
+
+def name_list(items, limit: int = 8) -> str:
+    """``a, b, c`` of ``printable`` names; past ``limit``, ``..., and N more``."""
+    items = [printable(i) for i in items]
+    more = len(items) - limit
+    return ", ".join(items[:limit]) + (f", ... and {more} more" if more > 0 else "")
 
 
 def _child(path: str, name: str) -> str:
@@ -90,7 +117,7 @@ def _dataclass(cls, data, path, ctx):
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     unknown = sorted(set(map(str, data)) - set(fields))
     if unknown:
-        ctx.fail(path, f"unknown field(s) {', '.join(map(printable, unknown))} "
+        ctx.fail(path, f"unknown field(s) {name_list(unknown)} "
                        f"(expected some of: {', '.join(fields)})")
     missing = [n for n, f in fields.items() if n not in data
                and f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING]
@@ -143,11 +170,12 @@ def _convert(tp, value, path, ctx):
             if isinstance(mark, _FixedNumbers):
                 if (not isinstance(value, (list, tuple)) or len(value) != mark.n
                         or not all(_is_number(v) and _is_finite(v) for v in value)):
-                    ctx.fail(path, f"expected a list of {mark.n} finite numbers, got {value!r}")
+                    ctx.fail(path, f"expected a list of {mark.n} finite numbers, "
+                                   f"got {shown(value)}")
                 return tuple(float(v) for v in value)
         out = _convert(inner, value, path, ctx)
         if _NonEmpty in marks and not out:
-            ctx.fail(path, f"expected a non-empty string, got {value!r}")
+            ctx.fail(path, f"expected a non-empty string, got {shown(value)}")
         return out
     if origin in (typing.Union, types.UnionType):
         args = typing.get_args(tp)
@@ -160,7 +188,7 @@ def _convert(tp, value, path, ctx):
     if origin is tuple:
         args = typing.get_args(tp)
         if not isinstance(value, (list, tuple)):
-            ctx.fail(path, f"expected a list of {len(args)} values, got {value!r}")
+            ctx.fail(path, f"expected a list of {len(args)} values, got {shown(value)}")
         if len(args) == 2 and args[1] is Ellipsis:
             return tuple(_convert(args[0], v, f"{path}[{i}]", ctx) for i, v in enumerate(value))
         if len(value) != len(args):
@@ -170,42 +198,42 @@ def _convert(tp, value, path, ctx):
     if origin is list:
         (inner,) = typing.get_args(tp)
         if not isinstance(value, (list, tuple)):
-            ctx.fail(path, f"expected a list, got {value!r}")
+            ctx.fail(path, f"expected a list, got {shown(value)}")
         return [_convert(inner, v, f"{path}[{i}]", ctx) for i, v in enumerate(value)]
     if origin is dict:
         key_tp, inner = typing.get_args(tp)
         if not isinstance(value, dict):
-            ctx.fail(path, f"expected a mapping, got {value!r}")
+            ctx.fail(path, f"expected a mapping, got {shown(value)}")
         for k in value:
             if typing.get_origin(key_tp) is Literal and k not in typing.get_args(key_tp):
-                ctx.fail(path, f"unknown key {k!r}; expected one of "
+                ctx.fail(path, f"unknown key {shown(k)}; expected one of "
                                f"{list(typing.get_args(key_tp))}")
             if key_tp is str and not isinstance(k, str):
-                ctx.fail(path, f"expected string keys, got {k!r}")
+                ctx.fail(path, f"expected string keys, got {shown(k)}")
         return {k: _convert(inner, v, _child(path, str(k)), ctx) for k, v in value.items()}
     if origin is Literal:
         options = typing.get_args(tp)
         # A list is unhashable: compare, never look it up.
         if not any(type(value) is type(o) and value == o for o in options):
-            ctx.fail(path, f"expected one of {list(options)}, got {value!r}")
+            ctx.fail(path, f"expected one of {list(options)}, got {shown(value)}")
         return value
     if tp is bool:
         if not isinstance(value, bool):
-            ctx.fail(path, f"expected true or false, got {value!r}")
+            ctx.fail(path, f"expected true or false, got {shown(value)}")
         return value
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            ctx.fail(path, f"expected an integer, got {value!r}")
+            ctx.fail(path, f"expected an integer, got {shown(value)}")
         return value
     if tp is float:
         if not _is_number(value):
-            ctx.fail(path, f"expected a number, got {value!r}")
+            ctx.fail(path, f"expected a number, got {shown(value)}")
         if not _is_finite(value):
-            ctx.fail(path, f"expected a finite number, got {value!r}")
+            ctx.fail(path, f"expected a finite number, got {shown(value)}")
         return float(value)
     if tp is str:
         if not isinstance(value, str):
-            ctx.fail(path, f"expected a string, got {value!r}")
+            ctx.fail(path, f"expected a string, got {shown(value)}")
         return value
     if tp is Any:
         return value

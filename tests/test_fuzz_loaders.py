@@ -8,9 +8,15 @@ silently wrong object.
 Strategies per loader: (a) valid files, from a small valid example with fields varied within
 their valid ranges, that must load and round-trip; (b) invalid ones: the valid structure
 mutated (a value replaced by junk of another type, NaN/inf, huge numbers, nested junk; a
-key dropped or added), and the valid text mutated as bytes (truncated, bytes flipped,
-non-UTF-8, deeply nested). The dictionary gets binary and array-level mutations; the
-results file random lines.
+key dropped or added; in YAML files, a value shared with another place or with itself, or
+nested lists of aliases: "billion laughs"), and the valid text mutated as bytes (truncated,
+bytes flipped, non-UTF-8, deeply nested, alias bombs). Scene files are drawn with cameras
+that look at the table and mutated into impossible scenes (a camera under the table, 179.9
+degrees of view, a 1e9 s hold...), which must be refused naming the field. Objects files
+are read as ``evaluate-clutter`` reads them: every model loaded, broken models among them
+(two free bodies, no collision geometry, malformed XML, a missing mesh), their errors
+naming the entry. The dictionary gets binary and array-level mutations; the results file
+random lines.
 
 Example counts: ``PARTGRASP_FUZZ_EXAMPLES`` (default 20 per test; the scene loader, which
 parses with Drake, half of it), deterministic unless ``PARTGRASP_FUZZ_RANDOM=1`` (what
@@ -80,12 +86,29 @@ def load_or_error(loader, path: Path, error: type[PartGraspError]):
         assert isinstance(e, error), f"{type(e).__name__} instead of {error.__name__}: {msg}"
         assert msg.startswith(str(path)), f"message does not start with the path: {msg!r}"
         assert is_one_line(msg), f"multi-line message: {msg!r}"
+        assert len(msg) < 2000, f"a message of {len(msg)} characters: {msg[:300]!r}..."
         return None
 
 
 @pytest.fixture(scope="module")
 def workdir(tmp_path_factory):
     return tmp_path_factory.mktemp("fuzz")
+
+
+class Tagged(dict):
+    """A mapping written with a YAML tag (a Drake scene's ``!Rpy``, ``!FovDegrees``)."""
+
+    def __init__(self, tag: str, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.tag = tag
+
+
+class _Dumper(yaml.SafeDumper):
+    """``yaml.safe_dump``'s dumper, and ``Tagged`` mappings. Objects met twice (a list in two
+    places, or in itself) are written as an anchor and aliases."""
+
+
+_Dumper.add_representer(Tagged, lambda d, v: d.represent_mapping(v.tag, dict(v)))
 
 
 def write(path: Path, content) -> Path:
@@ -95,7 +118,7 @@ def write(path: Path, content) -> Path:
         path.write_bytes(content.encode("utf-8", "surrogatepass"))
     else:
         # Non-ASCII escaped: written raw, U+0085 (NEL) in a scalar would be a line break.
-        path.write_text(yaml.safe_dump(content, sort_keys=False))
+        path.write_text(yaml.dump(content, Dumper=_Dumper, sort_keys=False))
     return path
 
 
@@ -117,15 +140,21 @@ def _containers(kids):
 junk = st.recursive(scalars, _containers, max_leaves=12)
 
 
-def paths_of(data, prefix=()):
-    """Every path (tuple of keys / indices) into nested dicts and lists."""
+def paths_of(data, prefix=(), seen=None):
+    """Every path (tuple of keys / indices) into nested dicts and lists; a container met
+    again (shared, or inside itself) is not entered again."""
+    seen = set() if seen is None else seen
     yield prefix
+    if isinstance(data, (dict, list)):
+        if id(data) in seen:
+            return
+        seen.add(id(data))
     if isinstance(data, dict):
         for k, v in data.items():
-            yield from paths_of(v, prefix + (k,))
+            yield from paths_of(v, prefix + (k,), seen)
     elif isinstance(data, list):
         for i, v in enumerate(data):
-            yield from paths_of(v, prefix + (i,))
+            yield from paths_of(v, prefix + (i,), seen)
 
 
 def get_at(data, path):
@@ -135,13 +164,18 @@ def get_at(data, path):
 
 
 @st.composite
-def mutated(draw, base):
-    """``base`` (plain YAML data) with one to three structural mutations."""
+def mutated(draw, base, aliases: bool = False):
+    """``base`` (plain YAML data) with one to three structural mutations; with ``aliases``
+    (data written as YAML) also "share" (a value made the same object as another's, or as
+    one of its ancestors': written as an alias, or a recursive one) and "laughs" (nested
+    lists of one shared list: ``width ** depth`` values once the aliases are expanded)."""
     data = copy.deepcopy(base)
+    kinds = ["replace", "drop", "add", "wrap", "empty", "deep"] + (
+        ["share", "laughs"] if aliases else [])
     for _ in range(draw(st.integers(1, 3))):
         paths = list(paths_of(data))
         path = draw(st.sampled_from(paths))
-        kind = draw(st.sampled_from(["replace", "drop", "add", "wrap", "empty", "deep"]))
+        kind = draw(st.sampled_from(kinds))
         if not path:
             if kind in ("replace", "wrap"):
                 data = draw(junk) if kind == "replace" else [data]
@@ -159,14 +193,33 @@ def mutated(draw, base):
         elif kind == "wrap":          # a list where a scalar (or a mapping) is expected
             parent[key] = [parent[key]]
         elif kind == "empty":
-            parent[key] = type(parent[key])() if isinstance(parent[key], (list, dict, str)) \
-                else []
+            v = parent[key]
+            parent[key] = {} if isinstance(v, dict) else "" if isinstance(v, str) else []
         elif kind == "deep":
             v = draw(junk)
             for _ in range(draw(st.integers(5, 60))):
                 v = [v] if draw(st.booleans()) else {"k": v}
             parent[key] = v
+        elif kind == "share":
+            parent[key] = get_at(data, draw(st.sampled_from(paths)))
+        elif kind == "laughs":
+            v = draw(st.sampled_from([0.0, "lol", [1, 2, 3]]))
+            width = draw(st.integers(2, 9))
+            for _ in range(draw(st.integers(1, 12))):
+                v = [v] * width
+            parent[key] = v
     return data
+
+
+def yaml_mutated(base):
+    return mutated(base, aliases=True)
+
+
+def lol(width: int = 9, depth: int = 9) -> str:
+    """A flow list of ``depth`` anchored items, each ``width`` aliases of the one before."""
+    items = ["&a0 [" + ", ".join(["lol"] * width) + "]"]
+    items += [f"&a{k} [" + ", ".join([f"*a{k - 1}"] * width) + "]" for k in range(1, depth)]
+    return "[" + ", ".join(items) + "]"
 
 
 @st.composite
@@ -174,7 +227,7 @@ def mutated_text(draw, text: str):
     """The bytes of ``text`` truncated, with bytes flipped or inserted, or garbled."""
     b = bytearray(text.encode())
     kind = draw(st.sampled_from(["truncate", "flip", "insert", "non_utf8", "deep", "random",
-                                 "tags"]))
+                                 "tags", "aliases"]))
     if kind == "truncate":
         return bytes(b[:draw(st.integers(0, len(b)))])
     if kind == "flip":
@@ -195,6 +248,14 @@ def mutated_text(draw, text: str):
         n = draw(st.sampled_from([50, 1200]))
         return draw(st.sampled_from([b"[" * n + b"]" * n, b"[" * n, b"a: " + b"{a: " * n,
                                      b"- " * n + b"x"]))
+    if kind == "aliases":  # a value of the file replaced by an alias bomb or a recursive alias
+        cuts = [i for i in range(len(b) - 1) if b[i:i + 2] == b": "]
+        i = draw(st.sampled_from(cuts)) + 2 if cuts else 0
+        j = b.find(b"\n", i)
+        j = len(b) if j < 0 else j
+        bomb = draw(st.sampled_from([lol().encode(), lol(3, 4).encode(), b"&r [*r]",
+                                     b"&r {k: *r}", b"&r [1, 2, 3]"]))
+        return bytes(b[:i]) + bomb + bytes(b[j:])
     if kind == "tags":
         return draw(st.sampled_from([
             b"a: 2001-02-30\n", b"objects: 2001-13-01 10:00:00\n",
@@ -253,7 +314,7 @@ def test_valid_demos_load(workdir, data):
 
 
 @fuzz_settings()
-@given(data=valid_demos().flatmap(mutated))
+@given(data=valid_demos().flatmap(yaml_mutated))
 @example(data={"objects": {"a\nb": {"model": "nowhere.sdf"}}, "grasps": []})
 @example(data={"objects": {"box": {"model": MODELS[3]}}, "bad\nkey": 1, "grasps": []})
 def test_mutated_demos(workdir, data):
@@ -268,6 +329,8 @@ def test_mutated_demos(workdir, data):
 @example(content=b"a: 2001-02-30\n")        # regression: ValueError from pyyaml
 @example(content=b"a: !!timestamp nope\n")  # regression: AttributeError from pyyaml
 @example(content=b"[" * 1200)               # regression: RecursionError
+@example(content=(f"objects: {{box: {{model: '{MODELS[3]}'}}}}\ngrasps: [{{object: box, "
+                  f"type: parallel, X_OG: {{translation: {lol()}}}}}]\n").encode())
 def test_garbled_demos(workdir, content):
     d = load_or_error(load_demos, write(workdir / "demos.yaml", content), DemoFileError)
     if d is not None:
@@ -318,7 +381,7 @@ def test_valid_rois_load(workdir, data):
 
 
 @fuzz_settings()
-@given(data=st.one_of(st.just(ROIS), valid_rois()).flatmap(mutated))
+@given(data=st.one_of(st.just(ROIS), valid_rois()).flatmap(yaml_mutated))
 @example(data={"format_version": 1, "grasp_types": {"pinch": {  # regression: OverflowError
     "default_width": 0.07, "rois": [{"name": "a", "center": [0, 0, 0],
                                      "half_extents": [0.05, 10 ** 400, 0.05]}]}}})
@@ -342,6 +405,9 @@ def test_garbled_rois(workdir, content):
 
 # --- objects YAML ------------------------------------------------------------------------------
 
+CLUTTER_OBJECTS = ROOT / "examples" / "clutter" / "objects.yaml"
+
+
 @st.composite
 def valid_objects(draw):
     names = draw(st.lists(st.text(min_size=1, max_size=10), min_size=1, max_size=4, unique=True))
@@ -357,11 +423,16 @@ def valid_objects(draw):
 
 
 def check_objects(objs):
+    """What ``evaluate`` and ``evaluate-clutter`` need of a loaded objects file, and every
+    model loading as they load it."""
+    from partgrasp_drake.world.objects import load_object
+
     assert objs and len({o.name for o in objs}) == len(objs)
     for o in objs:
         assert isinstance(o.name, str) and o.name and Path(o.model).is_file()
         assert len(o.rest_rpy_deg) == 3 and all(math.isfinite(v) for v in o.rest_rpy_deg)
         assert isinstance(o.group, str)
+        assert load_object(o.model).shapes
 
 
 @fuzz_settings()
@@ -377,8 +448,11 @@ def test_valid_objects_load(workdir, data):
 
 
 @fuzz_settings()
-@given(data=valid_objects().flatmap(mutated))
+@given(data=st.one_of(valid_objects(), st.just(yaml.safe_load(CLUTTER_OBJECTS.read_text())))
+       .flatmap(yaml_mutated))
 @example(data={"objects": [{"name": "x", "model": "m.sdf", "colour\nname": 1}]})
+@example(data={"objects": [{"name": "x", "model": MODELS[0],
+                            "rest_rpy_deg": [[[0.0] * 9] * 9] * 9}]})   # shared: aliases
 def test_mutated_objects(workdir, data):
     objs = load_or_error(load_objects_file, write(workdir / "objects.yaml", data), ConfigError)
     if objs is not None:
@@ -386,12 +460,62 @@ def test_mutated_objects(workdir, data):
 
 
 @fuzz_settings()
-@given(content=mutated_text((ROOT / "examples" / "novel" / "objects.yaml").read_text()))
+@given(content=st.one_of(mutated_text((ROOT / "examples" / "novel" / "objects.yaml").read_text()),
+                         mutated_text(CLUTTER_OBJECTS.read_text())))
 @example(content=b"objects: [{name: !!timestamp x}]\n")
+@example(content=f"objects: [{{name: a, model: '{MODELS[0]}', rest_rpy_deg: {lol()}}}]".encode())
+@example(content=f"objects: [{{name: a, model: '{MODELS[0]}', group: {lol()}}}]".encode())
 def test_garbled_objects(workdir, content):
     objs = load_or_error(load_objects_file, write(workdir / "objects.yaml", content), ConfigError)
     if objs is not None:
         check_objects(objs)
+
+
+#: Broken models (file name: what the message says), written beside the objects file.
+BROKEN_MODELS = {"two_bodies.sdf": "2 bodies not joined", "empty.sdf": "no collision geometry",
+                 "broken.sdf": "Drake could not parse", "no_mesh.sdf": "gone.obj"}
+
+
+@pytest.fixture(scope="module")
+def broken_models(workdir):
+    def link(name, x=0.0, geometry=True):
+        c = ("<collision name='c'><geometry><box><size>0.04 0.04 0.04</size></box></geometry>"
+             "</collision>") if geometry else ""
+        return (f"<link name='{name}'><pose>{x} 0 0 0 0 0</pose><inertial><mass>0.1</mass>"
+                f"</inertial>{c}</link>")
+
+    def sdf(body):
+        return f"<?xml version='1.0'?><sdf version='1.9'><model name='m'>{body}</model></sdf>"
+
+    folder = workdir / "models"
+    folder.mkdir(exist_ok=True)
+    (folder / "two_bodies.sdf").write_text(sdf(link("a") + link("b", 0.1)))
+    (folder / "empty.sdf").write_text(sdf(link("a", geometry=False)))
+    (folder / "broken.sdf").write_text("<sdf version='1.9'><model name='x'><link")
+    (folder / "no_mesh.sdf").write_text(sdf(
+        "<link name='a'><collision name='c'><geometry><mesh><uri>gone.obj</uri></mesh>"
+        "</geometry></collision></link>"))
+    return folder
+
+
+@fuzz_settings(0.5)
+@given(data=valid_objects(), broken=st.dictionaries(st.integers(0, 3),
+                                                    st.sampled_from(sorted(BROKEN_MODELS)),
+                                                    min_size=1, max_size=3))
+def test_objects_with_broken_models_name_the_entry(workdir, broken_models, data, broken):
+    """As ``evaluate-clutter`` reads an objects file: the first broken model is named by its
+    entry, ``objects[i].model``, and what is wrong with it."""
+    n = len(data["objects"])
+    broken = {i % n: name for i, name in broken.items()}
+    for i, name in broken.items():
+        data["objects"][i]["model"] = f"models/{name}"
+    path = write(workdir / "objects.yaml", data)
+    assert load_or_error(load_objects_file, path, ConfigError) is None
+    with pytest.raises(ConfigError) as e:
+        load_objects_file(path)
+    first = min(broken)
+    assert str(e.value).startswith(f"{path}: objects[{first}].model: ")
+    assert BROKEN_MODELS[broken[first]] in str(e.value)
 
 
 # --- scene YAML (Drake's yaml_load_typed underneath) -------------------------------------------
@@ -402,24 +526,50 @@ def _scene_loader():
     return load_scene_config
 
 
+def _camera(draw, name: str, place) -> dict:
+    """A camera above the table looking at (just above) ``place``, the object's place on it."""
+    from pydrake.math import RollPitchYaw
+
+    from partgrasp_drake.systems.perception import camera_pose_look_at
+
+    az, el = draw(st.floats(0, 2 * math.pi)), math.radians(draw(st.floats(20, 80)))
+    aim = np.asarray(place, float) + [0.0, 0.0, draw(st.floats(0, 0.03))]
+    eye = aim + draw(st.floats(0.3, 1.2)) * np.array([math.cos(el) * math.cos(az),
+                                                      math.cos(el) * math.sin(az), math.sin(el)])
+    rpy = np.degrees(RollPitchYaw(camera_pose_look_at(eye, aim).rotation()).vector())
+    height = draw(st.integers(16, 480))
+    cam = {"name": name, "height": height,
+           "width": draw(st.integers(max(16, height // 2), max(16, min(640, 2 * height)))),
+           "X_PB": {"translation": [float(v) for v in eye],
+                    "rotation": Tagged("!Rpy", deg=[float(v) for v in rpy])}}
+    if draw(st.booleans()):
+        cam["focal"] = Tagged("!FovDegrees", y=draw(st.floats(20, 90)))
+    return cam
+
+
 @st.composite
-def valid_scene(draw):
-    cams = draw(st.lists(st.text("abcdefgh", min_size=1, max_size=6), max_size=2, unique=True))
+def valid_scene(draw, min_cameras: int = 0):
+    """A scene that can be simulated: cameras above the table looking at the object, the
+    workspace over the table, times within their bounds."""
+    top = draw(st.floats(-0.2, 0.3))
+    x, y = draw(st.floats(-0.2, 0.2)), draw(st.floats(-0.2, 0.2))
+    cams = draw(st.lists(st.text("abcdefgh", min_size=1, max_size=6), min_size=min_cameras,
+                         max_size=2, unique=True))
+    durations = {k: draw(st.floats(0.05, 2.0)) for k in draw(st.lists(st.sampled_from(
+        ["to_safe_height", "to_pregrasp", "approach", "close", "lift", "hold"]), unique=True))}
     data = {
         "plant": {"time_step": draw(st.floats(1e-4, 0.02)),
                   "contact_model": draw(st.sampled_from(["point", "hydroelastic",
                                                          "hydroelastic_with_fallback"])),
                   "discrete_contact_approximation": draw(st.sampled_from(["sap", "similar",
                                                                           "lagged"]))},
-        "table": {"top_z": draw(st.floats(-1, 1))},
-        "object": {"x": draw(st.floats(-0.3, 0.3)), "y": draw(st.floats(-0.3, 0.3)),
-                   "yaw_deg": draw(st.floats(-180, 180)),
+        "table": {"top_z": top},
+        "object": {"x": x, "y": y, "yaw_deg": draw(st.floats(-180, 180)),
                    "rest_rpy_deg": draw(st.lists(st.floats(-180, 180), min_size=3, max_size=3))},
-        "wsg": {"force_limit": draw(st.floats(1, 200))},
-        "cameras": [{"name": c, "width": draw(st.integers(16, 640)),
-                     "height": draw(st.integers(16, 480)),
-                     "X_PB": {"translation": draw(st.lists(st.floats(-1, 1), min_size=3,
-                                                           max_size=3))}} for c in cams],
+        "wsg": {"force_limit": draw(st.floats(1, 200)), "time_step": draw(st.floats(1e-4, 0.05))},
+        "sequencer": {"home_xyz": [0.0, 0.0, top + 0.45], "durations": durations},
+        "perception": {"crop_min": [-0.3, -0.3, top + 0.005], "crop_max": [0.3, 0.3, top + 0.4]},
+        "cameras": [_camera(draw, c, (x, y, top)) for c in cams],
         "depth_noise": {c: {"sigma": draw(st.floats(0, 0.01)), "seed": draw(st.integers(0, 99))}
                         for c in cams[:1]},
         "monitor_period": draw(st.floats(1e-3, 0.05)),
@@ -431,32 +581,106 @@ def valid_scene(draw):
 
 
 def check_scene(cfg):
-    cfg.validate("scene")   # what load_scene_config guarantees, again
+    """What ``load_scene_config`` guarantees: every value finite and within its bounds, the
+    scene simulated in bounded time, its cameras above the table and seeing the object."""
+    from partgrasp_drake.systems import scene_checks as sc
+    from partgrasp_drake.systems.scene_config import camera_poses
+
+    cfg.validate("scene")   # again
     for v in (cfg.table.top_z, cfg.object.x, cfg.object.y, cfg.object.yaw_deg,
               *cfg.object.rest_rpy_deg, cfg.wsg.force_limit, cfg.wsg.time_step,
               cfg.plant.time_step, cfg.plant.penetration_allowance, cfg.monitor_period,
               cfg.perception.snapshot_time, cfg.perception.voxel_size, cfg.sequencer.latch_time,
               *cfg.perception.crop_min, *cfg.perception.crop_max):
         assert math.isfinite(v), v
-    for cam in cfg.cameras:
-        assert cam.width > 0 and cam.height > 0
+    for period in (cfg.plant.time_step, cfg.wsg.time_step, cfg.monitor_period):
+        assert sc.MIN_PERIOD <= period <= 0.05, period
+    d = cfg.sequencer.durations
+    for v in (cfg.sequencer.latch_time, d.to_safe_height, d.to_pregrasp, d.approach, d.close,
+              d.lift, d.hold):
+        assert 0 <= v <= sc.MAX_DURATION, v
+    end = cfg.sequencer.end_time()
+    assert end / cfg.plant.time_step <= sc.MAX_STEPS + 1
+    assert end / cfg.monitor_period <= sc.MAX_SAMPLES + 1
+    for o in (cfg.object, *cfg.objects):
+        assert cfg.perception.crop_min[0] <= o.x <= cfg.perception.crop_max[0]
+        assert cfg.perception.crop_min[1] <= o.y <= cfg.perception.crop_max[1]
+    for cam, X_WC in zip(cfg.cameras, camera_poses(cfg)):
+        assert 0 < cam.width <= sc.MAX_IMAGE_SIDE and 0 < cam.height <= sc.MAX_IMAGE_SIDE
+        assert X_WC.translation()[2] > cfg.table.top_z
+        to_object = np.array([cfg.object.x, cfg.object.y, cfg.table.top_z]) - X_WC.translation()
+        assert to_object @ X_WC.rotation().matrix()[:, 2] > 0  # in front of the camera
 
 
 @fuzz_settings(0.5)
 @given(data=valid_scene())
 def test_valid_scene_loads(workdir, data):
+    from partgrasp_drake.systems.scene_config import camera_poses
+
     cfg = _scene_loader()(write(workdir / "scene.yaml", data))
     check_scene(cfg)
     assert cfg.plant.time_step == data["plant"]["time_step"]
     assert cfg.object.rest_rpy_deg == data["object"]["rest_rpy_deg"]
     assert [c.name for c in cfg.cameras] == [c["name"] for c in data["cameras"]]
     assert [c.width for c in cfg.cameras] == [c["width"] for c in data["cameras"]]
+    for X_WC, c in zip(camera_poses(cfg), data["cameras"]):
+        np.testing.assert_allclose(X_WC.translation(), c["X_PB"]["translation"], atol=1e-12)
     assert set(cfg.depth_noise) == set(data["depth_noise"])
     assert cfg.pad_friction == data.get("pad_friction")
 
 
+def _set(path, value):
+    def edit(d):
+        get_at(d, path[:-1])[path[-1]] = value
+    return edit
+
+
+def _raise_table_over(cam: int):
+    def edit(d):
+        d["table"]["top_z"] = d["cameras"][cam]["X_PB"]["translation"][2] + 0.5
+    return edit
+
+
+def _lower_camera_under_the_table(d):
+    d["cameras"][0]["X_PB"]["translation"][2] = d["table"]["top_z"] - 0.3
+
+
+#: An edit that makes a valid scene (with a camera) impossible, and the field it is named by.
+IMPOSSIBLE = {
+    "1e9 s hold": (_set(("sequencer", "durations", "hold"), 1e9), "sequencer.durations.hold"),
+    "1e9 s latch": (_set(("sequencer", "latch_time"), 1e9), "sequencer.latch_time"),
+    "1 ns monitor": (_set(("monitor_period",), 1e-9), "monitor_period"),
+    "1 ns plant step": (_set(("plant", "time_step"), 1e-9), "plant.time_step"),
+    "1 ns wsg step": (_set(("wsg", "time_step"), 1e-9), "wsg.time_step"),
+    "a 1e9 Hz camera": (_set(("cameras", 0, "fps"), 1e9), "cameras[0].fps"),
+    "table over the camera": (_raise_table_over(0), "cameras[0].X_PB.translation"),
+    "camera under the table": (_lower_camera_under_the_table, "cameras[0].X_PB.translation"),
+    "camera looking up": (_set(("cameras", 0, "X_PB", "rotation"), Tagged("!Rpy", deg=[0, 0, 0])),
+                          "cameras[0].X_PB.rotation"),
+    "179.9 degrees": (_set(("cameras", 0, "focal"), Tagged("!FovDegrees", y=179.9)),
+                      "cameras[0].focal.y"),
+    "1e9 pixels": (_set(("cameras", 0, "width"), 40000), "cameras[0].width"),
+    "object 1e9 m away": (_set(("object", "x"), 1e9), "object.x"),
+    "second object off the table": (_set(("objects",), [{"y": -1e9}]), "objects[0].y"),
+    "workspace under the table": (_set(("perception", "crop_max"), [0.3, 0.3, -5.0]),
+                                  "perception.crop_min/crop_max"),
+}
+
+
 @fuzz_settings(0.5)
-@given(data=valid_scene().flatmap(mutated))
+@given(data=valid_scene(min_cameras=1), case=st.sampled_from(sorted(IMPOSSIBLE)))
+def test_impossible_scenes_are_named(workdir, data, case):
+    edit, field = IMPOSSIBLE[case]
+    edit(data)
+    path = write(workdir / "scene.yaml", data)
+    assert load_or_error(_scene_loader(), path, ConfigError) is None, case
+    with pytest.raises(ConfigError) as e:
+        _scene_loader()(path)
+    assert str(e.value).startswith(f"{path}: scene.{field}: "), (case, str(e.value))
+
+
+@fuzz_settings(0.5)
+@given(data=valid_scene().flatmap(yaml_mutated))
 @example(data={"object": {"x": math.nan}})
 @example(data={"table": {"top_z": math.inf}})
 @example(data={"depth_noise": {"a\nb": {"sigma": 0.0}}})
@@ -469,6 +693,9 @@ def test_mutated_scene(workdir, data):
 @fuzz_settings(0.5)
 @given(content=mutated_text(SCENE_EXAMPLE.read_text()))
 @example(content=SCENE_EXAMPLE.read_bytes() + b"\xff\xfe")
+@example(content=f"table: {{top_z: {lol()}}}\n".encode())
+@example(content=f"object: {{rest_rpy_deg: {lol()}}}\n".encode())
+@example(content=b"objects: &x [*x]\n")
 def test_garbled_scene(workdir, content):
     cfg = load_or_error(_scene_loader(), write(workdir / "scene.yaml", content), ConfigError)
     if cfg is not None:

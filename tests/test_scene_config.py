@@ -24,8 +24,10 @@ object: {model: my_objects/thing.sdf, x: 0.01, yaw_deg: 30, rest_rpy_deg: [90, 0
 sequencer:
   durations: {approach: 0.7}
 cameras:
-  - {name: front, X_PB: {translation: [0.5, 0, 0.5]}, focal: !FovDegrees {y: 40}}
-  - {name: side, width: 320, height: 240}
+  - {name: front, X_PB: {translation: [0.5, 0, 0.5], rotation: !Rpy {deg: [-135, 0, 90]}},
+     focal: !FovDegrees {y: 40}}
+  - {name: side, width: 320, height: 240,
+     X_PB: {translation: [0, 0.5, 0.5], rotation: !Rpy {deg: [-135, 0, 180]}}}
 depth_noise:
   front: {sigma: 0.001, seed: 3}
 perception: {voxel_size: 0.003}

@@ -11,7 +11,9 @@
         width: 0.08              # finger opening at preshape, metres (optional)
 
 ``load_demos(path)`` validates everything it reads and raises ``DemoFileError``
-naming the file, the entry and the field at fault.
+naming the file, the entry and the field at fault; each model is loaded
+(``world.objects.load_object``), so that its errors name the entry
+(``objects.mug.model: ...``).
 """
 
 from __future__ import annotations
@@ -25,11 +27,12 @@ from typing import Literal
 import numpy as np
 import yaml
 
-from .._config import NonEmptyStr, Vector3, from_mapping, printable
+from .._config import NonEmptyStr, Vector3, from_mapping, name_list, printable, shown
 from .._io import load_yaml
-from ..errors import DemoFileError
+from ..errors import DemoFileError, ModelError
 from ..world.gripper import MAX_OPENING
 from ..world.models import PACKAGE_PREFIX, models_dir, resolve_uri
+from ..world.objects import load_object
 from ..world.transforms import make_pose, rpy_from_rotation
 
 GraspType = Literal["cylindrical", "parallel", "pinch"]
@@ -104,6 +107,10 @@ def parse_demos(data, source: str | Path = "<demos>", base_dir: Path | None = No
             _fail(where, str(e))
         if not path.is_file():
             _fail(where, f"model file {path} not found")
+        try:  # learning reads the model: its errors are named here, by entry
+            load_object(path, name)
+        except ModelError as e:
+            _fail(where, str(e))
         objects[name] = path
     if not spec.grasps:
         _fail(f"{src}: grasps", "expected a non-empty list of grasps")
@@ -111,11 +118,11 @@ def parse_demos(data, source: str | Path = "<demos>", base_dir: Path | None = No
     for i, g in enumerate(spec.grasps):
         where = f"{src}: grasps[{i}]"
         if g.object not in objects:
-            _fail(f"{where}.object", f"unknown object {g.object!r}; "
-                  f"the objects section defines {sorted(objects)}")
+            _fail(f"{where}.object", f"unknown object {shown(g.object)}; "
+                  f"the objects section defines {name_list(sorted(objects))}")
         if g.width is not None and not 0 < g.width <= MAX_OPENING:
             _fail(f"{where}.width", f"expected a number in (0, {MAX_OPENING}] metres "
-                  f"(the gripper's opening), got {g.width!r}")
+                  f"(the gripper's opening), got {g.width:g}")
         X_OG = make_pose(np.asarray(g.X_OG.translation), np.radians(g.X_OG.rpy_deg))
         grasps.append(GraspExample(g.object, g.type, X_OG, g.width))
     return Demonstrations(objects, grasps, Path(source) if base_dir else None)

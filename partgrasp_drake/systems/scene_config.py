@@ -7,6 +7,10 @@ options sit beside them (``depth_noise`` per camera name, the table, the object)
 
 ``camera_poses`` and ``static_models`` give what a planner must agree on with the
 built scene: where the cameras are and which static models (the table) stand where.
+
+``SceneConfig.validate`` checks each field, then the whole (``scene_checks``): times
+bounded, cameras above the table looking at the object, objects on the workspace. YAML
+aliases are bounded before Drake's loader expands them (``_io.check_yaml``).
 """
 
 # No ``from __future__ import annotations``: yaml_load_typed reads the field types.
@@ -24,13 +28,15 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.sensors import CameraConfig
 
-from .._config import printable
+from .._config import name_list, printable, shown
+from .._io import check_yaml
 from ..errors import ConfigError
 from ..world.models import TABLE_URI
 from ..world.schedule import SequencerConfig
 from .gantry import GantryConfig
 from .perception import (DepthNoiseConfig, PerceptionConfig, camera_pose, look_at_camera_config,
                          validate_camera_config)
+from .scene_checks import check_geometry, check_times
 
 _CONTACT_MODELS = ("point", "hydroelastic", "hydroelastic_with_fallback")
 _APPROXIMATIONS = ("sap", "similar", "lagged")  # those that honour actuator PD gains
@@ -41,9 +47,8 @@ def default_plant_config() -> MultibodyPlantConfig:
     grasps fail), point contact, SAP (TAMSI ignores the gantry's PD gains), output ports
     computed from the current state rather than sampled at each step
     (``use_sampled_output_ports=False``): the plant then steps with a discrete update
-    instead of an unrestricted one, which spared about a tenth of a trial's time
-    (issue 10: the trial-cost grasps gave the same successes, and 329 of the 330
-    novel-set trials the same outcome; docs/performance.md)."""
+    instead of an unrestricted one, which spares about a tenth of a trial's time with the
+    same outcomes (docs/performance.md)."""
     return MultibodyPlantConfig(time_step=0.002, contact_model="point",
                                 discrete_contact_approximation="sap",
                                 penetration_allowance=0.001,
@@ -56,11 +61,11 @@ def validate_plant_config(config: MultibodyPlantConfig, where: str = "plant") ->
         raise ValueError(f"{where}.time_step: expected in (0, 0.02] s, got {config.time_step}")
     if config.contact_model not in _CONTACT_MODELS:
         raise ValueError(f"{where}.contact_model: expected one of {_CONTACT_MODELS}, "
-                         f"got {config.contact_model!r}")
+                         f"got {shown(config.contact_model)}")
     if config.discrete_contact_approximation not in _APPROXIMATIONS:
         raise ValueError(f"{where}.discrete_contact_approximation: expected one of "
                          f"{_APPROXIMATIONS} (TAMSI ignores the gantry's PD gains), got "
-                         f"{config.discrete_contact_approximation!r}")
+                         f"{shown(config.discrete_contact_approximation)}")
     if not config.penetration_allowance > 0:
         raise ValueError(f"{where}.penetration_allowance: expected > 0 m")
 
@@ -175,7 +180,10 @@ class SceneConfig:
                              f"({self.perception.snapshot_time} s) must come before "
                              f"sequencer.latch_time ({self.sequencer.latch_time} s)")
         if not 0 < self.monitor_period <= 0.05:
-            raise ValueError(f"{where}.monitor_period: expected in (0, 0.05] s")
+            raise ValueError(f"{where}.monitor_period: expected in (0, 0.05] s, "
+                             f"got {self.monitor_period:g}")
+        check_times(self, where)      # bounded in time and memory
+        check_geometry(self, where)   # the cameras see the object on the table
 
 
 # --- facts of a scene, for whoever must agree with the built diagram ---------------------------
@@ -214,12 +222,15 @@ def load_scene_config(path: str | Path) -> SceneConfig:
         text = path.read_text()
     except UnicodeDecodeError as e:
         raise ConfigError(f"{path}: not a text file ({e.reason} at byte {e.start})") from None
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read the file: {e.strerror}") from None
     return scene_config_from_yaml(text, f"{path}: scene", path.parent)
 
 
 def scene_config_from_yaml(text: str, where: str = "scene",
                            base_dir: Path | None = None) -> SceneConfig:
     """A ``SceneConfig`` from YAML text (see ``load_scene_config``)."""
+    check_yaml(text, where, ConfigError)  # aliases bounded before Drake's loader expands them
     try:
         raw = yaml_load(data=text)
     except Exception as e:  # noqa: BLE001 - the YAML parser's errors have many types
@@ -253,7 +264,8 @@ def dump_scene_config(config: SceneConfig) -> str:
 
 def _first_line(e: BaseException) -> str:
     lines = [x.strip() for x in str(e).strip().splitlines() if x.strip()]
-    return lines[0] if lines else type(e).__name__
+    line = lines[0] if lines else type(e).__name__
+    return line if len(line) <= 200 else line[:197] + "..."
 
 
 def _fields(schema) -> dict | None:
@@ -275,26 +287,27 @@ def _check(schema, value, where: str) -> None:
             tag = str(value["_tag"]).lstrip("!")
             chosen = [a for a in options if getattr(a, "__name__", "") == tag]
             if not chosen:
-                names = [getattr(a, "__name__", str(a)) for a in options]
-                raise ConfigError(f"{where}: unknown tag !{tag} (expected one of {names})")
+                options_named = [getattr(a, "__name__", str(a)) for a in options]
+                raise ConfigError(f"{where}: unknown tag !{printable(tag)} (expected one of "
+                                  f"{options_named})")
             return _check(chosen[0], {k: v for k, v in value.items() if k != "_tag"}, where)
         return _check(options[0], value, where)
     if origin is list:
         if not isinstance(value, list):
-            raise ConfigError(f"{where}: expected a list, got {value!r}")
+            raise ConfigError(f"{where}: expected a list, got {shown(value)}")
         for i, v in enumerate(value):
             _check(args[0], v, f"{where}[{i}]")
         return
     if origin is dict:
         if not isinstance(value, dict):
-            raise ConfigError(f"{where}: expected a mapping, got {value!r}")
+            raise ConfigError(f"{where}: expected a mapping, got {shown(value)}")
         for k, v in value.items():
             _check(args[1], v, f"{where}.{printable(k)}")
         return
     if schema is np.ndarray:
         if not (isinstance(value, list) and all(
                 isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
-            raise ConfigError(f"{where}: expected a list of numbers, got {value!r}")
+            raise ConfigError(f"{where}: expected a list of numbers, got {shown(value)}")
         return
     if schema in (bool, int, float, str):
         _check_scalar(schema, value, where)
@@ -307,7 +320,7 @@ def _check(schema, value, where: str) -> None:
                           f"got {type(value).__name__}")
     unknown = sorted(set(map(str, value)) - set(fields) - {"_tag"})
     if unknown:
-        raise ConfigError(f"{where}: unknown field(s) {', '.join(map(printable, unknown))} "
+        raise ConfigError(f"{where}: unknown field(s) {name_list(unknown)} "
                           f"(expected some of: {', '.join(fields)})")
     for name, v in value.items():
         if name == "_tag":
@@ -318,7 +331,8 @@ def _check(schema, value, where: str) -> None:
             try:  # a bound C++ field knows its size (e.g. a translation has 3 values)
                 setattr(schema(), name, np.array(v, float))
             except Exception:  # noqa: BLE001 - pybind11 raises TypeError or ValueError
-                raise ConfigError(f"{where}.{name}: wrong number of values, got {v!r}") from None
+                raise ConfigError(f"{where}.{name}: wrong number of values, "
+                                  f"got {shown(v)}") from None
 
 
 def _check_scalar(tp, value, where: str) -> None:
@@ -333,7 +347,7 @@ def _check_scalar(tp, value, where: str) -> None:
         what = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
         if tp is float and isinstance(value, (int, float)) and not isinstance(value, bool):
             what[float] = "a finite number"
-        raise ConfigError(f"{where}: expected {what[tp]}, got {value!r}")
+        raise ConfigError(f"{where}: expected {what[tp]}, got {shown(value)}")
 
 
 def _is_number(text: str) -> bool:

@@ -13,7 +13,9 @@
           width: 0.06                 #   pre-grasp opening (metres, at most the stroke)
 
 ``load_objects_file(path)`` validates everything through ``_config.from_mapping``
-and raises ``ConfigError`` naming the file, the entry and the field at fault.
+and raises ``ConfigError`` naming the file, the entry and the field at fault; each model
+is loaded (``objects.load_object``), so that a model Drake cannot read, without collision
+geometry or of several bodies is named by its entry (``objects[2].model: ...``).
 
 ``ceiling`` records the best a scripted grasp does on the object: the pose ``X_OG`` of
 the gripper frame G (see ``gripper``) in the object frame O and the opening, as
@@ -27,11 +29,12 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from .._config import NonEmptyStr, Vector3, from_mapping
+from .._config import NonEmptyStr, Vector3, from_mapping, shown
 from .._io import load_yaml
-from ..errors import ConfigError
+from ..errors import ConfigError, ModelError
 from .gripper import DEFAULT_GRIPPER
 from .models import resolve_uri
+from .objects import load_object
 from .transforms import make_pose
 
 
@@ -80,7 +83,7 @@ def load_objects_file(path) -> list[EvalObject]:
     for i, obj in enumerate(spec.objects):
         where = f"{path}: objects[{i}]"
         if obj.name in names:
-            raise ConfigError(f"{where}.name: duplicate object name {obj.name!r}")
+            raise ConfigError(f"{where}.name: duplicate object name {shown(obj.name)}")
         names.add(obj.name)
         try:
             model = resolve_uri(obj.model, path.parent)
@@ -88,5 +91,9 @@ def load_objects_file(path) -> list[EvalObject]:
             raise ConfigError(f"{where}.model: {err}") from None
         if not model.is_file():
             raise ConfigError(f"{where}.model: model file {model} not found")
+        try:  # every command reads the model: its errors are named here, by entry
+            load_object(model, obj.name)
+        except ModelError as err:
+            raise ConfigError(f"{where}.model: {err}") from None
         out.append(dataclasses.replace(obj, model=str(model)))
     return out

@@ -1,13 +1,13 @@
 """Object models: SDFormat/URDF file -> collision shapes -> surface point cloud in O.
 
-``load_object(path)`` reads a model with Drake's ``Parser`` and keeps the
-collision geometry of its bodies as plain numpy shapes, posed in the object
-frame O (the frame of the model's first link). ``ObjectModel.sample_surface``
+``load_object(path)`` reads a model with Drake's ``Parser`` (``model_checks``: one body
+only) and keeps the collision geometry of its bodies as plain numpy shapes, posed in the
+object frame O (the frame of the model's first link). ``ObjectModel.sample_surface``
 then samples that surface uniformly by area, deterministically by seed, and
 drops the surface of one geometry that lies inside another geometry of the
 same object (so a composite such as a pot with handles has no hidden skin).
 
-Everything below ``load_object`` is pure numpy.
+Everything but ``load_object`` and ``_shape`` is pure numpy.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ import numpy as np
 from scipy.spatial import ConvexHull
 
 from ..errors import ModelError
+from .model_checks import parse_model, remember, remembered, resolve_file
 from .transforms import rotate_vectors, transform_points
 
 DEFAULT_SPACING = 0.004  # metres between neighbouring surface samples, on average
@@ -334,67 +335,59 @@ def load_object(path: str | Path, name: str | None = None) -> ObjectModel:
 
     ``path`` may be a file path or a ``package://partgrasp_drake/...`` URI. The
     object frame O is the frame of the model's first link; a model of several
-    links is taken rigid, in its default configuration.
+    links is taken rigid, in its default configuration, and must be one body: links
+    not welded or jointed to one another are refused (``model_checks``). A model is
+    parsed once per process, and again when it or one of its meshes changes.
     """
+    file = resolve_file(path)
+    known = remembered(file)
+    if known is None:
+        file, plant, scene_graph, instances = parse_model(path)
+        meshes, shapes = [], []
+        bodies = [plant.get_body(b) for inst in instances for b in plant.GetBodyIndices(inst)]
+        bodies = [b for b in bodies if plant.GetCollisionGeometriesForBody(b)]
+        if not bodies:
+            raise ModelError(f"{path}: the model has no collision geometry")
+        context = plant.CreateDefaultContext()
+        inspector = scene_graph.model_inspector()
+        for body in bodies:
+            X_OB = plant.CalcRelativeTransform(context, bodies[0].body_frame(), body.body_frame())
+            for gid in plant.GetCollisionGeometriesForBody(body):
+                X_OS = (X_OB @ inspector.GetPoseInFrame(gid)).GetAsMatrix4()
+                shapes.append(_shape(inspector.GetShape(gid), X_OS, inspector.GetName(gid),
+                                     path, meshes))
+        known = (tuple(shapes), plant.GetModelInstanceName(instances[0]))
+        remember(file, meshes, *known)
+    return ObjectModel(name=name or known[1], shapes=list(known[0]), path=file)
+
+
+def _shape(shape, X_OS, gname: str, path, meshes: list) -> Shape:
+    """Our ``Shape`` of a Drake shape (``meshes`` collects the mesh files read)."""
     from pydrake.geometry import (Box as DBox, Capsule, Convex, Cylinder, Ellipsoid, Mesh,
                                   Sphere)
-    from pydrake.multibody.parsing import Parser
-    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
-    from pydrake.systems.framework import DiagramBuilder
 
-    from .models import add_package, resolve_uri
-
-    file = resolve_uri(path)
-    if not file.is_file():
-        raise ModelError(f"{path}: model file not found")
-    if file.suffix.lower() not in (".sdf", ".urdf"):
-        raise ModelError(f"{path}: expected an SDFormat (.sdf) or URDF (.urdf) file")
-    builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-    parser = Parser(plant)
-    add_package(parser)
-    parser.SetAutoRenaming(True)
-    try:
-        instances = parser.AddModels(str(file))
-        plant.Finalize()
-    except (RuntimeError, ValueError, SystemExit) as e:  # Drake's checks may raise SystemExit
-        raise ModelError(f"{path}: Drake could not parse the model: {e}") from None
-    bodies = [plant.get_body(b) for inst in instances for b in plant.GetBodyIndices(inst)]
-    bodies = [b for b in bodies if plant.GetCollisionGeometriesForBody(b)]
-    if not bodies:
-        raise ModelError(f"{path}: the model has no collision geometry")
-    context = plant.CreateDefaultContext()
-    base = bodies[0]
-    inspector = scene_graph.model_inspector()
-    shapes = []
-    for body in bodies:
-        X_OB = plant.CalcRelativeTransform(context, base.body_frame(), body.body_frame())
-        for gid in plant.GetCollisionGeometriesForBody(body):
-            shape = inspector.GetShape(gid)
-            X_OS = (X_OB @ inspector.GetPoseInFrame(gid)).GetAsMatrix4()
-            gname = inspector.GetName(gid)
-            if isinstance(shape, DBox):
-                shapes.append(Shape("box", {"size": np.array(shape.size())}, X_OS, gname))
-            elif isinstance(shape, Cylinder):
-                shapes.append(Shape("cylinder", {"radius": shape.radius(),
-                                                 "length": shape.length()}, X_OS, gname))
-            elif isinstance(shape, Sphere):
-                shapes.append(Shape("sphere", {"radius": shape.radius()}, X_OS, gname))
-            elif isinstance(shape, Capsule):
-                shapes.append(Shape("capsule", {"radius": shape.radius(),
-                                                "length": shape.length()}, X_OS, gname))
-            elif isinstance(shape, Ellipsoid):
-                shapes.append(Shape("ellipsoid", {"a": shape.a(), "b": shape.b(), "c": shape.c()},
-                                    X_OS, gname))
-            elif isinstance(shape, (Mesh, Convex)):
-                src = shape.source()
-                if not src.is_path() or src.extension().lower() != ".obj":
-                    raise ModelError(f"{path}: geometry {gname!r}: only OBJ meshes are supported")
-                shapes.append(mesh_shape(Path(src.path()), shape.scale3(), X_OS,
-                                         convex=isinstance(shape, Convex), name=gname))
-            else:
-                raise ModelError(f"{path}: geometry {gname!r}: unsupported shape "
-                                 f"{type(shape).__name__} (use Box, Cylinder, Sphere, Capsule, "
-                                 "Ellipsoid, Mesh or Convex)")
-    return ObjectModel(name=name or plant.GetModelInstanceName(instances[0]), shapes=shapes,
-                       path=file)
+    if isinstance(shape, DBox):
+        return Shape("box", {"size": np.array(shape.size())}, X_OS, gname)
+    if isinstance(shape, Cylinder):
+        return Shape("cylinder", {"radius": shape.radius(), "length": shape.length()}, X_OS,
+                     gname)
+    if isinstance(shape, Sphere):
+        return Shape("sphere", {"radius": shape.radius()}, X_OS, gname)
+    if isinstance(shape, Capsule):
+        return Shape("capsule", {"radius": shape.radius(), "length": shape.length()}, X_OS,
+                     gname)
+    if isinstance(shape, Ellipsoid):
+        return Shape("ellipsoid", {"a": shape.a(), "b": shape.b(), "c": shape.c()}, X_OS, gname)
+    if isinstance(shape, (Mesh, Convex)):
+        src = shape.source()
+        if not src.is_path() or src.extension().lower() != ".obj":
+            raise ModelError(f"{path}: geometry {gname!r}: only OBJ meshes are supported")
+        meshes.append(Path(src.path()))
+        try:
+            return mesh_shape(Path(src.path()), shape.scale3(), X_OS,
+                              convex=isinstance(shape, Convex), name=gname)
+        except (RuntimeError, ValueError) as e:  # ours, or scipy's QhullError
+            first = (str(e).strip().splitlines() or [type(e).__name__])[0]
+            raise ModelError(f"{path}: geometry {gname!r}: {first}") from None
+    raise ModelError(f"{path}: geometry {gname!r}: unsupported shape {type(shape).__name__} "
+                     "(use Box, Cylinder, Sphere, Capsule, Ellipsoid, Mesh or Convex)")

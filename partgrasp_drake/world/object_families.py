@@ -1,0 +1,293 @@
+"""Families of graspable objects drawn at random: a broad distribution for experience
+collection (``make_objects``). Pure numpy and scipy.
+
+Each family is a function of a ``numpy.random.Generator`` returning the object's convex
+parts (point sets whose hulls are the parts, in a design frame D), its named dimensions and
+a description; ``make_object(family, rng)`` finishes it into a ``GeneratedObject``. Sizes
+in metres, uniform draws unless stated:
+
+- ``hull``: the convex hull of 2-5 randomly posed boxes and cylinders, one part. Scaled in
+  its rest pose so that its largest horizontal extent is 3-9.5 cm, or, for about 1 in 5
+  (``wide``), 10-14 cm (near or beyond the gripper's 110 mm stroke) with the other
+  horizontal extent at most 4-9 cm; at most 20 cm tall.
+- ``slab``: a box, disc or convex polygon prism lying flat: thickness 1-4 cm (at most 95 %
+  of the width across, so it lies flat), sides 4-18 cm.
+- ``bar``: a box (sides 1-4 cm) or cylinder (diameter 1-4 cm) 10-25 cm long.
+- ``handled``: a box body (sides 4-14 cm) or cylinder body (diameter and height 4-14 cm)
+  and a handle on its +x side, each part its own convex piece: ``loop`` (a bent bar of 3-5
+  convex pieces, 0.8-2 cm wide, 0.6-1.2 cm thick, reaching 2-5 cm out), ``side_bar`` (a
+  straight bar 5-12 cm long tilted up 0-25 degrees), ``rising`` (a bar 8-16 cm long rising
+  at 35-70 degrees) or ``knob`` (1.5-3.5 cm across, 1-3 cm out); bars are boxes or
+  cylinders 1-3 cm across.
+- ``lidded``: a low box or cylinder body (4.5-14 cm across, 2-6 cm high, at most 60 %
+  of its width) with a knob on its lid (1.5-4 cm across, 1-3 cm high): two convex parts.
+
+Every object: mass log-uniform in 0.05-1.5 kg, spread uniformly over the union of its
+parts (overlaps counted once); its frame O at the centre of mass, axes those of D; its
+resting orientation ``rest_rpy_deg`` from ``object_meshes.rest_face`` (the stable face of
+the overall hull with the lowest centre of mass; deterministic) and ``rest_rotation``.
+Parts that join sink 2-10 mm into the body. Under the rest face stand 3-6 sphere feet
+(radius 3 mm, bottoms 1.5 mm below the face; ``object_meshes.feet_centres``), left out of
+the mass properties (less than 0.03 cm^3 of each lies outside the body).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .object_meshes import (bar_points, box_points, central_inertia, cylinder_points,
+                            feet_centres, flat_radius, hull_mesh, moments, random_rotation,
+                            rest_face, rest_rotation, rpy_deg, union_moments)
+
+MASS_RANGE = (0.05, 1.5)    # kg, log-uniform
+STROKE = 0.110              # the gripper's opening (world.gripper.DEFAULT_GRIPPER.stroke)
+SINK = 0.002                # m: how deep a handle's end goes into the body
+FOOT_R = 0.003              # m: radius of the sphere feet under the rest face ...
+LIFT = 0.0015               # m: ... whose bottoms are this far below it
+PALETTE = [(0.80, 0.10, 0.12, 1), (0.95, 0.95, 0.93, 1), (0.75, 0.76, 0.78, 1),
+           (0.20, 0.60, 0.25, 1), (0.20, 0.35, 0.75, 1), (0.95, 0.55, 0.15, 1),
+           (0.12, 0.12, 0.13, 1), (0.55, 0.75, 0.80, 1), (0.95, 0.85, 0.30, 1),
+           (0.60, 0.40, 0.25, 1), (0.50, 0.25, 0.60, 1)]
+
+
+@dataclass
+class GeneratedObject:
+    """One object: convex ``parts`` [(vertices, outward triangles)] in its frame O (at the
+    centre of mass), ``mass`` (kg), ``inertia`` about the centre of mass (3x3, kg m^2, axes
+    of O), ``rest_rpy_deg`` (O in W at rest), ``size`` (extents in the rest pose, x the long
+    horizontal axis), the named dimensions ``params`` and a ``description``."""
+
+    family: str
+    parts: list
+    mass: float
+    inertia: np.ndarray
+    rest_rpy_deg: tuple
+    size: np.ndarray
+    params: dict = field(default_factory=dict)
+    description: str = ""
+    rgba: list = field(default_factory=list)
+    volume: float = 0.0
+    feet: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # sphere centres in O
+    foot_radius: float = FOOT_R
+
+
+def _u(rng, lo, hi) -> float:
+    return float(rng.uniform(lo, hi))
+
+
+# --- families -------------------------------------------------------------------------------
+
+def hull(rng):
+    k = int(rng.integers(2, 6))
+    pieces, kinds = [], []
+    for _ in range(k):
+        R, c = random_rotation(rng), rng.uniform(-0.35, 0.35, 3)
+        if rng.random() < 0.5:
+            pieces.append(box_points(rng.uniform(0.2, 1.0, 3), c, R))
+            kinds.append("box")
+        else:
+            pieces.append(cylinder_points(_u(rng, 0.1, 0.5), _u(rng, 0.2, 1.0), c, R, n=16))
+            kinds.append("cylinder")
+    wide = bool(rng.random() < 0.2)
+    target = _u(rng, 0.10, 0.14) if wide else _u(rng, 0.03, 0.095)
+    side_cap = _u(rng, 0.04, 0.09)
+    P = np.vstack(pieces)
+    for it in range(6):  # scale in the rest pose; again if that changes the rest face
+        v, t = hull_mesh(P)
+        vol, m1, _ = moments(v, t)
+        com = m1 / vol
+        R = rest_rotation(v, rest_face(v, com))
+        ext = np.ptp((v - com) @ R.T, axis=0)
+        long_ = int(np.argmax(ext[:2]))
+        s = np.full(3, target / ext[long_])
+        if wide and ext[1 - long_] * s[1 - long_] > side_cap:
+            s[1 - long_] = side_cap / ext[1 - long_]
+        s[2] = min(s[2], 0.20 / ext[2])
+        if np.allclose(s, 1.0, atol=1e-9):
+            break
+        if it == 5:  # not settled: scale uniformly, which keeps the rest face
+            s[:] = min(target / ext[long_], 0.20 / ext[2])
+        P = (((P - com) @ R.T) * s) @ R
+    names = ", ".join(kinds)
+    return [P], {"primitives": kinds, "wide": wide}, f"convex hull of {k} primitives ({names})"
+
+
+def slab(rng):
+    t = _u(rng, 0.01, 0.04)
+    shape = str(rng.choice(["box", "disc", "polygon"], p=[0.5, 0.25, 0.25]))
+    if shape == "box":
+        a, b = _u(rng, 0.04, 0.18), _u(rng, 0.04, 0.18)
+        t = max(0.01, min(t, 0.95 * min(a, b)))
+        pts = box_points((a, b, t))
+    elif shape == "disc":
+        d = _u(rng, 0.04, 0.18)
+        a = b = d
+        t = max(0.01, min(t, 0.95 * 2 * flat_radius(d / 2)))
+        pts = cylinder_points(d / 2, t)
+    else:
+        n = int(rng.integers(5, 9))
+        ang = 2 * math.pi * (np.arange(n) + rng.uniform(-0.3, 0.3, n)) / n
+        q = np.column_stack([np.cos(ang), np.sin(ang)]) * rng.uniform(0.7, 1.0, (n, 1))
+        a, b = _u(rng, 0.04, 0.18), _u(rng, 0.04, 0.18)
+        q = (q - q.min(axis=0)) / np.ptp(q, axis=0) * (a, b)
+        q -= q.mean(axis=0)
+        centre, edge = _polygon_inradius(q)
+        t = max(0.01, min(t, 0.95 * 2 * edge))
+        q -= centre
+        pts = np.vstack([np.column_stack([q, np.full(n, z)]) for z in (-t / 2, t / 2)])
+    return [pts], {"shape": shape, "thickness": t, "sides": [a, b]}, \
+        f"{shape} slab {a * 100:.1f} x {b * 100:.1f} x {t * 100:.1f} cm"
+
+
+def _polygon_inradius(q):
+    """Centroid of a convex polygon's vertices and its distance to the nearest edge."""
+    from scipy.spatial import ConvexHull
+
+    eq = ConvexHull(q).equations
+    c = q.mean(axis=0)
+    return c, float(-(eq[:, :2] @ c + eq[:, 2]).max())
+
+
+def bar(rng):
+    L = _u(rng, 0.10, 0.25)
+    round_ = bool(rng.random() < 0.5)
+    if round_:
+        section = [_u(rng, 0.01, 0.04)]
+        pts = cylinder_points(section[0] / 2, L)
+    else:
+        section = [_u(rng, 0.01, 0.04), _u(rng, 0.01, 0.04)]
+        pts = box_points((section[0], section[1], L))
+    kind = "cylinder" if round_ else "box"
+    dims = " x ".join(f"{s * 100:.1f}" for s in section)
+    return [pts], {"length": L, "section": section, "round": round_}, \
+        f"{kind} bar {L * 100:.1f} cm long, section {dims} cm"
+
+
+def _body(rng, lo, hi, h_range=None, h_ratio=None):
+    """A box or cylinder body standing on z = 0 in D, ``lo``-``hi`` across and ``h_range``
+    high (at most ``h_ratio`` times its narrowest width); its points, size and +x face's x."""
+    box = bool(rng.random() < 0.5)
+    sx = _u(rng, lo, hi)
+    sy = _u(rng, lo, hi) if box else sx
+    h = _u(rng, *(h_range or (lo, hi)))
+    if h_ratio is not None:
+        h = min(h, h_ratio * min(sx, sy))
+    if box:
+        return "box", box_points((sx, sy, h), (0, 0, h / 2)), [sx, sy, h], sx / 2
+    return "cylinder", cylinder_points(sx / 2, h, (0, 0, h / 2)), [sx, sx, h], \
+        flat_radius(sx / 2)
+
+
+def _section(rng, lo=0.01, hi=0.03):
+    if rng.random() < 0.5:
+        return [_u(rng, lo, hi)], True
+    return [_u(rng, lo, hi), _u(rng, 0.8 * lo, hi)], False
+
+
+def _loop(rng, x_s, h):
+    """A bent bar in the x-z plane from the body's side back to it: convex pieces sharing
+    their end cross-sections."""
+    w, th, reach = _u(rng, 0.008, 0.02), _u(rng, 0.006, 0.012), _u(rng, 0.02, 0.05)
+    span = _u(rng, 0.45, 0.85) * (h - th)
+    z_a = th / 2 + _u(rng, 0, 1) * (h - th - span)
+    a, b, zc = reach - th / 2, span / 2, z_a + span / 2
+    k = int(rng.integers(3, 6))
+    phis = np.linspace(-math.pi / 2, math.pi / 2, k + 1)
+
+    def section(phi, x_shift=0.0):
+        c = np.array([x_s + a * math.cos(phi) - x_shift, 0.0, zc + b * math.sin(phi)])
+        T = np.array([-a * math.sin(phi), 0.0, b * math.cos(phi)])
+        T /= np.linalg.norm(T)
+        N = np.array([T[2], 0.0, -T[0]])
+        return np.array([c + sn * N * th / 2 + sy * np.array([0, w / 2, 0])
+                         for sn in (-1, 1) for sy in (-1, 1)])
+
+    pieces = []
+    for i in range(k):
+        p = [section(phis[i]), section(phis[i + 1])]
+        if i == 0:
+            p.append(section(phis[0], SINK))
+        if i == k - 1:
+            p.append(section(phis[-1], SINK))
+        pieces.append(np.vstack(p))
+    return pieces, {"pieces": k, "width": w, "thickness": th, "reach": reach, "span": span}
+
+
+def _straight(rng, kind, x_s, h):
+    sec, round_ = _section(rng)
+    s = max(sec)
+    if kind == "side_bar":
+        L, tilt, z0 = _u(rng, 0.05, 0.12), _u(rng, 0, 25), _u(rng, 0.3, 0.85) * h
+    elif kind == "rising":
+        L, tilt, z0 = _u(rng, 0.08, 0.16), _u(rng, 35, 70), _u(rng, 0.5, 0.9) * h
+    else:  # knob
+        L, tilt, z0 = _u(rng, 0.01, 0.03), 0.0, _u(rng, 0.3, 0.7) * h
+        sec = [_u(rng, 0.015, 0.035)] if round_ else [_u(rng, 0.015, 0.035)] * 2
+        s = max(sec)
+    z0 = float(np.clip(z0, s / 2, h - s / 2))
+    sink = SINK if kind == "knob" else min(0.01, x_s)
+    p0 = np.array([x_s - sink, 0.0, z0])
+    e = math.radians(tilt)
+    p1 = np.array([x_s + L * math.cos(e), 0.0, z0 + L * math.sin(e)])
+    return [bar_points(p0, p1, sec, round_)], {"length": L, "tilt_deg": tilt,
+                                               "section": sec, "round": round_}
+
+
+HANDLES = ("loop", "side_bar", "rising", "knob")
+
+
+def handled(rng):
+    body, pts, size, x_s = _body(rng, 0.04, 0.14)
+    kind = HANDLES[int(rng.integers(len(HANDLES)))]
+    if kind == "loop":
+        pieces, hp = _loop(rng, x_s, size[2])
+    else:
+        pieces, hp = _straight(rng, kind, x_s, size[2])
+    dims = " x ".join(f"{s * 100:.1f}" for s in size)
+    return [pts] + pieces, {"body": body, "body_size": size, "handle": kind, **hp}, \
+        f"{body} body {dims} cm with a {kind.replace('_', ' ')} handle"
+
+
+def lidded(rng):
+    body, pts, size, _ = _body(rng, 0.045, 0.14, (0.02, 0.06), 0.6)
+    h = size[2]
+    kw, kh = _u(rng, 0.015, 0.04), _u(rng, 0.01, 0.03)
+    off = rng.uniform(-0.15, 0.15, 2) * np.array(size[:2])
+    round_ = bool(rng.random() < 0.5)
+    c = (off[0], off[1], h + (kh - SINK) / 2)
+    knob = (cylinder_points(kw / 2, kh + SINK, c) if round_
+            else box_points((kw, kw, kh + SINK), c))
+    dims = " x ".join(f"{s * 100:.1f}" for s in size)
+    return [pts, knob], {"body": body, "body_size": size, "knob_size": [kw, kh],
+                         "knob_round": round_}, \
+        f"low {body} body {dims} cm with a {kw * 100:.1f} cm lid knob"
+
+
+FAMILIES = {"hull": hull, "slab": slab, "bar": bar, "handled": handled, "lidded": lidded}
+
+
+# --- finishing -------------------------------------------------------------------------------
+
+def make_object(family: str, rng: np.random.Generator) -> GeneratedObject:
+    """One object of ``family`` drawn with ``rng`` (see the module doc)."""
+    mass = float(np.exp(rng.uniform(*np.log(MASS_RANGE))))
+    pieces, params, description = FAMILIES[family](rng)
+    colour = list(PALETTE[int(rng.integers(len(PALETTE)))])
+    parts = [hull_mesh(p) for p in pieces]
+    vol, m1, _ = union_moments(parts)
+    com = m1 / vol
+    parts = [(np.round(v - com, 6) + 0.0, t) for v, t in parts]   # O at the centre of mass
+    vol, m1, m2 = union_moments(parts)
+    com, inertia = central_inertia(vol, m1, m2, mass)
+    inertia[np.abs(inertia) < 1e-9 * np.trace(inertia)] = 0.0   # rounding noise
+    allv = np.vstack([v for v, _ in parts])
+    face = rest_face(allv, com)
+    R = rest_rotation(allv, face)
+    rpy = tuple(round(float(a), 6) + 0.0 for a in rpy_deg(R))
+    size = np.ptp(allv @ R.T, axis=0)
+    feet = np.round(feet_centres(face["vertices"], com, R, FOOT_R, LIFT), 6) + 0.0
+    return GeneratedObject(family, parts, mass, inertia, rpy, size, params, description,
+                           [colour] * len(parts), vol, feet)
