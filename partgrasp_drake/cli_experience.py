@@ -61,7 +61,8 @@ def add_train_ranker(sub):
 def _cmd_train_ranker(args) -> int:
     from .errors import ConfigError
     from ._io import check_output_path
-    from .plan.ranker import GraspRanker, experience_xy, ranker_report
+    from .plan.ranker import GraspRanker, ranker_report
+    from .sim.experience import experience_xy
 
     check_output_path(args.output, ".npz")
     if not args.C > 0:

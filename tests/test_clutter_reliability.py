@@ -177,7 +177,9 @@ def test_each_surface_is_sampled_once_across_redraws(monkeypatch):
     monkeypatch.setattr(W, "load_object", lambda *a, **k: loads.append(a) or load(*a, **k))
     monkeypatch.setattr(W.ObjectModel, "_sample",
                         lambda self, *a: samples.append(self.name) or sample(self, *a))
-    monkeypatch.setattr(C, "_MODELS", {}, raising=False)
+    from partgrasp_drake.sim import clutter_checks
+
+    monkeypatch.setattr(clutter_checks, "_MODELS", {})
     real = C.packed_poses
     calls = []
 

@@ -109,7 +109,7 @@ def test_the_predicted_rank_puts_the_likeliest_grasp_first(planned):
 def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp_path,
                                                                              write_yaml):
     from partgrasp_drake.cli import main
-    from partgrasp_drake.plan.ranker import experience_xy
+    from partgrasp_drake.sim.experience import experience_xy
 
     objects = write_yaml({"objects": [
         {"name": "jar", "model": "package://partgrasp_drake/objects/novel/spice_jar.sdf"}]},

@@ -135,19 +135,6 @@ class GraspRanker(BaseEstimator, ClassifierMixin):
         return r
 
 
-def experience_xy(folders):
-    """``(X, y)``: the feature matrix and outcomes of experience folders' rows."""
-    from ..sim.experience import read_experience
-
-    table = read_experience(*folders)
-    missing = [n for n in FEATURE_NAMES if n not in table.column_names]
-    if missing:
-        raise ConfigError(f"{', '.join(map(str, folders))}: rows lack features {missing}")
-    X = np.column_stack([np.asarray(table[n].to_numpy(zero_copy_only=False), float)
-                         for n in FEATURE_NAMES])
-    return X, np.asarray(table["success"].to_numpy(zero_copy_only=False), bool)
-
-
 def ranker_report(ranker: GraspRanker, X, y) -> dict:
     """How well ``ranker`` predicts outcomes ``y``: rows, success rate, log loss, Brier
     score, ROC AUC (None with a single outcome)."""

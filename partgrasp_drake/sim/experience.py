@@ -248,3 +248,16 @@ def read_experience(*paths):
         raise ConfigError(f"{', '.join(map(str, paths))}: no experience rows yet")
     table = pa.concat_tables(tables, promote_options="default")
     return table.filter(pc.greater_equal(table["candidate"], 0))
+
+
+def experience_xy(folders):
+    """``(X, y)``: the feature matrix and outcomes of experience folders' rows."""
+    from ..plan.grasp_features import FEATURE_NAMES
+
+    table = read_experience(*folders)
+    missing = [n for n in FEATURE_NAMES if n not in table.column_names]
+    if missing:
+        raise ConfigError(f"{', '.join(map(str, folders))}: rows lack features {missing}")
+    X = np.column_stack([np.asarray(table[n].to_numpy(zero_copy_only=False), float)
+                         for n in FEATURE_NAMES])
+    return X, np.asarray(table["success"].to_numpy(zero_copy_only=False), bool)
