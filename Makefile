@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration experience ranker clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience ranker clean
 
 install: $(STAMP)
 
@@ -67,6 +67,11 @@ results: install
 # objects (4 values x 243 trials, about 10 min on 2 cores; records in out/calibration/).
 calibration: install
 	$(BIN)/python docs/calibrate_fallback.py
+
+# docs/validation.md: the planner's rows on the shared validation objects (hard protocol,
+# 2 trials per object; records in out/validation/ resumed). With out/ranker.npz, its row too.
+validation: install
+	$(BIN)/python docs/make_validation.py $$([ -f out/ranker.npz ] && echo --ranker out/ranker.npz)
 
 # Grasps of every generator executed on the training library's objects (train split), one
 # Parquet row each (docs/formats.md#experience); resumable: run again to continue.
