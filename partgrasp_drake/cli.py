@@ -33,8 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     from .cli_evaluate import COMMANDS as EVALUATION
     from .cli_experience import COMMANDS as EXPERIENCE
+    from .cli_objects import COMMANDS as OBJECTS
 
-    for add in _SUBCOMMANDS + EVALUATION + EXPERIENCE:
+    for add in _SUBCOMMANDS + EVALUATION + OBJECTS + EXPERIENCE:
         add(sub)
     return parser
 

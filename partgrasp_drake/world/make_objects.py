@@ -6,7 +6,10 @@ file: ``make_objects(out_dir, count, seed, split)``, the ``partgrasp make-object
 - ``models/NAME/NAME.sdf``: one link ``body``, its frame O at the centre of mass, with the
   object's mass and inertia; per convex part ``NAME_k.obj`` (with vertex normals) one visual
   and one collision geometry, declared ``<drake:declare_convex/>`` so that point contact and
-  the cameras see the same hull; friction ``MU``;
+  the cameras see the same hull; 3-6 small sphere feet under the rest face (visual and
+  collision: under point contact a face flat on the table touches at one wandering point,
+  and the body creeps and turns; the training library stands on feet for the same
+  reason); friction ``MU`` everywhere;
 - ``objects.yaml``: the evaluate objects-file format (``world.object_sets``): name, model
   (relative to the file), ``rest_rpy_deg``, group = the family;
 - ``catalog.json``: per object its family, description, mass, rest-pose extents and named
@@ -98,12 +101,13 @@ def sdf_text(name: str, obj: GeneratedObject, note: str = "") -> str:
             f"        <geometry><mesh><uri>{uri}</uri><drake:declare_convex/></mesh></geometry>",
         ] + _friction()
     sphere = f"<sphere><radius>{fmt(obj.foot_radius)}</radius></sphere>"
+    dark = " ".join(fmt(x) for x in FOOT_RGBA)
     for k, c in enumerate(obj.feet):
         pose = f"<pose>{fmt(c[0])} {fmt(c[1])} {fmt(c[2])} 0 0 0</pose>"
         lines += [
             f'      <visual name="foot_{k}_visual">{pose}',
             f"        <geometry>{sphere}</geometry>",
-            f"        <material><diffuse>{' '.join(fmt(x) for x in FOOT_RGBA)}</diffuse></material>",
+            f"        <material><diffuse>{dark}</diffuse></material>",
             "      </visual>",
             f'      <collision name="foot_{k}">{pose}',
             f"        <geometry>{sphere}</geometry>",
@@ -186,16 +190,19 @@ def make_objects(out_dir, count: int, seed: int, split: str, families=None, *,
     manifest = _manifest(count, seed, split, families)
     if _existing(out_dir, manifest):
         return out_dir / "objects.yaml"
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".tmp", dir=out_dir.parent))
+    try:
+        out_dir.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", suffix=".tmp",
+                                    dir=out_dir.parent))
+    except OSError as e:
+        raise ConfigError(f"{out_dir}: cannot write there: {e.strerror or e}") from None
     try:
         _write_set(tmp, manifest, show_progress)
         os.chmod(tmp, 0o755)
-        try:
-            os.replace(tmp, out_dir)
-        except OSError:  # another run filled out_dir meanwhile
-            if not _existing(out_dir, manifest):
-                raise
+        os.replace(tmp, out_dir)
+    except OSError as e:  # no room, or another run filled out_dir meanwhile
+        if not _existing(out_dir, manifest):
+            raise ConfigError(f"{out_dir}: cannot write there: {e.strerror or e}") from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return out_dir / "objects.yaml"

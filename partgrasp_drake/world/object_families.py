@@ -7,9 +7,9 @@ a description; ``make_object(family, rng)`` finishes it into a ``GeneratedObject
 in metres, uniform draws unless stated:
 
 - ``hull``: the convex hull of 2-5 randomly posed boxes and cylinders, one part. Scaled in
-  its rest pose so that its largest horizontal extent is 3-9.5 cm, or, for about 1 in 5
-  (``wide``), 10-14 cm (near or beyond the gripper's 110 mm stroke) with the other
-  horizontal extent at most 4-9 cm; at most 20 cm tall.
+  its rest pose so that its length (x at rest: across the footprint's narrowest direction
+  y) is 3-9.5 cm, or, for about 1 in 5 (``wide``), 10-14 cm (near or beyond the gripper's
+  110 mm stroke) with its width (y) at most 4-9 cm; at most 20 cm tall.
 - ``slab``: a box, disc or convex polygon prism lying flat: thickness 1-4 cm (at most 95 %
   of the width across, so it lies flat), sides 4-18 cm.
 - ``bar``: a box (sides 1-4 cm) or cylinder (diameter 1-4 cm) 10-25 cm long.
@@ -20,15 +20,17 @@ in metres, uniform draws unless stated:
   at 35-70 degrees) or ``knob`` (1.5-3.5 cm across, 1-3 cm out); bars are boxes or
   cylinders 1-3 cm across.
 - ``lidded``: a low box or cylinder body (4.5-14 cm across, 2-6 cm high, at most 60 %
-  of its width) with a knob on its lid (1.5-4 cm across, 1-3 cm high): two convex parts.
+  of its width) with a knob on its lid (1.5-4 cm across but at most half the body's width,
+  1-3 cm high, within 10 % of the body's size of the lid's centre): two convex parts.
 
 Every object: mass log-uniform in 0.05-1.5 kg, spread uniformly over the union of its
 parts (overlaps counted once); its frame O at the centre of mass, axes those of D; its
-resting orientation ``rest_rpy_deg`` from ``object_meshes.rest_face`` (the stable face of
-the overall hull with the lowest centre of mass; deterministic) and ``rest_rotation``.
+resting orientation ``rest_rpy_deg`` from ``object_meshes.rest_face`` (of the faces of the
+overall hull on which it tips over only when tilted 8 degrees or more, the one with the
+lowest centre of mass; deterministic) and ``rest_rotation`` (x, y at rest as for hulls).
 Parts that join sink 2-10 mm into the body. Under the rest face stand 3-6 sphere feet
 (radius 3 mm, bottoms 1.5 mm below the face; ``object_meshes.feet_centres``), left out of
-the mass properties (less than 0.03 cm^3 of each lies outside the body).
+the mass properties (a few hundredths of a cm^3 of each lies outside the body).
 """
 
 from __future__ import annotations
@@ -43,7 +45,6 @@ from .object_meshes import (bar_points, box_points, central_inertia, cylinder_po
                             rest_face, rest_rotation, rpy_deg, union_moments)
 
 MASS_RANGE = (0.05, 1.5)    # kg, log-uniform
-STROKE = 0.110              # the gripper's opening (world.gripper.DEFAULT_GRIPPER.stroke)
 SINK = 0.002                # m: how deep a handle's end goes into the body
 FOOT_R = 0.003              # m: radius of the sphere feet under the rest face ...
 LIFT = 0.0015               # m: ... whose bottoms are this far below it
@@ -57,8 +58,9 @@ PALETTE = [(0.80, 0.10, 0.12, 1), (0.95, 0.95, 0.93, 1), (0.75, 0.76, 0.78, 1),
 class GeneratedObject:
     """One object: convex ``parts`` [(vertices, outward triangles)] in its frame O (at the
     centre of mass), ``mass`` (kg), ``inertia`` about the centre of mass (3x3, kg m^2, axes
-    of O), ``rest_rpy_deg`` (O in W at rest), ``size`` (extents in the rest pose, x the long
-    horizontal axis), the named dimensions ``params`` and a ``description``."""
+    of O), ``rest_rpy_deg`` (O in W at rest), ``size`` (extents in the rest pose: y the
+    footprint's narrowest direction, x across it), the named dimensions ``params``, a
+    ``description``, the parts' colours, the union's ``volume`` and the ``feet``."""
 
     family: str
     parts: list
@@ -100,16 +102,15 @@ def hull(rng):
         vol, m1, _ = moments(v, t)
         com = m1 / vol
         R = rest_rotation(v, rest_face(v, com))
-        ext = np.ptp((v - com) @ R.T, axis=0)
-        long_ = int(np.argmax(ext[:2]))
-        s = np.full(3, target / ext[long_])
-        if wide and ext[1 - long_] * s[1 - long_] > side_cap:
-            s[1 - long_] = side_cap / ext[1 - long_]
+        ext = np.ptp((v - com) @ R.T, axis=0)   # x at rest is the longer (rest_rotation)
+        s = np.full(3, target / ext[0])
+        if wide and ext[1] * s[1] > side_cap:
+            s[1] = side_cap / ext[1]
         s[2] = min(s[2], 0.20 / ext[2])
         if np.allclose(s, 1.0, atol=1e-9):
             break
         if it == 5:  # not settled: scale uniformly, which keeps the rest face
-            s[:] = min(target / ext[long_], 0.20 / ext[2])
+            s[:] = min(target / ext[0], 0.20 / ext[2])
         P = (((P - com) @ R.T) * s) @ R
     names = ", ".join(kinds)
     return [P], {"primitives": kinds, "wide": wide}, f"convex hull of {k} primitives ({names})"
@@ -254,8 +255,8 @@ def handled(rng):
 def lidded(rng):
     body, pts, size, _ = _body(rng, 0.045, 0.14, (0.02, 0.06), 0.6)
     h = size[2]
-    kw, kh = _u(rng, 0.015, 0.04), _u(rng, 0.01, 0.03)
-    off = rng.uniform(-0.15, 0.15, 2) * np.array(size[:2])
+    kw, kh = min(_u(rng, 0.015, 0.04), 0.5 * min(size[:2])), _u(rng, 0.01, 0.03)
+    off = rng.uniform(-0.1, 0.1, 2) * np.array(size[:2])   # the knob stays on the lid
     round_ = bool(rng.random() < 0.5)
     c = (off[0], off[1], h + (kh - SINK) / 2)
     knob = (cylinder_points(kw / 2, kh + SINK, c) if round_
@@ -279,7 +280,7 @@ def make_object(family: str, rng: np.random.Generator) -> GeneratedObject:
     parts = [hull_mesh(p) for p in pieces]
     vol, m1, _ = union_moments(parts)
     com = m1 / vol
-    parts = [(np.round(v - com, 6) + 0.0, t) for v, t in parts]   # O at the centre of mass
+    parts = [hull_mesh(np.round(v - com, 6) + 0.0) for v, _ in parts]  # O at the COM, um
     vol, m1, m2 = union_moments(parts)
     com, inertia = central_inertia(vol, m1, m2, mass)
     inertia[np.abs(inertia) < 1e-9 * np.trace(inertia)] = 0.0   # rounding noise

@@ -9,12 +9,14 @@ inclusion-exclusion: the intersection of any subset of convex parts is convex (s
 ``HalfspaceIntersection`` from a Chebyshev centre found by ``linprog``), and volume, first
 and second moments are additive.
 
-``rest_face`` picks the face of the overall convex hull the object rests on: of the faces
-whose polygon contains the centre of mass's projection (at least ``MIN_MARGIN`` inside its
-boundary), the one with the lowest centre-of-mass height above it (ties, within 10
-micrometres: the one facing most nearly -z of the object's frame, i.e. its design's
-bottom, then the widest margin, then the first in qhull's order). The face nearest the centre of mass always
-contains its projection, so one always exists. Deterministic: no random draw.
+``rest_face`` picks the face of the overall convex hull the object rests on: of the stable
+faces (whose polygon contains the centre of mass's projection so far inside that the object
+must be tilted at least ``MIN_TIP_DEG`` about an edge to tip over: margin / height >= tan
+8 deg), the one with the lowest centre of mass above it (ties, within 10 micrometres: the
+one facing most nearly -z of the object's frame, i.e. its design's bottom, then the widest
+margin, then the first in qhull's order); when no face is that stable (the face nearest
+the centre of mass always contains its projection, sometimes barely), the steadiest.
+Deterministic: no random draw.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from scipy.optimize import linprog
 from scipy.spatial import ConvexHull, HalfspaceIntersection
 from scipy.spatial.transform import Rotation
 
-MIN_MARGIN = 0.0005    # m: the COM projection must lie this far inside the support polygon
+MIN_TIP_DEG = 8.0      # a stable face tips over only when tilted at least this far
 _TIE = 1e-5           # m: faces whose centre-of-mass heights differ by less are equally low
 _COPLANAR = 2e-6       # m: facets (about parallel) whose corners lie this close to one plane
 
@@ -121,7 +123,7 @@ def moments(v, t) -> tuple[float, np.ndarray, np.ndarray]:
 
 def _intersection(equations: list[np.ndarray]):
     """Vertices of the intersection of convex parts (their hull equations), or None when
-    it has no interior (thinner than 10 micrometres)."""
+    it has no interior (no ball of radius 10 micrometres fits in it)."""
     eq = np.vstack(equations)
     A, b = eq[:, :3], -eq[:, 3]
     norms = np.linalg.norm(A, axis=1)
@@ -200,12 +202,17 @@ def support_faces(points, com) -> list[dict]:
     return faces
 
 
-def rest_face(points, com, min_margin: float = MIN_MARGIN) -> dict:
+def tip_angle_deg(face: dict) -> float:
+    """How far the object must be tilted about the nearest edge of ``face`` to tip over."""
+    return math.degrees(math.atan2(face["margin"], face["height"]))
+
+
+def rest_face(points, com, min_tip_deg: float = MIN_TIP_DEG) -> dict:
     """The face the object rests on (see the module doc)."""
     faces = support_faces(points, com)
-    stable = [f for f in faces if f["margin"] >= min_margin]
-    if not stable:  # only for degenerate shapes: the nearest face
-        stable = [min(faces, key=lambda f: f["height"])]
+    stable = [f for f in faces if tip_angle_deg(f) >= min_tip_deg]
+    if not stable:  # no face is that steady: the steadiest
+        stable = [max(faces, key=tip_angle_deg)]
     low = min(f["height"] for f in stable)
     ties = [f for f in stable if f["height"] <= low + _TIE]
     return min(ties, key=lambda f: (round(f["normal"][2], 6), -f["margin"]))
@@ -228,16 +235,20 @@ def rest_rotation(points, face: dict) -> np.ndarray:
 
 def feet_centres(face_vertices, com, R_WO, radius: float, lift: float, rays: int = 6,
                  shrink: float = 0.75) -> np.ndarray:
-    """Centres (in O) of small sphere feet under the rest face: where ``rays`` rays from the
-    centre of mass's projection meet the face polygon shrunk by ``shrink`` toward it (so the
-    projection lies inside the feet's polygon), their bottoms ``lift`` below the face.
+    """Centres (in O) of small sphere feet under the rest face, their bottoms ``lift`` below
+    it: at the corners of the face polygon shrunk by ``shrink`` toward the centre of mass's
+    projection when it has at most ``rays`` corners, else where ``rays`` rays from the
+    projection meet that polygon (so the projection lies inside the feet's polygon).
     Under point contact a flat face on the table touches at one wandering point and a body
     creeps and turns; feet give steady contacts (as the training library's objects)."""
     q = np.asarray(face_vertices, float) @ R_WO.T
     c = np.asarray(com, float) @ R_WO.T
     z_face = float(q[:, 2].min())
     poly = c[:2] + shrink * (q[:, :2] - c[:2])
-    eq = ConvexHull(poly).equations
+    hull2 = ConvexHull(poly)
+    eq = hull2.equations
+    if len(hull2.vertices) <= rays:  # a polygon of few corners: a foot at each
+        return _feet_at(poly[hull2.vertices], z_face, radius, lift, R_WO)
     hits = []
     for k in range(rays):
         d = np.array([math.cos(2 * math.pi * k / rays), math.sin(2 * math.pi * k / rays)])
@@ -250,7 +261,11 @@ def feet_centres(face_vertices, com, R_WO, radius: float, lift: float, rays: int
             pts.append(p)
     if len(pts) < 3 or _outside(np.array(pts), c[:2]):  # ... unless that leaves the COM out
         pts = hits
-    centres = np.column_stack([np.array(pts), np.full(len(pts), z_face - lift + radius)])
+    return _feet_at(np.array(pts), z_face, radius, lift, R_WO)
+
+
+def _feet_at(xy, z_face, radius, lift, R_WO):
+    centres = np.column_stack([xy, np.full(len(xy), z_face - lift + radius)])
     return centres @ R_WO
 
 
