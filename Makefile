@@ -73,15 +73,21 @@ calibration: install
 validation: install
 	$(BIN)/python docs/make_validation.py $$([ -f out/ranker.npz ] && echo --ranker out/ranker.npz)
 
-# Grasps of every generator executed on the training library's objects (train split), one
-# Parquet row each (docs/formats.md#experience); resumable: run again to continue.
-EXPERIENCE_FLAGS ?= --snapshots-per-object 2 --candidates 6 --workers 2
-out/experience/library_objects.yaml: install
+# Grasps of every generator executed on the train split, one Parquet row each
+# (docs/formats.md#experience): the training library's objects and 600 generated ones
+# (make-objects, train split); 600 x 6 snapshots x 6 grasps is about 21 600 rows, about 3 h on
+# 2 processes. Resumable: run it again to continue where it stopped.
+EXPERIENCE_FLAGS ?= --candidates 6 --workers 2
+out/experience/library_objects.yaml: | install
 	mkdir -p out/experience
 	$(BIN)/python docs/calibrate_fallback.py --objects-file-only $@
-experience: out/experience/library_objects.yaml
-	$(BIN)/partgrasp collect-experience --objects $< -o out/experience/library \
-		$(EXPERIENCE_FLAGS) --resume
+out/objects/train/objects.yaml: | install
+	$(BIN)/partgrasp make-objects --count 600 --seed 0 --split train -o out/objects/train
+experience: out/experience/library_objects.yaml out/objects/train/objects.yaml
+	$(BIN)/partgrasp collect-experience --objects out/experience/library_objects.yaml \
+		-o out/experience/library --snapshots-per-object 2 $(EXPERIENCE_FLAGS) --resume
+	$(BIN)/partgrasp collect-experience --objects out/objects/train/objects.yaml \
+		-o out/experience/train600 --snapshots-per-object 6 $(EXPERIENCE_FLAGS) --resume
 
 # A grasp-success model fitted to every experience folder in out/experience/.
 ranker: install
