@@ -27,8 +27,10 @@ def _add_evaluate(sub):
     p.add_argument("--ranker", metavar="RANKER.npz",
                    help="order the accepted grasps by this grasp-success model's predicted "
                         "success (train-ranker)")
-    p.add_argument("--preset", default="default", choices=["default", "clutter", "paper"],
+    p.add_argument("--preset", default="default",
+                   choices=["default", "rules", "clutter", "paper"],
                    help="the planner's settings: default (what PartGraspPlanner() uses), "
+                        "rules (the hand-set rules; today the same as default), "
                         "clutter (what evaluate-clutter uses), paper (the paper's method "
                         "alone: prototypes fitted by the fit cost, collisions filtered)")
     p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per trial")

@@ -156,7 +156,7 @@ def test_the_clutter_preset_is_what_evaluate_clutter_used():
     assert c.segmentation.enabled and c.ranking.torque_weight == 0.5
     assert (c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage) == (25.0, 0.6)
     d = PlannerConfig.default(table_z=0.3)
-    assert d == PlannerConfig(table_z=0.3)
+    assert d == PlannerConfig(table_z=0.3) == PlannerConfig.rules(table_z=0.3)
 
 
 def test_the_paper_preset_is_the_fit_and_the_collision_filter_alone(can_cloud):

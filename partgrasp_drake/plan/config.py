@@ -128,6 +128,14 @@ class PlannerConfig:
         return cls(**world)
 
     @classmethod
+    def rules(cls, **world) -> "PlannerConfig":
+        """The hand-set rules that decide among the generators' grasps (the fallback's fit
+        and lever thresholds, the oblique band, the penalties, the second look, torque
+        ranking; ``docs/heuristics.md``): today what ``default`` is, kept under this name
+        for the comparison with a learned ranking."""
+        return cls.default(**world)
+
+    @classmethod
     def clutter(cls, **world) -> "PlannerConfig":
         """``default`` for a table of several objects (``evaluate-clutter``): one segment
         at a time (the rest obstacles), grasps whose contacts can hold first (pads within
@@ -183,8 +191,8 @@ class PlannerConfig:
 
 
 #: The presets by name (``evaluate --preset``): functions of the world's facts.
-PRESETS = {"default": PlannerConfig.default, "clutter": PlannerConfig.clutter,
-           "paper": PlannerConfig.paper}
+PRESETS = {"default": PlannerConfig.default, "rules": PlannerConfig.rules,
+           "clutter": PlannerConfig.clutter, "paper": PlannerConfig.paper}
 
 
 def preset_config(preset: str, **world) -> PlannerConfig:
