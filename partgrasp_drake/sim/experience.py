@@ -43,6 +43,10 @@ PAD_FRICTION = (0.3, 1.0)
 #: The planner filters and refines up to this many grasps per snapshot before the
 #: experience picks its candidates among them.
 POOL = 60
+#: The geometric generators that propose beside the part matcher: the default planner's
+#: fallback and the naive top-down bounding-box grasp (``centroid``, opened fully), which a
+#: ranker must be able to choose where it is the one that holds.
+GEOMETRIC = ("antipodal", "top-down", "edge-pinch", "bar-pinch", "centroid")
 
 
 def experience_planner(dictionary_path, method: str = "part"):
@@ -57,7 +61,7 @@ def experience_planner(dictionary_path, method: str = "part"):
 
     config = planner_config_for(SceneConfig(), method)
     config.max_candidates = POOL
-    geometric = [m for m in config.fallback.methods if m != method]
+    geometric = [m for m in GEOMETRIC if m != method]
     stages = [Observe(), Segment(), Unseen(), Propose(method), *map(Propose, geometric),
               Rank(), Filter(), Refine(), Choose()]
     dictionary = PartDictionary.load(dictionary_path) if dictionary_path else None
@@ -202,6 +206,7 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
     run = {"command": "collect-experience", "format_version": EXPERIENCE_FORMAT,
            "seed": seed, "snapshots_per_object": snapshots_per_object,
            "candidates": candidates, "pool": POOL, "pad_friction": list(PAD_FRICTION),
+           "generators": ["part", *GEOMETRIC],
            "objects_sha256": file_sha256(objects_path),
            "models_sha256": models_sha256(objects),
            "dictionary_sha256": file_sha256(dictionary_path),
