@@ -12,7 +12,7 @@ from .cli_args import add_trial_run_args, numbers, planner_choices
 
 def _add_evaluate(sub):
     p = sub.add_parser(
-        "evaluate", help="grasp novel objects many times and report success rates",
+        "evaluate", help="grasp every object of a file many times and report success rates",
         description="Run seeded grasp trials on every object of OBJECTS.yaml (random position "
                     "within ±4 cm and yaw, one snapshot from the fixed or a random camera), writing one "
                     "JSON line per trial, and print success rates with 95%% Wilson intervals.")

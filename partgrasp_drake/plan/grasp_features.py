@@ -46,8 +46,7 @@ def grasp_features(state, k) -> dict:
     u_G = (np.asarray(t.unseen, float).reshape(-1, 3) - X[:3, 3]) @ X[:3, :3]
     angle = contact_angle(t.obs, X, k.width, g, c.contacts.band, c.contacts.max_facing_deg,
                           c.contacts.min_facing_points)
-    corners = np.concatenate([b.corners() for b in g.boxes(k.width)])
-    tips = float((corners @ X[:3, :3].T + X[:3, 3])[:, 2].min())
+    tips = state.context.filter.tip_height(X, k.width)
     lo, hi = t.obs.bounds
     table = c.table_z if c.table_z is not None else float(lo[2])
     out = {"fit_cost": np.nan if k.score is None else float(k.score),

@@ -270,10 +270,8 @@ class Contacts(Stage):
         if state.context.fallbacks and not out.joined and first == 2:
             # No part grasp's contacts can hold (objects lying in a pile, met by
             # prototypes of upright ones): the geometric grasps join in too.
-            for m in state.context.fallbacks:
-                out = out.but(joined_at=len(out.candidates) if out.joined_at is None
-                              else out.joined_at,
-                              candidates=out.candidates + tuple(propose(out, m)))
+            joined = tuple(g for m in state.context.fallbacks for g in propose(out, m))
+            out = out.but(joined_at=len(out.candidates), candidates=out.candidates + joined)
             out, _ = holding_first(rank(out))
         return out
 
