@@ -13,7 +13,7 @@ import logging
 import math
 import sys
 
-from .cli_args import add_trial_run_args, numbers, planner_choices
+from .cli_args import add_robot_arg, add_trial_run_args, numbers, planner_choices
 from .errors import ConfigError, PartGraspError
 
 log = logging.getLogger("partgrasp")
@@ -180,6 +180,7 @@ def _add_simulate(sub):
                    help="with --dictionary (or alone for antipodal/centroid): how to plan")
     p.add_argument("--seed", type=int, default=0, help="planner seed (default 0)")
     p.add_argument("--meshcat", action="store_true", help="show the trial live in Meshcat")
+    add_robot_arg(p)
     p.add_argument("--record", metavar="FILE.html",
                    help="write a standalone Meshcat HTML replay of the trial")
     p.set_defaults(func=_cmd_simulate)
@@ -189,6 +190,8 @@ def _simulate_config(args):
     from .systems.scene import SceneConfig, load_scene_config
 
     config = load_scene_config(args.config) if args.config else SceneConfig()
+    if args.robot is not None:  # else the scene file's (default gantry)
+        config.robot = args.robot
     config.object.model = args.object
     if args.object_pose is not None:
         config.object.x, config.object.y, config.object.yaw_deg = numbers(

@@ -24,6 +24,14 @@ def numbers(text: str, n: int, flag: str, meaning: str) -> list[float]:
     return values
 
 
+def add_robot_arg(p) -> None:
+    """--robot: what carries the gripper (``SceneConfig.robot``)."""
+    p.add_argument("--robot", choices=["gantry", "arm"], default=None,
+                   help="what carries the gripper: gantry (a floating gripper that reaches "
+                        "any pose; the default) or arm (a 7-joint iiwa-14-style arm beside "
+                        "the table; the planner keeps only grasps it can reach)")
+
+
 def add_trial_run_args(p, resume_help: str) -> None:
     """--workers, --scheduler and --resume: how a command of many trials runs."""
     p.add_argument("--workers", type=int, default=1, metavar="W",

@@ -50,7 +50,10 @@ def check_demo_output(output, dictionary_path=None) -> Path:
 
 
 def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
-             dictionary_path=None) -> str:
+             dictionary_path=None, robot: str = "gantry") -> str:
+    """Runs the demo into ``output`` and returns its summary lines. ``robot``: what carries
+    the gripper in the grasp's scene (``SceneConfig.robot``: ``gantry`` or ``arm``; with
+    the arm the planner keeps only the grasps it can reach and the replay shows it)."""
     from ..learn.dictionary import PartDictionary
     from ..learn.figures import plot_grasp_on_cloud
     from ..learn.learning import learn_dictionary
@@ -74,7 +77,13 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
     poc = learner.dictionary_
     t_learn = time.perf_counter() - t_start
 
-    config = SceneConfig()
+    config = SceneConfig(robot=robot)
+    try:
+        config.validate()
+    except ValueError as e:
+        from ..errors import ConfigError
+
+        raise ConfigError(str(e)) from None
     config.object.model = object_model
     config.object.x, config.object.y, config.object.yaw_deg = (float(v) for v in object_pose)
     pc = planner_config_for(config, "part")
@@ -110,7 +119,7 @@ def run_demo(output: Path, object_model: str, object_pose, seed: int = 0,
         f"grasping with: {dictionary_path or 'the default dictionary'} ({len(dictionary)} "
         f"prototypes from {len(dictionary.candidates)} candidates of {len(dictionary.grasps)} "
         "grasps)",
-        f"novel object: {object_model}",
+        f"novel object: {object_model}" + (" (grasped by the arm)" if robot == "arm" else ""),
         f"plan: {status['code']} ({status['message']}), {status['planning_ms']:.0f} ms"
         if status else "plan: -",
     ]

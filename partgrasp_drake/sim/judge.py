@@ -20,6 +20,10 @@ both fingers) at every monitor sample of the 1 s hold. Otherwise
 ``dropped``                at the end of the hold the object was no longer between the pads
 ``slipped``                the object stayed in the hand but was raised by less than
                            ``min_lift`` or lost contact with a finger during the hold
+``unreachable``            ``robot: arm`` only (set by ``sim.trial``): the arm's sequencer
+                           found no IK solution for the grasp, its pre-grasp or its lift
+``arm_collision``          ``robot: arm`` only (set by ``sim.trial``): the trial failed and
+                           an arm link (not the gripper) touched the object or the table
 =========================  ==============================================================
 
 A push before closing -- the object moved by more than ``approach_distance`` or
@@ -44,7 +48,8 @@ from ..world.schedule import Phase, phase_name
 from ..world.transforms import invert, rotation_angle
 
 FAILURE_REASONS = ("simulation_error", "no_grasp", "object_unstable", "collision_with_table",
-                   "collision_on_approach", "missed", "jammed", "dropped", "slipped")
+                   "collision_on_approach", "missed", "jammed", "dropped", "slipped",
+                   "unreachable", "arm_collision")
 
 
 @dataclass

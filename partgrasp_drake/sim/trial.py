@@ -92,6 +92,8 @@ class TrialWorld:
         sc, context = self.scene, self.simulator.get_mutable_context()
         context.SetTimeStateAndParametersFrom(self._defaults)
         sc.monitor_log.FindMutableLog(context).Clear()
+        if sc.arm_log is not None:
+            sc.arm_log.FindMutableLog(context).Clear()
         oc = config.object
         X_WO = object_config_pose(sc.object_model, oc, config.table.top_z)
         sc.plant.SetFreeBodyPose(sc.plant.GetMyMutableContextFromRoot(context), sc.object_body,
@@ -141,8 +143,13 @@ class TrialWorld:
         X_WO, X_WG_scripted, width_scripted = self._reset(config, X_OG, grasp_width)
         context = simulator.get_mutable_context()
         if meshcat is not None:
-            frame_workspace(meshcat, config.table.top_z, X_WO)
-        end = config.sequencer.end_time() + 0.02
+            # The arm stands at the table's -y edge: look from across the table, farther
+            # back, so that it and the object are both in view.
+            view = dict(azimuth_deg=40.0, distance=1.5, elevation_deg=30.0,
+                        target_height=0.2) if sc.arm is not None else {}
+            frame_workspace(meshcat, config.table.top_z, X_WO, **view)
+        # The sequencer's own config: the arm's first move lasts ``arm.move_time``.
+        end = sc.sequencer.config.end_time() + 0.02
         error = None
         t_wall = time.perf_counter()
         if sc.visualizer is not None:
@@ -153,6 +160,8 @@ class TrialWorld:
             # Stop early when the sequencer refuses the grasp: nothing more will happen.
             simulator.AdvanceTo(min(end, config.sequencer.latch_time + 2 * config.monitor_period))
             motion = sc.sequencer.latched_motion(sc.sequencer.GetMyContextFromRoot(context))
+            if motion is not None and hasattr(motion, "end_time"):  # the arm's: its own
+                end = max(end, motion.end_time() + 0.02)             # pace (arm_motion)
             if motion is None or not motion.aborted:
                 simulator.AdvanceTo(end)
         except (RuntimeError, ValueError, SystemExit) as e:  # Drake's failed checks may SystemExit
@@ -173,6 +182,7 @@ class TrialWorld:
                                  else "wait")
         else:
             result = judge(samples, X_WO, criteria)
+            result = _arm_verdict(result, sc, motion, context)
 
         snapshot = None
         if sc.cameras is not None:
@@ -198,6 +208,30 @@ class TrialWorld:
             grasp_width=None if width is None else float(width), object=str(config.object.model),
             plan=None if sc.grasp_source is None else plan_record(sc.grasp_source, context),
             snapshot_cloud=snapshot)
+
+
+def _arm_verdict(result, scene, motion, context):
+    """The judge's verdict with the arm's failures: ``unreachable`` for a grasp the arm's
+    sequencer refused as out of reach; ``arm_collision`` for a failed trial in which an
+    arm link (not the gripper) touched the object or the table. ``extra`` records the
+    arm's contacts (``arm_touched_object``, ``arm_touched_table``)."""
+    if scene.arm_log is None:
+        return result
+    from ..systems.arm_monitor import arm_contacts_from_log
+
+    if getattr(motion, "unreachable", False) and result.failure_reason == "no_grasp":
+        return replace(result, failure_reason="unreachable",
+                       message="the arm cannot reach the grasp (or its pre-grasp or lift): "
+                               "it stayed home")
+    touched_object, touched_table = arm_contacts_from_log(scene.arm_log.FindLog(context))
+    extra = {**result.extra, "arm_touched_object": touched_object,
+             "arm_touched_table": touched_table}
+    if not result.success and (touched_object or touched_table):
+        what = "the object" if touched_object else "the table"
+        return replace(result, failure_reason="arm_collision", extra=extra,
+                       message=f"an arm link touched {what} ({result.failure_reason}: "
+                               f"{result.message})")
+    return replace(result, extra=extra)
 
 
 _SHARED: dict = {}

@@ -187,7 +187,9 @@ def planner_config_for(scene_config, method: str = "part", preset: str = "defaul
     """The ``PlannerConfig`` that fits a ``SceneConfig``: its table (height and model),
     its sequencer's motion, its camera positions (used when ``camera_poses`` is not
     connected) and our gripper, on top of ``preset`` (``PlannerConfig.default``,
-    ``clutter`` or ``paper``). ``fields`` set further ``PlannerConfig`` fields."""
+    ``clutter`` or ``paper``); with ``robot: arm``, the arm's reachability
+    (``arm.reachability_for``: the ``reachability`` stage on). ``fields`` set further
+    ``PlannerConfig`` fields."""
     config = preset_config(preset, method=method, **fields)
     config.table_z = float(scene_config.table.top_z)
     config.static_models = [StaticModel(url, tuple(np.asarray(X)[:3, 3]),
@@ -195,5 +197,9 @@ def planner_config_for(scene_config, method: str = "part", preset: str = "defaul
                             for url, X in static_models(scene_config)]
     config.motion = scene_config.sequencer
     config.view_points = tuple(tuple(X.translation()) for X in camera_poses(scene_config))
+    if scene_config.robot == "arm" and "reachability" not in fields:
+        from .arm import reachability_for
+
+        config.reachability = reachability_for(scene_config)
     config.validate()
     return config

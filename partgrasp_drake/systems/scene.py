@@ -9,7 +9,10 @@
 The plant holds the table (``SceneConfig.table``: its top at ``table.top_z``,
 placed as ``scene_config.static_models`` says), one object (placed so that the
 lowest point of its collision geometry touches the table top), our gripper
-(``models/gripper/wsg50_style.sdf``) welded to a PD gantry (``systems.gantry``).
+(``models/gripper/wsg50_style.sdf``) welded to a PD gantry (``systems.gantry``) or, with
+``robot: arm``, to the flange of our 7-joint arm (``systems.arm``), whose joints follow
+the ``ArmGraspSequencer``'s IK trajectories (``arm_desired_state``) with the plant's PD
+actuators.
 Without a grasp source the grasp comes from a ``ScriptedGrasp`` (``grasp_sources``: a
 scripted ``X_OG``, held as context parameters). A ``TrialMonitor`` samples the trial into
 a ``VectorLogSink`` (the log is in the context: ``Scene.samples``). ``build_scene``
@@ -22,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from pydrake.math import RigidTransform
 from pydrake.geometry import (Meshcat, MeshcatVisualizer, MeshcatVisualizerParams,
                               ProximityProperties, Role, RoleAssign)
 from pydrake.manipulation import SchunkWsgPositionController
@@ -35,6 +39,9 @@ from ..world.gripper import DEFAULT_GRIPPER
 from ..world.models import GRIPPER_URI, add_package, add_static_model, resolve_uri
 from ..world.objects import ObjectModel, load_object
 from ..world.transforms import make_pose
+from .arm import ARM_X_FG_XYZ, add_arm, arm_base_pose, arm_kinematics_for
+from .arm_monitor import add_arm_monitor
+from .arm_sequencer import ArmGraspSequencer
 from .gantry import add_gantry, set_gantry_default_pose
 from .clutter_monitor import add_clutter_monitor
 from .grasp_sources import GraspOkFromStatus, ScriptedGrasp, rigid_transform
@@ -76,7 +83,7 @@ class Scene:
     X_WG: np.ndarray | None           #: the scripted grasp in W (None with a grasp source)
     grasp_width: float | None
     gripper: object                   #: model instance indices
-    gantry: object
+    gantry: object                    #: None with ``robot: arm``
     object: object
     table: list                       #: the static models' instances
     sequencer: GraspSequencer
@@ -94,6 +101,10 @@ class Scene:
     #: With further objects (clutter): a ``ClutterMonitor`` and its log.
     clutter_monitor: LeafSystem | None = None
     clutter_log: VectorLogSink | None = None
+    #: With ``robot: arm``: the arm's model instance (``gantry`` is then None) and the log
+    #: of its contacts with the objects and the table (``arm_monitor``).
+    arm: object = None
+    arm_log: VectorLogSink | None = None
 
     @property
     def object_body(self):
@@ -203,10 +214,18 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     if config.pad_friction is not None:
         set_finger_friction(plant, scene_graph, gripper, config.pad_friction)
 
-    gantry, gantry_end = add_gantry(plant, config.gantry)
-    plant.WeldFrames(gantry_end.body_frame(), plant.GetFrameByName("grasp_frame", gripper))
+    arm = gantry = None
+    if config.robot == "arm":
+        arm, flange = add_arm(plant, parser, config.arm, arm_base_pose(config))
+        plant.WeldFrames(flange, plant.GetFrameByName("grasp_frame", gripper),
+                         RigidTransform(list(ARM_X_FG_XYZ)))
+        if config.cameras and not config.gripper_visible_to_cameras:
+            _hide_from_cameras(plant, scene_graph, arm)
+    else:
+        gantry, gantry_end = add_gantry(plant, config.gantry)
+        plant.WeldFrames(gantry_end.body_frame(), plant.GetFrameByName("grasp_frame", gripper))
+        set_gantry_default_pose(plant, config.sequencer.home_q())
     plant.set_gravity_enabled(gripper, False)
-    set_gantry_default_pose(plant, config.sequencer.home_q())
     half_open = DEFAULT_GRIPPER.clip_width(config.sequencer.open_width) / 2
     plant.GetJointByName("left_finger_sliding_joint", gripper).set_default_translation(-half_open)
     plant.GetJointByName("right_finger_sliding_joint", gripper).set_default_translation(half_open)
@@ -227,12 +246,19 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
             raise ModelError(f"{model}: the object's first link must be free (not welded)")
 
     # The sequencer's commands are read once per plant step: precomputed on those times.
-    sequencer = builder.AddNamedSystem("grasp_sequencer", GraspSequencer(
-        config.sequencer, step=config.plant.time_step))
-    # The sequencer's joint trajectory drives the gantry directly (GantryPoseController
-    # would turn its pose command back into the same joint state, at a cost every step).
-    builder.Connect(sequencer.GetOutputPort("gantry_desired_state"),
-                    plant.get_desired_state_input_port(gantry))
+    if arm is not None:
+        sequencer = builder.AddNamedSystem("grasp_sequencer", ArmGraspSequencer(
+            arm_kinematics_for(config), config.sequencer, move_time=config.arm.move_time,
+            waypoint_spacing=config.arm.waypoint_spacing, step=config.plant.time_step))
+        builder.Connect(sequencer.GetOutputPort("arm_desired_state"),
+                        plant.get_desired_state_input_port(arm))
+    else:
+        sequencer = builder.AddNamedSystem("grasp_sequencer", GraspSequencer(
+            config.sequencer, step=config.plant.time_step))
+        # The sequencer's joint trajectory drives the gantry directly (GantryPoseController
+        # would turn its pose command back into the same joint state, at a cost every step).
+        builder.Connect(sequencer.GetOutputPort("gantry_desired_state"),
+                        plant.get_desired_state_input_port(gantry))
 
     w = config.wsg
     wsg = builder.AddNamedSystem("wsg_controller", SchunkWsgPositionController(
@@ -272,6 +298,10 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
         builder, plant, gripper_instance=gripper, object_instance=obj, table_instance=table,
         period=config.monitor_period)
     builder.Connect(sequencer.GetOutputPort("phase"), monitor.GetInputPort("phase"))
+    arm_log = None
+    if arm is not None:
+        _, arm_log = add_arm_monitor(builder, plant, arm_instance=arm, object_instances=objects,
+                                     table_instances=table, period=config.monitor_period)
     clutter_monitor = clutter_log = None
     if config.objects:
         clutter_monitor, clutter_log = add_clutter_monitor(
@@ -294,7 +324,8 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
                  cameras=rig, grasp_source=grasp_source, visualizer=visualizer, meshcat=meshcat,
                  scripted=scripted, objects=objects,
                  object_models=[object_model] + [m for _, m in extra],
-                 clutter_monitor=clutter_monitor, clutter_log=clutter_log)
+                 clutter_monitor=clutter_monitor, clutter_log=clutter_log, arm=arm,
+                 arm_log=arm_log)
 
 
 def _connect_grasp_source(builder, source: LeafSystem, rig: CameraRig, sequencer,

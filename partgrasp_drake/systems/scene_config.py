@@ -33,6 +33,7 @@ from .._io import check_yaml
 from ..errors import ConfigError
 from ..world.models import TABLE_URI
 from ..world.schedule import SequencerConfig
+from .arm_config import ROBOTS, ArmConfig  # noqa: F401 (ArmConfig: a field type)
 from .gantry import GantryConfig
 from .perception import (DepthNoiseConfig, PerceptionConfig, camera_pose, look_at_camera_config,
                          validate_camera_config)
@@ -135,6 +136,10 @@ class SceneConfig:
     #: Further objects on the table (clutter), beside ``object``.
     objects: list[ObjectConfig] = field(default_factory=list)
     gantry: GantryConfig = field(default_factory=GantryConfig)
+    #: What carries the gripper: ``gantry`` (a floating gripper, ``gantry``) or ``arm``
+    #: (a 7-joint arm, ``arm``).
+    robot: str = "gantry"
+    arm: ArmConfig = field(default_factory=ArmConfig)
     wsg: WsgConfig = field(default_factory=WsgConfig)
     sequencer: SequencerConfig = field(default_factory=SequencerConfig)
     cameras: list[CameraConfig] = field(default_factory=default_cameras)
@@ -158,6 +163,10 @@ class SceneConfig:
         for i, o in enumerate(self.objects):
             o.validate(f"{where}.objects[{i}]")
         self.gantry.validate(f"{where}.gantry")
+        if self.robot not in ROBOTS:
+            raise ValueError(f"{where}.robot: expected one of {list(ROBOTS)}, "
+                             f"got {shown(self.robot)}")
+        self.arm.validate(f"{where}.arm")
         self.wsg.validate(f"{where}.wsg")
         self.sequencer.validate(f"{where}.sequencer")
         self.perception.validate(f"{where}.perception")

@@ -88,3 +88,4 @@ def add_static_model(parser, url: str, X_WM, name: str = "static_model") -> list
 
 GRIPPER_URI = PACKAGE_PREFIX + "gripper/wsg50_style.sdf"
 TABLE_URI = PACKAGE_PREFIX + "scene/table.sdf"
+ARM_URI = PACKAGE_PREFIX + "arm/iiwa14_style.sdf"

@@ -7,6 +7,8 @@
         model: objects/mug.sdf        # relative to this file, or package://
         rest_rpy_deg: [90, 0, 0]      # optional: its resting orientation on the table
         group: handles                # optional: for per-group success rates
+        place: [0.0, 0.15, 90]        # optional: x, y (m), yaw (deg) it rests at (default
+                                      #   the table centre, any yaw)
         ceiling:                      # optional: a hand-designed grasp that lifts it
           xyz: [0.05, 0, 0.02]        #   G in the object frame O (metres)
           rpy_deg: [180, 0, 90]       #   Drake roll-pitch-yaw of G in O (degrees)
@@ -65,6 +67,10 @@ class EvalObject:
     rest_rpy_deg: Vector3 = (0.0, 0.0, 0.0)
     group: str = ""
     ceiling: Ceiling | None = None
+    #: Where the object rests: (x, y, yaw_deg) in W (metres, degrees), around which an
+    #: evaluation draws its placement (±4 cm, and ±15° of yaw); None: the table's centre,
+    #: at any yaw (e.g. ``examples/reach/objects.yaml`` puts objects at the arm's limits).
+    place: Vector3 | None = None
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,118 @@
+"""The planner's ``reachability`` stage: only grasps the robot arm can reach go on.
+
+``Reachability`` is an object stage that runs last, just before ``choose``
+(``plan.pipeline.stages_for`` adds it when ``PlannerConfig.reachability`` is set). For
+each accepted grasp in rank order it asks the arm (``ik.ArmKinematics``, built from the
+``ReachabilityConfig`` on first use) for collision-free joint positions at the grasp, the
+pre-grasp and the lift (``PlannerConfig.motion``: ``pregrasp_distance``,
+``lift_height``), warm-started from the last grasp it reached in this plan and from
+home; the grasp's half-turn twin is tried when the grasp is not reachable
+(``use_gripper_symmetry``: the twin replaces it). A grasp with no solution is rejected
+as ``unreachable``; one whose arm links come within ``cloud_clearance`` of the observed
+points as ``arm_collision``; both counts join the filter's in ``status.rejections``. It
+stops at ``keep`` reachable grasps; when the filter's accepted grasps run out first, it
+asks the filter (memoised) for more, up to ``max_checks`` in all, refined as ``refine``
+refines them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ..plan.state import PlanState, Stage
+from .config import ReachabilityConfig
+
+_FLIP = np.diag([-1.0, -1.0, 1.0, 1.0])  # half turn about z of G
+
+
+class Reachability(Stage):
+    """Rejects the grasps the arm cannot reach (see the module doc). ``config``: the robot
+    (default: the plan's ``PlannerConfig.reachability``); ``kinematics``: a prepared
+    ``ArmKinematics`` to use instead of building one."""
+
+    name = "reachability"
+
+    def __init__(self, config: ReachabilityConfig | None = None, kinematics=None):
+        self.config, self._kinematics = config, kinematics
+
+    def kinematics(self, planner_config):
+        """The ``ArmKinematics`` for ``planner_config`` (built once)."""
+        if self._kinematics is None:
+            from .ik import ArmKinematics
+
+            rc = self.config or planner_config.reachability
+            self._kinematics = ArmKinematics(
+                rc, static_models=[(m.model, m.X_WM()) for m in planner_config.static_models],
+                table_z=planner_config.table_z, gripper=planner_config.gripper)
+        return self._kinematics
+
+    def run(self, state: PlanState) -> PlanState:
+        c = state.config
+        rc = self.config or c.reachability
+        if rc is None or not state.accepted:
+            return state
+        kin = self.kinematics(c)
+        obstacles = state.target.obstacles
+        kept, seen, counts, last = [], set(), {"unreachable": 0, "arm_collision": 0}, None
+        pool, asked = list(state.accepted), False
+        while len(kept) < rc.keep and len(seen) < rc.max_checks:
+            if not pool:
+                if asked:
+                    break
+                pool, asked = self._more(state, seen, rc.max_checks), True
+                continue
+            k = pool.pop(0)
+            seen.add(_key(k))
+            got, why = self._reach(kin, rc, c.motion, k, obstacles, last)
+            if got is None:
+                counts[why] += 1
+                continue
+            kept.append(got[0])
+            last = got[1].grasp
+        rejections = dict(state.rejections)
+        for why, n in counts.items():
+            if n:
+                rejections[why] = rejections.get(why, 0) + n
+        return state.but(accepted=tuple(kept), rejections=rejections)
+
+    def counts(self, before, after):
+        return len(before.accepted), len(after.accepted)
+
+    @staticmethod
+    def _reach(kin, rc, motion, k, obstacles, last):
+        """((candidate, Reach), None) or (None, reason) for candidate ``k``."""
+        twins = [np.asarray(k.X_WG, float)]
+        if rc.use_gripper_symmetry:
+            twins.append(twins[0] @ _FLIP)
+        why = "unreachable"
+        for X in twins:
+            r = kin.reach(X, motion.pregrasp_distance, motion.lift_height, seeds=[last])
+            if r is None:
+                continue
+            if rc.cloud_clearance is not None and any(
+                    kin.hits_points(q, obstacles) for q in (r.grasp, r.pregrasp, r.lift)):
+                why = "arm_collision"
+                continue
+            return (k if X is twins[0] else replace(k, X_WG=X), r), None
+        return None, why
+
+    @staticmethod
+    def _more(state: PlanState, seen: set, n: int) -> list:
+        """Up to ``n`` filtered grasps, in rank order, not checked yet, refined."""
+        from ..plan.object_stages import refined
+
+        t = state.target
+        res = state.context.filter.filter(list(state.candidates), t.obstacles, n, t.unseen_all)
+        fresh = [k for k in res.accepted if _key(k) not in seen]
+        return refined(state, fresh, seen=False)
+
+
+def _key(k) -> tuple:
+    """What identifies a candidate through ``refine`` (which moves it): generator and rank
+    key."""
+    return k.method, float(k.rank_key)
+
+
+__all__ = ["Reachability"]

@@ -1,0 +1,146 @@
+"""Our 7-joint arm (models/arm/): its kinematics against the iiwa 14 data sheet, its home
+pose, and the IK that the reachability stage and the arm's sequencer use."""
+
+import numpy as np
+import pytest
+
+from partgrasp_drake.world.transforms import rotation_angle
+
+ARM_URL = "package://partgrasp_drake/arm/iiwa14_style.sdf"
+#: KUKA LBR iiwa 14 R820 data sheet: axis ranges and speeds (degrees, degrees/s), reach (m).
+RANGES = [170, 120, 170, 120, 170, 120, 175]
+SPEEDS = [85, 85, 100, 75, 130, 135, 135]
+REACH = 0.820
+
+
+@pytest.fixture(scope="module")
+def arm_plant():
+    from pydrake.multibody.parsing import Parser
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from partgrasp_drake.world.models import add_package
+
+    plant = MultibodyPlant(0.0)
+    parser = Parser(plant)
+    add_package(parser)
+    parser.AddModels(url=ARM_URL)
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("iiwa_link_0"))
+    plant.Finalize()
+    return plant
+
+
+@pytest.fixture(scope="module")
+def kinematics():
+    from partgrasp_drake.systems.arm import arm_kinematics_for
+    from partgrasp_drake.systems.scene_config import SceneConfig
+
+    return arm_kinematics_for(SceneConfig(robot="arm"))
+
+
+def _wrist_reach(plant, context, q) -> float:
+    """Distance from axis 2 (the shoulder) to axis 6 (the wrist point) at ``q``."""
+    plant.SetPositions(context, q)
+    p2 = plant.GetFrameByName("iiwa_link_2").CalcPoseInWorld(context).translation()
+    p6 = plant.GetFrameByName("iiwa_link_6").CalcPoseInWorld(context).translation()
+    return float(np.linalg.norm(p6 - p2))
+
+
+def test_arm_matches_the_data_sheet(arm_plant):
+    plant = arm_plant
+    context = plant.CreateDefaultContext()
+    assert plant.num_positions() == 7 and plant.num_actuators() == 7
+    np.testing.assert_allclose(np.degrees(plant.GetPositionUpperLimits()), RANGES, atol=0.01)
+    np.testing.assert_allclose(np.degrees(plant.GetPositionLowerLimits()),
+                               -np.array(RANGES), atol=0.01)
+    np.testing.assert_allclose(np.degrees(plant.GetVelocityUpperLimits()), SPEEDS, atol=0.01)
+    # Stretched straight up: the shoulder 360 mm above the base, the flange 1306 mm.
+    plant.SetPositions(context, np.zeros(7))
+    z = [plant.GetFrameByName(f"iiwa_link_{k}").CalcPoseInWorld(context).translation()[2]
+         for k in (2, 4, 6)]
+    np.testing.assert_allclose(z, [0.36, 0.78, 1.18], atol=1e-9)
+    flange = plant.GetFrameByName("flange").CalcPoseInWorld(context).translation()
+    np.testing.assert_allclose(flange, [0, 0, 1.306], atol=1e-9)
+    assert _wrist_reach(plant, context, np.zeros(7)) == pytest.approx(REACH, abs=1e-9)
+    # No configuration reaches farther than the published reach.
+    rng = np.random.default_rng(0)
+    lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    reaches = [_wrist_reach(plant, context, rng.uniform(lo, hi)) for _ in range(300)]
+    assert max(reaches) <= REACH + 1e-9
+    mass = sum(plant.get_body(b).default_mass() for b in plant.GetBodyIndices(
+        plant.GetModelInstanceByName("iiwa14_style")))
+    assert mass == pytest.approx(29.9, rel=0.05)  # the data sheet's weight
+
+
+def test_home_pose_is_free_of_self_collision(kinematics):
+    # The IK's own distance query: every non-adjacent pair of links and the table.
+    assert kinematics.min_distance(kinematics.home) > kinematics.config.min_distance
+    X = kinematics.fk(kinematics.home)
+    assert X[2, 3] > 0.4 and X[:3, 2] @ [0, 0, -1] > 0.99  # high above the table, pointing down
+    # A folded pose does collide: the check can fail.
+    folded = np.radians([0, 115, 0, 118, 0, 115, 0])
+    assert kinematics.min_distance(folded) < kinematics.config.min_distance
+
+
+def test_home_pose_has_no_contact_in_the_scene():
+    from partgrasp_drake.systems.scene import build_scene
+    from partgrasp_drake.systems.scene_config import SceneConfig
+
+    scene = build_scene(SceneConfig(robot="arm"))
+    context = scene.diagram.CreateDefaultContext()
+    sg_context = scene.scene_graph.GetMyContextFromRoot(context)
+    query = scene.scene_graph.get_query_output_port().Eval(sg_context)
+    inspector = query.inspector()
+    arm_bodies = {scene.plant.GetBodyFrameIdOrThrow(b)
+                  for b in scene.plant.GetBodyIndices(scene.arm)}
+    touching = [p for p in query.ComputePointPairPenetration()
+                if inspector.GetFrameId(p.id_A) in arm_bodies
+                or inspector.GetFrameId(p.id_B) in arm_bodies]
+    assert touching == []
+
+
+def test_ik_agrees_with_forward_kinematics(kinematics):
+    """Poses made by forward kinematics of random collision-free configurations are solved
+    back to within 1 mm and 1 degree."""
+    rng = np.random.default_rng(1)
+    k = kinematics
+    solved = 0
+    for _ in range(40):
+        q = rng.uniform(k.lower * 0.8, k.upper * 0.8)
+        X = k.fk(q)
+        if X[2, 3] < 0.05 or k.min_distance(q) < 0.02:
+            continue
+        q_ik = k.solve(X, [k.home, q + rng.normal(scale=0.3, size=7)])
+        if q_ik is None:
+            continue
+        solved += 1
+        X_ik = k.fk(q_ik)
+        assert np.linalg.norm(X_ik[:3, 3] - X[:3, 3]) <= 1e-3
+        assert np.degrees(rotation_angle(X_ik[:3, :3], X[:3, :3])) <= 1.0
+        assert np.all(q_ik >= k.lower - 1e-6) and np.all(q_ik <= k.upper + 1e-6)
+        assert k.min_distance(q_ik) >= k.config.min_distance - 1e-4
+        if solved == 8:
+            break
+    assert solved >= 8
+
+
+def test_out_of_reach_has_no_solution(kinematics):
+    from partgrasp_drake.world.transforms import make_pose
+
+    k = kinematics
+    base = np.array(k.config.base_xyz)
+    X = make_pose(base + [0.0, 1.3, 0.3], R=np.diag([1.0, -1.0, -1.0]))  # 1.3 m out
+    assert k.solve(X, [k.home]) is None
+    assert k.reach(X, 0.1, 0.15) is None
+    # Within reach, above the table centre, pointing down: solved, with pre-grasp and lift.
+    r = k.reach(make_pose([0.0, 0.0, 0.1], R=np.diag([1.0, -1.0, -1.0])), 0.1, 0.15)
+    assert r is not None
+    np.testing.assert_allclose(k.fk(r.lift)[:3, 3], [0, 0, 0.25], atol=1e-3)
+    np.testing.assert_allclose(k.fk(r.pregrasp)[:3, 3], [0, 0, 0.2], atol=1e-3)
+
+
+def test_arm_links_near_observed_points_are_found(kinematics):
+    k = kinematics
+    p_elbow = k.plant.GetFrameByName("iiwa_link_4").CalcPoseInWorld(
+        k.plant.CreateDefaultContext()).translation()  # default context: q = 0
+    assert k.hits_points(np.zeros(7), p_elbow[None, :])
+    assert not k.hits_points(np.zeros(7), np.array([[0.0, 0.0, 0.05]]))
