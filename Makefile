@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience ranker clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience experience-validation ranker ranker-report validation-test clean
 
 install: $(STAMP)
 
@@ -68,31 +68,66 @@ results: install
 calibration: install
 	$(BIN)/python docs/calibrate_fallback.py
 
-# docs/validation.md: the planner's rows on the shared validation objects (hard protocol,
-# 2 trials per object; records in out/validation/ resumed). With out/ranker.npz, its row too.
+# docs/validation.md: the planner's rows on the validation objects (hard protocol, 2 trials
+# per object; records in out/validation/ resumed): the shipped ranker, the rules, the paper,
+# the ranker without parts and without geometric generators, the naive top-down grasp.
+# `make validation-test` also runs them once on the test set (the novel set, 3 trials per
+# object) into docs/results.md: after the choices are made, never to make them.
 validation: install
-	$(BIN)/python docs/make_validation.py $$([ -f out/ranker.npz ] && echo --ranker out/ranker.npz)
+	$(BIN)/python docs/make_validation.py
+validation-test: install
+	$(BIN)/python docs/make_validation.py --test
 
 # Grasps of every generator executed on the train split, one Parquet row each
-# (docs/formats.md#experience): the training library's objects and 600 generated ones
-# (make-objects, train split); 600 x 6 snapshots x 6 grasps is about 21 600 rows, about 3 h on
-# 2 processes. Resumable: run it again to continue where it stopped.
+# (docs/formats.md#experience): the training library's objects (2 snapshots) and 600
+# generated ones (make-objects, train split; 6 snapshots over seeds 1 and 2), 6 grasps a
+# snapshot: about 22 000 rows, about 3.5 h on 2 processes. Resumable: run it again to
+# continue where it stopped (a folder made with other parameters is refused, not mixed).
+# The shipped ranker was fitted to folders made by earlier builds of the same command
+# (out/experience/library, train, train600; their _manifest.json say how): `make ranker`
+# fits every folder in out/experience/.
 EXPERIENCE_FLAGS ?= --candidates 6 --workers 2
+TRAIN600 := out/objects/train600/objects.yaml
 out/experience/library_objects.yaml: | install
 	mkdir -p out/experience
 	$(BIN)/python docs/calibrate_fallback.py --objects-file-only $@
-out/objects/train/objects.yaml: | install
-	$(BIN)/partgrasp make-objects --count 600 --seed 0 --split train -o out/objects/train
-experience: out/experience/library_objects.yaml out/objects/train/objects.yaml
+$(TRAIN600): | install
+	$(BIN)/partgrasp make-objects --count 600 --seed 0 --split train -o out/objects/train600
+experience: out/experience/library_objects.yaml $(TRAIN600)
 	$(BIN)/partgrasp collect-experience --objects out/experience/library_objects.yaml \
-		-o out/experience/library --snapshots-per-object 2 $(EXPERIENCE_FLAGS) --resume
-	$(BIN)/partgrasp collect-experience --objects out/objects/train/objects.yaml \
-		-o out/experience/train600 --snapshots-per-object 6 $(EXPERIENCE_FLAGS) --resume
+		--seed 1 -o out/experience/library-s1 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) \
+		--resume
+	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 1 \
+		-o out/experience/train600-s1 --snapshots-per-object 4 $(EXPERIENCE_FLAGS) --resume
+	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 2 \
+		-o out/experience/train600-s2 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) --resume
 
-# A grasp-success model fitted to every experience folder in out/experience/.
+# The same on the validation objects (never fitted to: where the model and its settings are
+# chosen, and its calibration is shown): the generated validation split and the shared
+# irregular objects, 1 snapshot each; about 10 min.
+VALIDATION_OBJECTS := ../shared/validation/irregular/objects.yaml
+experience-validation: install
+	$(BIN)/partgrasp make-objects --count 60 --seed 0 --split validation \
+		-o out/validation/objects
+	$(BIN)/partgrasp collect-experience --objects out/validation/objects/objects.yaml \
+		-o out/experience-validation/generated --snapshots-per-object 1 \
+		$(EXPERIENCE_FLAGS) --resume
+	$(BIN)/partgrasp collect-experience --objects $(VALIDATION_OBJECTS) \
+		-o out/experience-validation/irregular --snapshots-per-object 1 \
+		$(EXPERIENCE_FLAGS) --resume
+
+# The shipped grasp-success model (GraspRanker.default()), fitted to every experience folder
+# in out/experience/ and reported on those in out/experience-validation/.
+DEFAULT_RANKER := partgrasp_drake/data/default_ranker.npz
 ranker: install
 	$(BIN)/partgrasp train-ranker $$(dirname $$(ls out/experience/*/_manifest.json)) \
-		-o out/ranker.npz
+		--validation $$(dirname $$(ls out/experience-validation/*/_manifest.json 2>/dev/null)) \
+		-o $(DEFAULT_RANKER) --seed 0
+
+# docs/ranker.md and its figures (model choice, calibration, learning curve, success by
+# generator and prototype) from out/experience/* and out/experience-validation/*.
+ranker-report: install
+	$(BIN)/python docs/make_ranker_report.py
 
 bench: install
 	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json

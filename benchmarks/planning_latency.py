@@ -11,16 +11,26 @@ printed). Each plan is repeated and timed with ``PartGraspPlanner.plan`` (no
 memo: plans live in a context): everything from the Drake PointCloud to the
 filtered list, Drake collision queries included.
 
+The dictionary and resolution sweep plans with the hand-set rules (``preset`` ``rules``:
+``PlannerConfig.rules``), as before the default became the grasp-success model's. The
+``ranked`` rows compare the two presets at 640x480 with the default dictionary: the
+default (``PlannerConfig.default``: every generator proposes, the ranker orders them;
+issue 25's budget, 50 ms) and the rules, their plans alternating so that both see the same
+machine (``--ranked-only``: these rows alone).
+
 One more row plans on a 2-million-point cloud: the table lamp's 640x480 snapshot
 upsampled (``upsampled``: each point repeated to 2,000,000, plus 0.5 mm Gaussian
-noise, seed 0), also as a Drake PointCloud.
+noise, seed 0), also as a Drake PointCloud; with the rules (poc-10) and with the
+ranked default (budget 1 s).
 
     python benchmarks/planning_latency.py [--json PATH] [--repeats N] [--objects NAME ...]
+                                          [--ranked-only]
 
 Prints a table; with --json writes {"rows": [...]} with median_ms, p95_ms,
 n_prototypes and n_points per row (plus object, resolution, n_object_points, and
 median_cpu_ms: the process's CPU time per plan, less swayed by other jobs on the machine).
-Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal) and ``planner``;
+Rows have ``dictionary`` (``poc-K``, ``default`` or ``-`` for antipodal), ``planner`` and
+``preset`` (``rules`` or ``default (ranked)``);
 ``peak_traced_mb`` (tracemalloc's peak during one more plan: Python and numpy
 allocations) and ``peak_rss_mb`` (the process's resident-memory high-water mark during
 that plan over its size before, Linux; null elsewhere), and on the 1280x960 rows
@@ -133,6 +143,35 @@ def interleaved_ratio(a, b, dictionary, repeats: int) -> float:
     return round(float(np.median(times[0]) / np.median(times[1])), 2)
 
 
+def ranked_rows(model, res, cloud, views, repeats: int) -> list[dict]:
+    """The ranked default and the rules on one cloud (default dictionary), their plans
+    alternating: median and p95 wall ms and median CPU ms of each."""
+    from partgrasp_drake import PartGraspPlanner
+    from partgrasp_drake.systems.planner import PlannerConfig
+
+    presets = {"default (ranked)": PlannerConfig.default(view_points=tuple(views)),
+               "rules": PlannerConfig.rules(view_points=tuple(views))}
+    planners = {k: PartGraspPlanner(None, c) for k, c in presets.items()}
+    times = {k: ([], []) for k in planners}
+    status = {}
+    for p in planners.values():
+        p.plan(cloud)  # warm-up
+    for _ in range(repeats):
+        for k, p in planners.items():
+            t0, c0 = time.perf_counter(), time.process_time()
+            _, status[k] = p.plan(cloud)
+            times[k][0].append((time.perf_counter() - t0) * 1e3)
+            times[k][1].append((time.process_time() - c0) * 1e3)
+    return [{"object": Path(model).stem,
+             "resolution": res if isinstance(res, str) else f"{res[0]}x{res[1]}",
+             "planner": "part", "preset": k, "dictionary": "default",
+             "n_points": int(cloud.size()), "n_object_points": status[k].n_points,
+             "median_ms": round(float(np.median(wall)), 2),
+             "p95_ms": round(float(np.percentile(wall, 95)), 2),
+             "median_cpu_ms": round(float(np.median(cpu)), 2), "status": status[k].code}
+            for k, (wall, cpu) in times.items()]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=15)
@@ -140,6 +179,8 @@ def main(argv=None):
     ap.add_argument("--objects", nargs="+", metavar="NAME",
                     help="only these objects (file stems, e.g. table_lamp; the 2-million-point "
                          "row needs table_lamp)")
+    ap.add_argument("--ranked-only", action="store_true",
+                    help="only the ranked default against the rules (640x480, 2 M points)")
     args = ap.parse_args(argv)
     objects = [m for m in OBJECTS if not args.objects or Path(m).stem in args.objects]
 
@@ -149,10 +190,12 @@ def main(argv=None):
 
     from partgrasp_drake.learn.dictionary import PartDictionary
 
-    dictionaries = {f"poc-{k}": PartDictionaryLearner(n_clusters=k).fit(poc_demos_path())
-                    .dictionary_ for k in PROTOTYPES}
+    dictionaries = {} if args.ranked_only else {
+        f"poc-{k}": PartDictionaryLearner(n_clusters=k).fit(poc_demos_path()).dictionary_
+        for k in PROTOTYPES}
     dictionaries["default"] = PartDictionary.default()
-    clouds = [(m, r, *snapshot(m, *r)) for m in objects for r in RESOLUTIONS]
+    resolutions = [(640, 480)] if args.ranked_only else RESOLUTIONS
+    clouds = [(m, r, *snapshot(m, *r)) for m in objects for r in resolutions]
     rows = []
     header = (f"{'object':<16} {'camera':>9} {'points':>7} {'object pts':>10} {'planner':>9} "
               f"{'dictionary':>10} {'protos':>6} {'median ms':>9} {'p95 ms':>7} {'cpu ms':>7}  "
@@ -160,8 +203,9 @@ def main(argv=None):
     print(header)
     print("-" * len(header))
 
-    def measure(model, res, cloud, views, method, name, d, repeats=None):
-        planner = PartGraspPlanner(d, PlannerConfig(method=method, view_points=tuple(views)))
+    def measure(model, res, cloud, views, method, name, d, repeats=None, preset="rules"):
+        make = PlannerConfig.default if preset == "default (ranked)" else PlannerConfig.rules
+        planner = PartGraspPlanner(d, make(method=method, view_points=tuple(views)))
         planner.plan(cloud)  # warm-up (first KD-trees, Drake query)
         times, cpu = [], []
         for _ in range(repeats or args.repeats):
@@ -172,7 +216,7 @@ def main(argv=None):
         traced, rss = peak_memory(lambda: planner.plan(cloud))
         row = {"object": Path(model).stem,
                "resolution": res if isinstance(res, str) else f"{res[0]}x{res[1]}",
-               "planner": method, "dictionary": name,
+               "planner": method, "preset": preset, "dictionary": name,
                "n_prototypes": len(d) if d is not None else 0,
                "n_points": int(cloud.size()), "n_object_points": status.n_points,
                "median_ms": round(float(np.median(times)), 2),
@@ -181,12 +225,25 @@ def main(argv=None):
                "peak_traced_mb": traced, "peak_rss_mb": rss}
         rows.append(row)
         print(f"{row['object']:<16} {row['resolution']:>9} {row['n_points']:>7} "
-              f"{row['n_object_points']:>10} {method:>9} {name:>10} {row['n_prototypes']:>6} "
+              f"{row['n_object_points']:>10} {method + ' ' + preset:>16} {name:>10} "
+              f"{row['n_prototypes']:>6} "
               f"{row['median_ms']:>9.1f} {row['p95_ms']:>7.1f} {row['median_cpu_ms']:>7.1f}  "
               f"{row['status']}", flush=True)
         return row
 
+    def show(row):
+        print(f"{row['object']:<16} {row['resolution']:>9} {row['n_points']:>7} "
+              f"{row['n_object_points']:>10} {row['preset']:>16} {row['dictionary']:>10} "
+              f"{row['median_ms']:>9.1f} {row['p95_ms']:>7.1f} {row['median_cpu_ms']:>7.1f}  "
+              f"{row['status']}", flush=True)
+
+    # The ranked default against the rules, 640x480, their plans alternating.
     for model, res, cloud, views in clouds:
+        if res == (640, 480):
+            for row in ranked_rows(model, res, cloud, views, args.repeats):
+                rows.append(row)
+                show(row)
+    for model, res, cloud, views in ([] if args.ranked_only else clouds):
         for name, d in dictionaries.items():
             if res != (640, 480) and name != "poc-10":
                 continue  # resolution sweep at 10 prototypes only
@@ -213,10 +270,13 @@ def main(argv=None):
     if OBJECTS[-1] in objects:
         model, res, cloud, views = next(c for c in clouds if c[0] == OBJECTS[-1]
                                         and c[1] == (640, 480))
-        row = measure(model, "upsampled", upsampled(cloud), views, "part", "poc-10",
-                      dictionaries["poc-10"], repeats=min(args.repeats, 7))
-        print(f"  peak memory of that plan: traced {row['peak_traced_mb']} MB, "
-              f"resident {row['peak_rss_mb']} MB")
+        big = upsampled(cloud)
+        for name, preset in ((("poc-10", "rules"),) if not args.ranked_only else ()) + \
+                (("default", "default (ranked)"),):
+            row = measure(model, "upsampled", big, views, "part", name, dictionaries[name],
+                          repeats=min(args.repeats, 7), preset=preset)
+            print(f"  peak memory of that plan ({preset}): traced {row['peak_traced_mb']} MB, "
+                  f"resident {row['peak_rss_mb']} MB")
     load = [round(x, 2) for x in os.getloadavg()]  # noisy when other jobs share the cores
     print(f"load average (1, 5, 15 min): {load}")
     if args.json:

@@ -24,7 +24,7 @@ from .learn.learning import PartDictionaryLearner
 # imports pydrake, neither of which learning needs.
 _LAZY = {"PartGraspPlanner": ".systems.planner", "GraspPlanner": ".plan.pipeline",
          "PlannerConfig": ".plan.config", "PlannerStatus": ".plan.config",
-         "GraspCandidate": ".plan.candidates"}
+         "GraspCandidate": ".plan.candidates", "GraspRanker": ".plan.ranker"}
 
 
 def __getattr__(name):
@@ -34,6 +34,6 @@ def __getattr__(name):
     raise AttributeError(f"module 'partgrasp_drake' has no attribute {name!r}")
 
 
-__all__ = ["Demonstrations", "GraspCandidate", "GraspExample", "GraspPlanner",
+__all__ = ["Demonstrations", "GraspCandidate", "GraspExample", "GraspPlanner", "GraspRanker",
            "PartDictionary", "PartDictionaryLearner", "PartGraspError", "PartGraspPlanner",
            "PlannerConfig", "PlannerStatus", "Prototype", "load_demos", "__version__"]

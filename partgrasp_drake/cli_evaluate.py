@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .cli_args import add_trial_run_args, numbers, planner_choices
+from .cli_args import add_robot_arg, add_trial_run_args, numbers, planner_choices
 
 
 # --- evaluate ---------------------------------------------------------------------------------
@@ -25,12 +25,13 @@ def _add_evaluate(sub):
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--planner", default="part", choices=planner_choices())
     p.add_argument("--ranker", metavar="RANKER.npz",
-                   help="order the accepted grasps by this grasp-success model's predicted "
-                        "success (train-ranker)")
+                   help="the grasp-success model that orders the grasps (train-ranker; "
+                        "default: the one shipped with the package)")
     p.add_argument("--preset", default="default",
                    choices=["default", "rules", "clutter", "paper"],
-                   help="the planner's settings: default (what PartGraspPlanner() uses), "
-                        "rules (the hand-set rules; today the same as default), "
+                   help="the planner's settings: default (what PartGraspPlanner() uses: "
+                        "every generator proposes, the shipped grasp-success model "
+                        "chooses), rules (the hand-set rules that chose before it), "
                         "clutter (what evaluate-clutter uses), paper (the paper's method "
                         "alone: prototypes fitted by the fit cost, collisions filtered)")
     p.add_argument("--output", metavar="RESULTS.jsonl", help="one JSON line per trial")
@@ -50,6 +51,7 @@ def _add_evaluate(sub):
                    help="Gaussian depth noise, standard deviation in metres (default 0)")
     p.add_argument("--dropout", type=float, default=0.0, metavar="F",
                    help="fraction of depth pixels without a return (default 0)")
+    add_robot_arg(p)
     p.set_defaults(func=_cmd_evaluate)
 
 
@@ -57,7 +59,8 @@ def _cmd_evaluate(args) -> int:
     from .sim.evaluate import Protocol, evaluate, format_summary
 
     protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction,
-                        depth_noise=args.depth_noise, dropout=args.dropout)
+                        depth_noise=args.depth_noise, dropout=args.dropout,
+                        robot=args.robot or "gantry")
     summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
                        args.planner, args.output, args.summary_json, args.resume, args.workers,
                        protocol, args.scheduler, preset=args.preset,
@@ -139,6 +142,7 @@ def _add_demo(sub):
     p.add_argument("--objects", metavar="OBJECTS.yaml",
                    help="with --clutter: the objects to draw from (default "
                         "examples/clutter/objects.yaml)")
+    add_robot_arg(p)
     p.set_defaults(func=_cmd_demo)
 
 
@@ -150,6 +154,11 @@ def _cmd_demo(args) -> int:
     from .sim.demo import run_demo
 
     if args.clutter:
+        if args.robot == "arm":
+            from .errors import ConfigError
+
+            raise ConfigError("--robot arm: not with --clutter (the clutter loop runs the "
+                              "gantry only)")
         from .sim.clutter_demo import run_clutter_demo
         from .sim.results import check_output_dir
 
@@ -160,7 +169,7 @@ def _cmd_demo(args) -> int:
 
     summary = run_demo(Path(args.output), args.object,
                        numbers(args.object_pose, 3, "--object-pose", "x y yaw"), args.seed,
-                       args.dictionary)
+                       args.dictionary, robot=args.robot or "gantry")
     print(summary)
     return 0
 

@@ -46,14 +46,20 @@ def _cmd_collect_experience(args) -> int:
 def add_train_ranker(sub):
     p = sub.add_parser(
         "train-ranker", help="fit a grasp-success model to collected experience",
-        description="Fit GraspRanker (a logistic regression on the grasps' features) to the "
-                    "rows of one or more experience folders and save it as an .npz (no "
+        description="Fit GraspRanker (gradient-boosted trees, or a logistic regression) to "
+                    "the rows of one or more experience folders and save it as an .npz (no "
                     "pickle); with --validation, report how well it predicts there.")
     p.add_argument("experience", nargs="+", metavar="EXPERIENCE")
     p.add_argument("-o", "--output", required=True, metavar="RANKER.npz")
     p.add_argument("--validation", nargs="*", default=[], metavar="EXPERIENCE",
                    help="experience folders to report the fit on (never fitted to)")
-    p.add_argument("--C", type=float, default=1.0, help="inverse regularization (default 1)")
+    p.add_argument("--kind", choices=["boosting", "logistic"], default="boosting",
+                   help="the model (default boosting)")
+    p.add_argument("--C", type=float, default=1.0,
+                   help="logistic: inverse regularization (default 1)")
+    p.add_argument("--trees", type=int, default=200, help="boosting: trees (default 200)")
+    p.add_argument("--learning-rate", type=float, default=0.05,
+                   help="boosting: shrinkage per tree (default 0.05)")
     p.add_argument("--seed", type=int, default=0)
     p.set_defaults(func=_cmd_train_ranker)
 
@@ -65,21 +71,26 @@ def _cmd_train_ranker(args) -> int:
     from .sim.experience import experience_xy
 
     check_output_path(args.output, ".npz")
-    if not args.C > 0:
-        raise ConfigError(f"--C: expected > 0, got {args.C}")
+    for flag, v in (("--C", args.C), ("--learning-rate", args.learning_rate),
+                    ("--trees", args.trees)):
+        if not v > 0:
+            raise ConfigError(f"{flag}: expected > 0, got {v}")
     X, y = experience_xy(args.experience)
     try:
-        ranker = GraspRanker(C=args.C, random_state=args.seed).fit(X, y)
+        ranker = GraspRanker(args.kind, C=args.C, max_iter=args.trees,
+                             learning_rate=args.learning_rate,
+                             random_state=args.seed).fit(X, y)
     except ValueError as e:
         raise ConfigError(str(e)) from None
     report = {"train": ranker_report(ranker, X, y)}
     if args.validation:
         report["validation"] = ranker_report(ranker, *experience_xy(args.validation))
-    ranker.save(args.output, {"experience": args.experience, "C": args.C, "seed": args.seed,
-                              "report": report})
+    # The file depends on the training rows and the seed alone: the validation report is
+    # printed, not saved, so that reporting on more validation rows changes no ranker.
+    ranker.save(args.output, {"experience": [str(e) for e in args.experience],
+                              "seed": args.seed, "report": {"train": report["train"]}})
     print(json.dumps(report, indent=1))
     return 0
 
 
-#: The subcommands this module adds, in ``partgrasp --help`` order.
 COMMANDS = [add_collect_experience, add_train_ranker]

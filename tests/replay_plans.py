@@ -54,8 +54,8 @@ def cases():
     for i, (name, model, rpy) in enumerate(singles):
         cam = CAMERAS[i % len(CAMERAS)]
         cloud = _view(model, rpy, cam, seed=i)
-        yield f"{name}", "default", cloud, [cam]
-        yield f"{name} blind", "default", cloud, None
+        yield f"{name}", "rules", cloud, [cam]
+        yield f"{name} blind", "rules", cloud, None
         if i % 2 == 0:
             yield f"{name} learned-only", "learned-only", cloud, [cam]
         if i % 3 == 0:
@@ -73,9 +73,9 @@ def make_planners():
     from partgrasp_drake.plan.config import PlannerConfig, planner_config_from_mapping
     from partgrasp_drake.plan.pipeline import GraspPlanner
 
-    return {"default": GraspPlanner(None, PlannerConfig.default()),
+    return {"rules": GraspPlanner(None, PlannerConfig.rules()),
             "learned-only": GraspPlanner(None, planner_config_from_mapping(
-                {"fallback": {"methods": []}})),
+                {"ranker": None, "fallback": {"methods": []}})),
             "clutter": GraspPlanner(None, PlannerConfig.clutter())}
 
 

@@ -215,7 +215,7 @@ def _clutter_planner(enabled=True):
     from partgrasp_drake.plan.config import PlannerConfig
     from partgrasp_drake.plan.pipeline import GraspPlanner
 
-    c = PlannerConfig(method="antipodal", view_points=((0.6, 0.0, 0.5),))
+    c = PlannerConfig.rules(method="antipodal", view_points=((0.6, 0.0, 0.5),))
     c.segmentation.enabled = enabled
     c.filtering.check_unseen = False  # full surfaces here: nothing is hidden
     return GraspPlanner(None, c)
@@ -299,7 +299,7 @@ def test_the_part_planner_also_leaves_a_failed_object_for_last():
     from partgrasp_drake.plan.config import PlannerConfig
     from partgrasp_drake.plan.pipeline import GraspPlanner
 
-    c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
+    c = PlannerConfig.rules(method="part", view_points=((0.6, 0.0, 0.5),))
     c.segmentation.enabled = True
     planner = GraspPlanner(None, c)
     cloud = np.concatenate([_cylinder(0.0, 0.0), _cylinder(-0.2, 0.15)])
@@ -352,7 +352,7 @@ def test_grasps_whose_contacts_hold_go_first_then_those_it_cannot_judge():
     from partgrasp_drake.plan.pipeline import GraspPlanner, PlanContext
     from partgrasp_drake.plan.state import PlanState, Target
 
-    c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
+    c = PlannerConfig.rules(method="part", view_points=((0.6, 0.0, 0.5),))
     c.filtering.max_contact_angle_deg = 10.0
     c.filtering.max_lowering = 0.0
     planner = GraspPlanner(None, c)
@@ -380,7 +380,7 @@ def test_when_no_part_grasp_can_hold_the_geometric_grasps_join_in():
     from partgrasp_drake.plan.object_stages import Propose
     from partgrasp_drake.plan.pipeline import GraspPlanner, stages_for
 
-    c = PlannerConfig(method="part", view_points=((0.6, 0.0, 0.5),))
+    c = PlannerConfig.rules(method="part", view_points=((0.6, 0.0, 0.5),))
     c.filtering.max_contact_angle_deg = 10.0
     c.filtering.max_lowering = 0.0
     c.filtering.check_unseen = False

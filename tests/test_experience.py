@@ -11,7 +11,8 @@ from partgrasp_drake.plan.candidates import GraspCandidate
 from partgrasp_drake.plan.config import PlannerConfig
 from partgrasp_drake.plan.grasp_features import FEATURE_NAMES, grasp_features
 from partgrasp_drake.plan.pipeline import GraspPlanner, stages_for
-from partgrasp_drake.plan.ranker import GraspRanker, PredictedRank
+from partgrasp_drake.plan.ranker import GraspRanker
+from partgrasp_drake.plan.ranked_stages import PredictedRank
 from partgrasp_drake.sim.experience import pick
 
 from conftest import CAMERA, single_view
@@ -61,31 +62,35 @@ def _rows(n=200, seed=0):
     return X, y
 
 
-def test_the_ranker_learns_a_signal_and_saves_and_loads_exactly(tmp_path):
+@pytest.mark.parametrize("kind", ["boosting", "logistic"])
+def test_the_ranker_learns_a_signal_and_saves_and_loads_exactly(tmp_path, kind):
     X, y = _rows()
-    r = GraspRanker(random_state=0).fit(X, y)
+    r = GraspRanker(kind, random_state=0).fit(X, y)
     p = r.predict_proba(X)[:, 1]
     assert ((p > 0.5) == y).mean() > 0.8 and np.all((0 <= p) & (p <= 1))
     back = GraspRanker.load(r.save(tmp_path / "r.npz", {"note": "test"}))
+    assert back.kind == kind and back.get_params() == r.get_params()
     np.testing.assert_array_equal(back.predict_proba(X), r.predict_proba(X))
-    again = GraspRanker(random_state=0).fit(X, y)
-    np.testing.assert_array_equal(again.coef_, r.coef_)  # deterministic
+    again = GraspRanker(kind, random_state=0).fit(X, y)
+    np.testing.assert_array_equal(again.predict_proba(X), r.predict_proba(X))  # by seed
 
 
-def test_a_bad_ranker_file_is_refused_naming_the_field(tmp_path):
+@pytest.mark.parametrize("kind, field, cut", [("logistic", "mean", "mean"),
+                                              ("boosting", "tree_left", "tree_left")])
+def test_a_bad_ranker_file_is_refused_naming_the_field(tmp_path, kind, field, cut):
     X, y = _rows()
-    path = GraspRanker().fit(X, y).save(tmp_path / "r.npz")
+    path = GraspRanker(kind).fit(X, y).save(tmp_path / "r.npz")
     with np.load(path) as f:
         data = {k: f[k] for k in f.files}
-    data["mean"] = data["mean"][:3]
+    data[field] = data[field][:3]
     np.savez(tmp_path / "bad.npz", **data)
-    with pytest.raises(ConfigError, match="bad.npz: mean: expected"):
+    with pytest.raises(ConfigError, match=f"bad.npz: {cut}: expected"):
         GraspRanker.load(tmp_path / "bad.npz")
     (tmp_path / "junk.npz").write_bytes(b"not a zip")
     with pytest.raises(ConfigError, match="not a ranker file"):
         GraspRanker.load(tmp_path / "junk.npz")
     with pytest.raises(ValueError, match="both outcomes"):
-        GraspRanker().fit(X, np.ones(len(X), bool))
+        GraspRanker(kind).fit(X, np.ones(len(X), bool))
 
 
 def test_the_predicted_rank_puts_the_likeliest_grasp_first(planned):

@@ -9,7 +9,7 @@ import partgrasp_drake.plan.generators as G
 from partgrasp_drake.plan.generators import LEARNED, METHODS, make_generator
 
 MODULES = {"antipodal": "antipodal", "centroid": "centroid", "top-down": "top_down",
-           "edge-pinch": "edge_pinch", "bar-pinch": "bar_pinch"}
+           "edge-pinch": "edge_pinch", "bar-pinch": "bar_pinch", "box": "box"}
 
 
 def test_every_geometric_method_has_a_module():

@@ -7,7 +7,7 @@ import sys
 import pytest
 
 from partgrasp_drake.cli import main
-from partgrasp_drake.plan.ranking import FallbackConfig
+from partgrasp_drake.plan.generators import METHODS
 
 from conftest import ROOT
 
@@ -20,10 +20,8 @@ def dict_path(poc_learner, tmp_path_factory):
 
 
 @pytest.mark.sim
-def test_a_novel_object_is_lifted_by_a_part(capsys):
+def test_a_novel_object_is_lifted_from_one_snapshot(capsys):
     # The lamp's shade is 20 cm wide and its base 18 cm: only the pole can be grasped.
-    # The shipped dictionary (the proof of concept's four objects fit the pole too
-    # loosely for a part grasp to go ahead of the geometric ones).
     assert main(["simulate", "--object", LAMP, "--object-pose", "0.01 -0.02 40"]) == 0
     record = json.loads(capsys.readouterr().out)
     assert record["success"], record
@@ -32,8 +30,9 @@ def test_a_novel_object_is_lifted_by_a_part(capsys):
     # The camera's pose reached the planner through its camera_poses port.
     assert record["plan"]["view_source"] == "camera_poses"
     best = record["plan"]["best"]
-    assert record["plan"]["chosen_method"] == "part"
-    assert best["prototype"] >= 0 and best["score"] <= FallbackConfig().max_score
+    # The default ranker chose it among every generator's grasps, and says how likely.
+    assert record["plan"]["chosen_method"] == best["method"] in METHODS
+    assert 0.0 < best["predicted_success"] <= 1.0
     # The grasp is on the pole: below the shade, above the base.
     z = best["X_WG"][2][3]
     assert 0.05 < z < 0.17

@@ -50,7 +50,7 @@ def scripted(planner, part, fallbacks=()):
 
 @pytest.fixture(scope="module")
 def planner(poc_learner):
-    return PartGraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
+    return PartGraspPlanner(poc_learner.dictionary_, PlannerConfig.rules(view_points=(tuple(CAMERA),)))
 
 
 def _diagram(planner, cloud, camera_poses=None, via_collector=False):
@@ -107,7 +107,7 @@ def test_plans_a_grasp_on_a_cylinder(planner):
 
 def test_plans_once_per_cloud(poc_learner):
     cloud, _ = single_view(BOX)
-    inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
+    inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig.rules(view_points=(tuple(CAMERA),)))
     calls = []
     original = inner.generator_for("part")
     scripted(inner, lambda obs: calls.append(1) or original(obs))
@@ -138,14 +138,14 @@ def test_camera_poses_port_is_what_visibility_uses(poc_learner, via_collector):
     and overrides the config."""
     d = poc_learner.dictionary_
     cloud, _ = single_view(CYLINDER)
-    told = PartGraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),)))
-    wrong = PartGraspPlanner(d, PlannerConfig(view_points=((-0.45, 0.0, 0.45),)))
+    told = PartGraspPlanner(d, PlannerConfig.rules(view_points=(tuple(CAMERA),)))
+    wrong = PartGraspPlanner(d, PlannerConfig.rules(view_points=((-0.45, 0.0, 0.45),)))
     # Parts alone for the fit costs compared below (geometric grasps, score 0, would join
     # in ahead of a poor fit).
-    no_guess = PlannerConfig(fallback=FallbackConfig(methods=()))
+    no_guess = PlannerConfig.rules(fallback=FallbackConfig(methods=()))
     no_guess.unseen.guess_view_when_blind = False
     blind = PartGraspPlanner(d, no_guess)
-    guessing = PartGraspPlanner(d, PlannerConfig(fallback=FallbackConfig(methods=())))
+    guessing = PartGraspPlanner(d, PlannerConfig.rules(fallback=FallbackConfig(methods=())))
     _, s_told, c_told, _, _ = _diagram(told, cloud)
     _, s_port, c_port, _, _ = _diagram(wrong, cloud, [camera_pose()], via_collector)
     _, s_blind, c_blind, _, _ = _diagram(blind, cloud)
@@ -169,7 +169,7 @@ def test_a_smaller_gripper_never_opens_wider_than_its_stroke(poc_learner):
     small = GripperModel(stroke=0.08)
     for method in ("part", "whole-object", "antipodal", "centroid"):
         p = PartGraspPlanner(poc_learner.dictionary_,
-                             PlannerConfig(method=method, gripper=small,
+                             PlannerConfig.rules(method=method, gripper=small,
                                            view_points=(tuple(CAMERA),)))
         for uri in (CYLINDER, BOX, "package://partgrasp_drake/objects/poc/cylinder_large.sdf"):
             cands, status = p.plan(single_view(uri)[0])
@@ -203,7 +203,7 @@ def test_points_outside_the_workspace_are_ignored(planner):
 
 
 def test_an_exception_while_planning_becomes_a_status(poc_learner):
-    inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig())
+    inner = GraspPlanner(poc_learner.dictionary_, PlannerConfig.rules())
     scripted(inner, lambda obs: 1 / 0)
     cands, status = PartGraspPlanner(_planner=inner).plan(single_view(BOX)[0])
     assert cands == [] and status.code == INVALID_INPUT and "planning failed" in status.message
@@ -253,11 +253,11 @@ def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
     cloud = single_view(BOX)[0]
     d = poc_learner.dictionary_
     views = (tuple(CAMERA),)
-    parts_only = PartGraspPlanner(d, PlannerConfig(view_points=views,
+    parts_only = PartGraspPlanner(d, PlannerConfig.rules(view_points=views,
                                                    fallback=FallbackConfig(methods=())))
-    strict = PartGraspPlanner(d, PlannerConfig(view_points=views,
+    strict = PartGraspPlanner(d, PlannerConfig.rules(view_points=views,
                                                fallback=FallbackConfig(max_score=0.0)))
-    lenient = PartGraspPlanner(d, PlannerConfig(view_points=views,
+    lenient = PartGraspPlanner(d, PlannerConfig.rules(view_points=views,
                                                 fallback=FallbackConfig(max_score=10.0)))
     a, sa = parts_only.plan(cloud)
     b, sb = strict.plan(cloud)    # every part fit is "bad": geometric grasps go first
@@ -267,7 +267,7 @@ def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):
     np.testing.assert_array_equal(a[0].X_WG, c[0].X_WG)
     assert sb.n_candidates > sa.n_candidates
     with pytest.raises(ConfigError, match="fallback.methods"):
-        PlannerConfig(fallback=FallbackConfig(methods=("part",))).validate()
+        PlannerConfig.rules(fallback=FallbackConfig(methods=("part",))).validate()
 
 
 def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_in(poc_learner):
@@ -284,7 +284,7 @@ def test_a_part_grasp_levering_the_object_about_the_pads_lets_geometric_grasps_i
 
     def planner(fallback):
         p = GraspPlanner(poc_learner.dictionary_,
-                         PlannerConfig(view_points=(tuple(CAMERA),), fallback=fallback))
+                         PlannerConfig.rules(view_points=(tuple(CAMERA),), fallback=fallback))
         p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(list(cands[:k]), [])
         return p
 
@@ -321,8 +321,8 @@ def test_grasps_above_a_low_blobs_widest_section_are_lowered_as_far_as_the_tips_
     cloud = single_view(blob)[0]
     views = (tuple(CAMERA),)
     d = PartDictionary.load(DEFAULT_DICTIONARY)  # its blob grasps sit high (the PoC's do not)
-    lowering = PartGraspPlanner(d, PlannerConfig(view_points=views))
-    kept = PartGraspPlanner(d, PlannerConfig(view_points=views,
+    lowering = PartGraspPlanner(d, PlannerConfig.rules(view_points=views))
+    kept = PartGraspPlanner(d, PlannerConfig.rules(view_points=views,
                                              filtering=FilterConfig(max_lowering=0.0)))
     a, sa = lowering.plan(cloud)
     b, sb = kept.plan(cloud)
@@ -355,7 +355,7 @@ def test_a_part_grasp_closing_obliquely_lets_level_grasps_in(poc_learner, tilt_d
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_,
-                     PlannerConfig(view_points=(tuple(CAMERA),),
+                     PlannerConfig.rules(view_points=(tuple(CAMERA),),
                                    fallback=FallbackConfig(oblique_band_deg=band)))
     p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(list(cands[:k]), [])
     obs, _ = p.observe(cloud)
@@ -384,7 +384,7 @@ def test_among_poor_grasps_one_closing_obliquely_goes_behind_one_poor_for_its_le
     cloud = single_view(BOX)[0]
     fb = FallbackConfig(oblique_penalty=oblique_penalty)
     p = GraspPlanner(poc_learner.dictionary_,
-                     PlannerConfig(view_points=(tuple(CAMERA),), fallback=fb))
+                     PlannerConfig.rules(view_points=(tuple(CAMERA),), fallback=fb))
     p.filter.filter = lambda cands, pts, k, unseen=None: FilterResult(list(cands[:k]), [])
     obs, _ = p.observe(cloud)
     com = obs.points.mean(axis=0)
@@ -404,10 +404,10 @@ def test_the_oblique_band_is_validated():
     from partgrasp_drake.plan.ranking import FallbackConfig
 
     with pytest.raises(ConfigError, match="fallback.oblique_band_deg"):
-        PlannerConfig(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
+        PlannerConfig.rules(fallback=FallbackConfig(oblique_band_deg=(70.0, 20.0))).validate()
     for name in ("poor_penalty", "oblique_penalty"):
         with pytest.raises(ConfigError, match=rf"fallback\.{name}: expected >= 0"):
-            PlannerConfig(fallback=FallbackConfig(**{name: -1.0})).validate()
+            PlannerConfig.rules(fallback=FallbackConfig(**{name: -1.0})).validate()
 
 
 def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_fingers():
@@ -426,7 +426,7 @@ def test_an_accepted_grasp_is_centred_on_the_body_seen_and_guessed_between_its_f
     X[:3, 3] = [0.015, 0.0, 0.06]
     got = {}
     for clearance in (0.01, None):
-        p = GraspPlanner(d, PlannerConfig(view_points=(tuple(CAMERA),),
+        p = GraspPlanner(d, PlannerConfig.rules(view_points=(tuple(CAMERA),),
                                           filtering=FilterConfig(centring_clearance=clearance)))
         scripted(p, lambda o: [GraspCandidate(X, 0.09, 0, 0.1, 0.1, method="part")], [])
         cands, status = p.plan(cloud)
@@ -455,7 +455,7 @@ def test_when_every_grasp_that_passes_is_poor_those_refused_for_the_unseen_guess
 
     cloud = single_view(BOX)[0]
     p = GraspPlanner(poc_learner.dictionary_,
-                     PlannerConfig(view_points=(tuple(CAMERA),),
+                     PlannerConfig.rules(view_points=(tuple(CAMERA),),
                                    fallback=FallbackConfig(second_look=second_look),
                                    filtering=FilterConfig(
                                        max_contact_angle_deg=25.0 if judged else None)))
@@ -495,7 +495,7 @@ def test_the_second_look_keeps_out_grasps_whose_seen_body_fills_the_opening(poc_
     from partgrasp_drake.plan.filtering import FilterResult
 
     cloud = single_view(BOX)[0]
-    p = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
+    p = GraspPlanner(poc_learner.dictionary_, PlannerConfig.rules(view_points=(tuple(CAMERA),)))
     X = np.eye(4)
     if vertical:    # closing along z of W, approaching along -x of W (toward the seen face)
         X[:3, 0], X[:3, 1], X[:3, 2] = [0, 0, 1.0], [0, 1.0, 0], [-1.0, 0, 0]
@@ -525,7 +525,7 @@ def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
     from partgrasp_drake.plan.config import PlannerStatus
     from partgrasp_drake.plan.state import PlanState, Target
 
-    p = GraspPlanner(PartDictionary.load(DEFAULT_DICTIONARY), PlannerConfig())
+    p = GraspPlanner(PartDictionary.load(DEFAULT_DICTIONARY), PlannerConfig.rules())
     X = np.eye(4)
     X[:3, 0], X[:3, 2] = [1.0, 0, 0], [0, 1.0, 0]    # closing along x of W, approach +y
     X[:3, 1] = np.cross(X[:3, 2], X[:3, 0])
@@ -558,9 +558,9 @@ def test_centring_falls_back_to_opening_alone_then_to_the_grasp_as_planned():
 def test_a_filter_value_out_of_range_is_a_config_error_naming_it(field, value):
     from partgrasp_drake.plan.filtering import FilterConfig
 
-    PlannerConfig(filtering=FilterConfig(centring_clearance=None)).validate()  # None: off
+    PlannerConfig.rules(filtering=FilterConfig(centring_clearance=None)).validate()  # None: off
     with pytest.raises(ConfigError, match=rf"^planner\.filtering\.{field}: expected"):
-        PlannerConfig(filtering=FilterConfig(**{field: value})).validate()
+        PlannerConfig.rules(filtering=FilterConfig(**{field: value})).validate()
 
 
 def test_a_grasp_proposed_with_and_without_the_unseen_guess_is_listed_once(poc_learner):
@@ -569,7 +569,7 @@ def test_a_grasp_proposed_with_and_without_the_unseen_guess_is_listed_once(poc_l
     from partgrasp_drake.plan.candidates import GraspCandidate
     from partgrasp_drake.plan.filtering import FilterResult
 
-    p = GraspPlanner(poc_learner.dictionary_, PlannerConfig(view_points=(tuple(CAMERA),)))
+    p = GraspPlanner(poc_learner.dictionary_, PlannerConfig.rules(view_points=(tuple(CAMERA),)))
     X = np.eye(4)
     X[:3, :3] = np.diag([1.0, -1.0, -1.0])
     X[:3, 3] = [0.0, 0.0, 0.1]

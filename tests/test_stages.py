@@ -2,11 +2,12 @@
 record, a user's own stage, the filter's memo, and the presets."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
-from partgrasp_drake.plan.config import PRESETS, PlannerConfig, preset_config
+from partgrasp_drake.plan.config import PRESETS, RANKED_GEOMETRIC, PlannerConfig, preset_config
 from partgrasp_drake.plan.object_stages import PlanFilter, Propose
 from partgrasp_drake.plan.pipeline import GraspPlanner, stages_for
 from partgrasp_drake.plan.state import Stage
@@ -38,10 +39,15 @@ def test_each_preset_runs_the_stages_it_names():
     geometric = [f"propose:{m}" for m in PlannerConfig().fallback.methods]
     assert names["paper"] == ["observe", "segment", "unseen", "propose:part", "rank",
                               "filter", "refine", "choose"]
-    assert names["default"] == (["observe", "segment", "unseen", "propose:part", "rank",
-                                 "filter"] + geometric
-                                + ["rank", "filter", "second-look", "refine", "choose"])
-    assert names["clutter"] == names["default"][:-3] + ["contacts", "choose"]
+    assert names["rules"] == (["observe", "segment", "unseen", "propose:part", "rank",
+                               "filter"] + geometric
+                              + ["rank", "filter", "second-look", "refine", "choose"])
+    assert names["clutter"] == names["rules"][:-3] + ["contacts", "choose"]
+    # The default: every generator proposes, none gated, and the ranker chooses.
+    ranked = [f"propose:{m}" for m in ("part",) + RANKED_GEOMETRIC]
+    assert names["default"] == (["observe", "segment", "unseen"] + ranked
+                                + ["rank", "rank:interleave", "filter", "refine",
+                                   "rank:predicted", "choose"])
 
 
 def test_the_status_lists_every_stage_that_ran_with_times_and_counts(default_planner,
@@ -156,7 +162,9 @@ def test_the_clutter_preset_is_what_evaluate_clutter_used():
     assert c.segmentation.enabled and c.ranking.torque_weight == 0.5
     assert (c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage) == (25.0, 0.6)
     d = PlannerConfig.default(table_z=0.3)
-    assert d == PlannerConfig(table_z=0.3) == PlannerConfig.rules(table_z=0.3)
+    assert d == PlannerConfig(table_z=0.3) and d.ranker == "default"
+    assert PlannerConfig.rules(table_z=0.3) == replace(d, ranker=None)
+    assert c.ranker is None  # the ranker is not validated in clutter
 
 
 def test_the_paper_preset_is_the_fit_and_the_collision_filter_alone(can_cloud):

@@ -47,7 +47,7 @@ class GraspCandidate:
     #: every grasp that passed with it was poor.
     unseen_ignored: bool = False
     #: The grasp-success model's probability that it lifts and holds the object
-    #: (``ranker.PredictedRank``); None: not predicted.
+    #: (``ranked_stages.PredictedRank``); None: not predicted.
     predicted_success: float | None = None
 
     def to_dict(self) -> dict:

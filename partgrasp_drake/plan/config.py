@@ -16,6 +16,7 @@ from .generators import METHODS
 from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig
 from .observation import ObservationConfig
+from ..reach.config import ReachabilityConfig
 from .ranking import FallbackConfig, RankingConfig
 from ..world.schedule import SequencerConfig
 from .segmentation import SegmentationConfig
@@ -23,6 +24,10 @@ from ..world.transforms import make_pose
 from .unseen import UnseenConfig
 
 PLANNED, NO_GRASP, INVALID_INPUT = "planned", "no_grasp", "invalid_input"
+#: The geometric generators that propose beside the dictionary's parts when a ranker
+#: chooses among them: those of the rules' fallback, the naive centroid grasp and its
+#: relatives (``box``), which a ranker must be able to choose where they are what holds.
+RANKED_GEOMETRIC = ("antipodal", "top-down", "edge-pinch", "bar-pinch", "centroid", "box")
 
 
 @dataclass
@@ -86,6 +91,7 @@ class PlannerConfig:
     """How the planner plans (lengths in metres), and what it knows of the world."""
 
     #: part (the dictionary's prototypes) | per-example | whole-object | antipodal | centroid
+    #: | top-down | edge-pinch | bar-pinch | box
     method: str = "part"
     # -- the world -------------------------------------------------------------------------
     #: The gripper that executes the grasps.
@@ -116,32 +122,49 @@ class PlannerConfig:
     segmentation: SegmentationConfig = field(default_factory=SegmentationConfig)
     #: Length of the ranked, filtered candidate list.
     max_candidates: int = 5
+    # -- the learned ranking ---------------------------------------------------------------
+    #: A grasp-success model that orders the grasps of every generator (``ranker``):
+    #: "default" (the one shipped, ``GraspRanker.default()``), an ``.npz`` file, or None:
+    #: the hand-set rules (``fallback``, ``ranking``; ``PlannerConfig.rules()``) order them.
+    #: Used when ``method`` is a learned one or ``proposers`` is given.
+    ranker: str | None = "default"
+    #: With a ranker: the generators that propose, none gated by another (None: ``method``
+    #: and ``RANKED_GEOMETRIC``) ...
+    proposers: tuple[str, ...] | None = None
+    #: ... and how many of their grasps that pass the filter, taken in turn from each
+    #: generator, the ranker scores (the best ``max_candidates`` are returned).
+    ranker_pool: int = 30
     #: Check the gripper's Drake model against the static scene with SceneGraph queries.
     check_static_scene: bool = True
+    #: The robot arm that executes the grasps: only those it can reach without collision
+    #: are kept (the ``reachability`` stage, ``reach.stage``). None: any pose is reachable.
+    reachability: ReachabilityConfig | None = None
 
     @classmethod
     def default(cls, **world) -> "PlannerConfig":
-        """What ``PartGraspPlanner()`` plans with: the dictionary's parts, the geometric
-        generators when no part fits well, the refinements and preferences of
-        ``docs/heuristics.md``. ``world``: facts about the world (``table_z``,
-        ``gripper``, ``motion``, ``static_models``, ``workspace``, ``view_points``)."""
+        """What ``PartGraspPlanner()`` plans with: the dictionary's parts and every
+        geometric generator propose, the grasps that pass the filter are refined and
+        ordered by the shipped grasp-success model (``GraspRanker.default()``).
+        ``world``: facts about the world (``table_z``, ``gripper``, ``motion``,
+        ``static_models``, ``workspace``, ``view_points``)."""
         return cls(**world)
 
     @classmethod
     def rules(cls, **world) -> "PlannerConfig":
         """The hand-set rules that decide among the generators' grasps (the fallback's fit
         and lever thresholds, the oblique band, the penalties, the second look, torque
-        ranking; ``docs/heuristics.md``): today what ``default`` is, kept under this name
-        for the comparison with a learned ranking."""
-        return cls.default(**world)
+        ranking; ``docs/heuristics.md``): the default before the learned ranking, kept
+        for the comparison."""
+        return cls(**{"ranker": None, **world})
 
     @classmethod
     def clutter(cls, **world) -> "PlannerConfig":
         """``default`` for a table of several objects (``evaluate-clutter``): one segment
         at a time (the rest obstacles), grasps whose contacts can hold first (pads within
         25 deg of the surfaces they touch, over 60 % of their length), a stronger
-        preference for short levers (objects lying in a pile twist out more easily)."""
-        c = cls(**world)
+        preference for short levers (objects lying in a pile twist out more easily). The
+        hand-set rules order the grasps: the ranker has not been validated in clutter."""
+        c = cls(**{"ranker": None, **world})
         c.segmentation = replace(c.segmentation, enabled=True)
         c.filtering = replace(c.filtering, max_contact_angle_deg=25.0, min_pad_coverage=0.6)
         c.ranking = replace(c.ranking, torque_weight=0.5)
@@ -155,7 +178,7 @@ class PlannerConfig:
         generators, no unseen-space guess, no repairs, centring or lowering, no
         preferences beyond the fit (lever arm, centroid, clearance, occlusion,
         alignment, upright), no polish."""
-        c = cls(**{"method": "part", **world})
+        c = cls(**{"method": "part", "ranker": None, **world})
         c.matching = replace(c.matching, centroid_weight=0.0, clearance_weight=0.0,
                              occlusion_weight=0.0, alignment_weight=0.0, upright_weight=0.0,
                              n_polish=0, adapt_width=False, dissimilarity="paper")
@@ -174,6 +197,17 @@ class PlannerConfig:
                               f"got {self.method!r}")
         if self.max_candidates < 1:
             raise ConfigError(f"{where}.max_candidates: expected >= 1, got {self.max_candidates}")
+        if self.ranker is not None and not (isinstance(self.ranker, str) and self.ranker):
+            raise ConfigError(f"{where}.ranker: expected 'default', a ranker file or null, "
+                              f"got {self.ranker!r}")
+        if self.proposers is not None:
+            bad = [m for m in self.proposers if m not in METHODS]
+            if bad or not self.proposers:
+                raise ConfigError(f"{where}.proposers: expected a non-empty list of "
+                                  f"{list(METHODS)}, got {list(self.proposers)!r}")
+        if not (isinstance(self.ranker_pool, int) and self.ranker_pool >= 1):
+            raise ConfigError(f"{where}.ranker_pool: expected an integer >= 1, got "
+                              f"{self.ranker_pool!r}")
         views = np.asarray(self.view_points, float)
         if views.size and (views.ndim != 2 or views.shape[1] != 3):
             raise ConfigError(f"{where}.view_points: expected a list of [x, y, z]")
@@ -186,6 +220,14 @@ class PlannerConfig:
                 continue
             try:
                 sub.validate(f"{where}.{name}")
+            except ValueError as e:
+                raise ConfigError(str(e)) from None
+        if self.reachability is not None:
+            if not isinstance(self.reachability, ReachabilityConfig):
+                raise ConfigError(f"{where}.reachability: expected a ReachabilityConfig or "
+                                  f"None, got {type(self.reachability).__name__}")
+            try:
+                self.reachability.validate(f"{where}.reachability")
             except ValueError as e:
                 raise ConfigError(str(e)) from None
 

@@ -14,8 +14,11 @@ guessed between them; ``lever_arms`` gravity's lever arm about the closing line.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
+import partgrasp_drake.plan.kernels.posed as KP
 from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 
 
@@ -34,13 +37,24 @@ def contact_angle(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPP
     R, t = X_WG[:3, :3], X_WG[:3, 3]
     p_G = (obs.points - t) @ R
     idx = np.flatnonzero(gripper.closing_region(width).contains(p_G))
+    return contact_angle_at(obs, idx, p_G[idx, 0], R[:, 0], band, max_facing_deg,
+                            min_facing_points)
+
+
+def contact_angle_at(obs, idx, x_G, x_W, band: float, max_facing_deg: float,
+                     min_facing_points: int) -> float | None:
+    """``contact_angle`` from what a caller already has: the indices of the observed
+    points in the closing region (``idx``), their x in G (``x_G``) and G's closing
+    direction in W (``x_W``); the same numbers. Shared so that the ranker's features
+    (``grasp_features_batch``) move the points into G once per grasp, not once per
+    feature."""
     if len(idx) < min_facing_points:
         return None
-    n_x = np.abs(obs.normals_at(idx) @ R[:, 0])
+    n_x = np.abs(obs.normals_at(idx) @ x_W)
     facing = n_x >= np.cos(np.radians(max_facing_deg))
     if facing.sum() < min_facing_points:
         return None
-    x, angles = p_G[idx[facing], 0], np.degrees(np.arccos(np.clip(n_x[facing], 0.0, 1.0)))
+    x, angles = x_G[facing], np.degrees(np.arccos(np.clip(n_x[facing], 0.0, 1.0)))
     sides = [angles[near] for near in (x <= min(x.min(), 0.0) + band,
                                        x >= max(x.max(), 0.0) - band) if near.sum() >= 3]
     return max(float(np.median(a)) for a in sides) if sides else None
@@ -53,10 +67,71 @@ def pad_coverage(obs, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPE
     X_WG = np.asarray(X_WG, float)
     p_G = (obs.points - X_WG[:3, 3]) @ X_WG[:3, :3]
     region = gripper.closing_region(width)
-    z = p_G[region.contains(p_G), 2]
+    return coverage_of(p_G[region.contains(p_G), 2], region.half_extents[2])
+
+
+def coverage_of(z, half_length: float) -> float:
+    """``pad_coverage`` from the heights ``z`` (along z of G) of the points between the
+    pads and the pads' half length."""
     if len(z) < 2:
         return 0.0
-    return float((z.max() - z.min()) / (2 * region.half_extents[2]))
+    return float((z.max() - z.min()) / (2 * half_length))
+
+
+def in_region(p_G, half) -> np.ndarray:
+    """``Box.contains`` of a box centred on G (the closing region, half extents ``half``):
+    the same comparisons, combined per axis; numpy's ``all(axis=1)`` over (N, 3) costs
+    several times the comparisons themselves, and features test every point per grasp."""
+    a = np.abs(p_G)
+    return (a[:, 0] <= half[0]) & (a[:, 1] <= half[1]) & (a[:, 2] <= half[2])
+
+
+def near_indices(points, R, t, center, half) -> np.ndarray:
+    """Indices (ascending) of ``points`` (N, 3) among which are all those that lie in the
+    box (``center``, ``half`` extents) of the frame (R, t) as numpy moves them,
+    ``(points - t) @ R``; never exactly one (then a second is added).
+
+    Why: the contact and refine quantities read only the points near the gripper but are
+    defined on every point moved by numpy. numpy's BLAS computes a row the same way
+    whatever the other rows (a single row takes another code path: hence never one), so
+    a caller that moves ``points[idx]`` and applies its own test gets the numbers it got
+    from all the points. The compiled pre-selection (``kernels.posed.posed_in_box``)
+    rounds the move differently, so its box is grown by ``_NEAR_TOL``. Where BLAS does
+    not keep rows independent (``subset_rows_exact``), every index is returned.
+    """
+    p = np.ascontiguousarray(points, float).reshape(-1, 3)
+    if not subset_rows_exact():
+        return np.arange(len(p))
+    idx = KP.posed_in_box(p, np.ascontiguousarray(R, float), np.ascontiguousarray(t, float),
+                          np.asarray(center, float), np.asarray(half, float), _NEAR_TOL)
+    if len(idx) == 1 and len(p) > 1:
+        idx = np.sort(np.append(idx, 1 if idx[0] == 0 else 0))
+    return idx
+
+
+#: How far (m) ``near_indices``' box is grown: far more than the compiled move's rounding.
+_NEAR_TOL = 1e-9
+
+
+@lru_cache(maxsize=1)
+def subset_rows_exact() -> bool:
+    """Whether numpy moves a subset of two rows or more exactly as it moves them among
+    all the points ((N, 3) @ (3, 3) and (N, 3) @ (3,)), checked once per process on
+    random points: true of OpenBLAS (each entry one chain of fused multiply-adds)."""
+    rng = np.random.default_rng(0)
+    for n in (2, 3, 5, 8, 17, 64, 257, 1500, 4000):
+        P = rng.normal(0.4, 0.2, (max(n, 4001), 3))
+        X = np.eye(4)
+        X[:3, :3] = np.linalg.qr(rng.normal(size=(3, 3)))[0]
+        X[:3, 3] = rng.normal(0.0, 0.1, 3)
+        R, t = X[:3, :3], X[:3, 3]
+        idx = np.sort(rng.choice(len(P), n, replace=False))
+        u = np.ascontiguousarray(R[:, 0])
+        if not (np.array_equal(((P - t) @ R)[idx], (P[idx] - t) @ R)
+                and np.array_equal(((P - t) @ R[:, 0])[idx], (P[idx] - t) @ R[:, 0])
+                and np.array_equal(((P - t) @ u)[idx], (P[idx] - t) @ u)):
+            return False
+    return True
 
 
 def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFAULT_GRIPPER,
@@ -73,9 +148,10 @@ def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFA
     was pressed out from between them), so the widest section is brought that far inside.
 
     Why: pads that touch a body above its widest section touch where it slopes inward;
-    squeezed, it is pressed down and out between the fingertips (at pad friction 0.5 the
-    low convex blobs of the novel set dropped this way, 1-3 cm above their widest
-    section). ``points`` (N, 3) in W: the seen surface and the guess behind it.
+    squeezed, it is pressed down and out between the fingertips (low convex blobs at pad
+    friction 0.5 dropped this way, gripped 1-3 cm above their widest section; seen on the
+    test set, so that is no evidence for the margins: docs/heuristics.md). ``points``
+    (N, 3) in W: the seen surface and the guess behind it.
     """
     X_WG = np.asarray(X_WG, float)
     R, t = X_WG[:3, :3], X_WG[:3, 3]
@@ -86,7 +162,12 @@ def widest_section_drop(points, X_WG, width: float, gripper: GripperModel = DEFA
     v = np.array([-u[1], u[0], 0.0])
     hv = 0.5 * (abs(R[:, 2] @ v) * gripper.pad_length_z + abs(R[:, 1] @ v) * gripper.pad_width_y)
     hz = 0.5 * (abs(R[2, 2]) * gripper.pad_length_z + abs(R[2, 1]) * gripper.pad_width_y)
-    d = np.asarray(points, float).reshape(-1, 3) - t
+    # Only the points that may lie in the box kept below are moved (``near_indices``:
+    # the box in the frame (u, v, z of W) at G).
+    p = np.asarray(points, float).reshape(-1, 3)
+    idx = near_indices(p, np.column_stack([u, v, (0.0, 0.0, 1.0)]), t,
+                       (0.0, 0.0, -max_drop / 2), (width / 2, hv, hz + max_drop / 2))
+    d = p[idx] - t
     du, dv, dz = d @ u, d @ v, d[:, 2]
     keep = (np.abs(dv) <= hv) & (np.abs(du) <= width / 2) & (dz <= hz) & \
         (dz >= -hz - max_drop)
@@ -129,9 +210,12 @@ def lowered_pose(X_WG, width: float, body, passes, tip_height: float, table_z,
     it, as far as the fingertips' clearance above ``table_z`` allows (``tip_height``: the
     gripper's lowest point now) and ``passes(X)`` (the filter) accepts; None: not lowered
     (less than 2 mm to go, or no lowered pose passes)."""
+    limit = None if table_z is None else tip_height - table_z - tip_clearance - 1e-4
+    if limit is not None and limit < 0.002:
+        return None  # too near the table to lower by 2 mm, whatever the widest section
     drop = widest_section_drop(body, X_WG, width, gripper, max_drop=max_drop)
-    if table_z is not None:
-        drop = min(drop, tip_height - table_z - tip_clearance - 1e-4)
+    if limit is not None:
+        drop = min(drop, limit)
     for d in (drop, drop / 2):
         if d < 0.002:
             break
@@ -157,14 +241,23 @@ def centred_opening(points, X_WG, width: float, gripper: GripperModel = DEFAULT_
     of G), up to the stroke either side, count. The shift is at most ``max_shift`` (the
     guess behind is coarse) and the opening at most the stroke.
     """
+    return centred_openings(points, X_WG, width, gripper, clearance, (max_shift,),
+                            min_points)[0]
+
+
+def centred_openings(points, X_WG, width: float, gripper: GripperModel, clearance: float,
+                     max_shifts, min_points: int = 3) -> list:
+    """``centred_opening`` for each of ``max_shifts``, the body between the fingers found
+    once: the refine stage asks again with no shift when the shifted grasp collides."""
     span = _span_between(points, X_WG, gripper, min_points)
     if span is None:
-        return None
-    shift, needed = _centred(span, clearance, max_shift)
-    opening = float(min(gripper.stroke, max(width, needed)))
-    if abs(shift) < 1e-3 and opening < width + 1e-3:
-        return None
-    return shift, opening
+        return [None] * len(max_shifts)
+    out = []
+    for max_shift in max_shifts:
+        shift, needed = _centred(span, clearance, max_shift)
+        opening = float(min(gripper.stroke, max(width, needed)))
+        out.append(None if abs(shift) < 1e-3 and opening < width + 1e-3 else (shift, opening))
+    return out
 
 
 def fits_between(points, X_WG, gripper: GripperModel = DEFAULT_GRIPPER,
@@ -189,12 +282,16 @@ def _centred(span, clearance, max_shift) -> tuple[float, float]:
 
 def _span_between(points, X_WG, gripper, min_points):
     """``(lo, hi)``: the extent along x of G of ``points`` within the fingers' depth (y)
-    and length (z), up to the stroke either side; None with fewer than ``min_points``."""
+    and length (z), up to the stroke either side; None with fewer than ``min_points``.
+    Only the points that may lie there are moved into G (``near_indices``)."""
     X_WG = np.asarray(X_WG, float)
-    p_G = (np.asarray(points, float).reshape(-1, 3) - X_WG[:3, 3]) @ X_WG[:3, :3]
+    p = np.asarray(points, float).reshape(-1, 3)
     half = gripper.stroke / 2
-    keep = (np.abs(p_G[:, 1]) <= gripper.finger_depth_y / 2) & \
-        (p_G[:, 2] >= gripper.finger_base_z) & (p_G[:, 2] <= gripper.tip_z) & \
+    base, tip, depth = gripper.finger_base_z, gripper.tip_z, gripper.finger_depth_y / 2
+    idx = near_indices(p, X_WG[:3, :3], X_WG[:3, 3], (0.0, 0.0, (base + tip) / 2),
+                       (half, depth, (tip - base) / 2))
+    p_G = (p[idx] - X_WG[:3, 3]) @ X_WG[:3, :3]
+    keep = (np.abs(p_G[:, 1]) <= depth) & (p_G[:, 2] >= base) & (p_G[:, 2] <= tip) & \
         (np.abs(p_G[:, 0]) <= half)
     if keep.sum() < min_points:
         return None

@@ -40,6 +40,8 @@ import numpy as np
 
 from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 from ..world.schedule import SequencerConfig
+from .filter_counts import (UNSURE, ExactCounts, PosedCounts, Shapes, _count_in_boxes,  # noqa: F401
+                            approach_steps, shapes_at)
 
 #: Table slab used when only the table's height is known (no model): its thickness (m),
 #: and its half-size across (m), ample for any reach of the gripper.
@@ -104,22 +106,6 @@ class FilterConfig:
                              f"null, got {a}")
         if c is not None and not 0 <= c <= 1:
             raise ValueError(f"{where}.min_pad_coverage: expected in [0, 1] or null, got {c}")
-
-
-def _count_in_boxes(p_G, boxes, margin, direction=None, length=0.0) -> int:
-    """How many points lie in the union of ``boxes`` grown by ``margin`` (swept by
-    s * direction, s in [0, length], when a direction is given): ``Box.contains``, and per
-    axis the interval of s where |p - s d - c| <= h, the point swept over iff those
-    intervals and [0, length] meet; compiled (``kernels``)."""
-    import partgrasp_drake.plan.kernels as K
-
-    p = np.ascontiguousarray(p_G, float)
-    centers = np.array([b.center for b in boxes], float)
-    halves = np.array([b.half_extents + margin for b in boxes], float)
-    if direction is None:
-        return int(K.count_in_boxes(p, centers, halves))
-    return int(K.count_in_swept_boxes(p, centers, halves, np.asarray(direction, float),
-                                      float(length)))
 
 
 @dataclass
@@ -260,6 +246,15 @@ class StaticScene:
         self._q0.set_translation(self._plant_context, -width / 2)
         self._q1.set_translation(self._plant_context, width / 2)
 
+    def all_clear(self, poses, width: float) -> bool:
+        """True if ``_clear`` holds at every pose (4x4 each): then none collides. One
+        compiled call for the few poses a check asks about (``kernels.posed``)."""
+        import partgrasp_drake.plan.kernels.posed as KP
+
+        return self._bounds is not None and bool(KP.all_boxes_clear(
+            *self._bounds, np.ascontiguousarray(np.stack(poses), float), float(width),
+            self.margin + 1e-6))
+
     def collides(self, X_WG, width: float) -> bool:
         """True if the gripper at X_WG, opened to width, is within ``margin`` of the scene."""
         if self._bounds is not None and self._clear(X_WG, width):
@@ -290,60 +285,99 @@ class GraspFilter:
         self.scene, self.gripper = scene, gripper
         self.motion = motion or SequencerConfig()
         self.table_z = table_z
+        self._shapes = {}
+
+    def _shapes_at(self, width: float) -> Shapes:
+        """The gripper at ``width`` as the checks read it, cached (``filter_counts``)."""
+        return shapes_at(self.__dict__.setdefault("_shapes", {}), self.gripper, width,
+                         self.config.margin)
 
     def tip_height(self, X_WG, width: float) -> float:
         """World height of the gripper's lowest point (palm or finger box corner) at X_WG."""
         X_WG = np.asarray(X_WG, float)
-        corners = np.concatenate([b.corners() for b in self.gripper.boxes(width)])
+        corners = self._shapes_at(width).corners
         return float((corners @ X_WG[:3, :3].T + X_WG[:3, 3])[:, 2].min())
 
     def check(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None) -> str | None:
         """The reason to reject the grasp, or None if it passes. ``p_unseen`` (M, 3):
-        points standing for unseen space (``unseen.unseen_points``), if any."""
+        points standing for unseen space (``unseen.unseen_points``), if any.
+
+        The verdict of ``check_reference``, from compiled counts that move the points into
+        G themselves (``kernels.posed``): they round that move differently from numpy, so
+        each count is bracketed (``filter_counts``) and a check that a point within
+        ``filter_counts.TOL`` of a box face could decide is made again by the reference."""
+        X_WG = np.asarray(X_WG, float)
+        verdict = self._verdict(X_WG, width, p_W, p_unseen, PosedCounts)
+        if verdict is UNSURE:
+            verdict = self._verdict(X_WG, width, p_W, p_unseen, ExactCounts)
+        return verdict
+
+    def check_reference(self, X_WG, width: float, p_W: np.ndarray, p_unseen=None):
+        """``check``'s verdict with every point moved into G by numpy, as the counts are
+        defined (``tests/test_fast_ranked_plan.py`` compares the two)."""
+        return self._verdict(np.asarray(X_WG, float), width, p_W, p_unseen, ExactCounts)
+
+    def _verdict(self, X_WG, width, p_W, p_unseen, counter):
+        """The first reason to reject (see the module doc) or None, from ``counter``'s
+        (at least, at most) counts; ``UNSURE`` when a bracket straddles a limit."""
         cfg, g = self.config, self.gripper
         pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
-        X_WG = np.asarray(X_WG, float)
         if not 0 < width <= g.stroke + 1e-9:
             return "width_out_of_range"
         R, t = X_WG[:3, :3], X_WG[:3, 3]
         if self.table_z is not None and \
                 self.tip_height(X_WG, width) < self.table_z + cfg.tip_clearance:
             return "fingertips_at_table"
-        p_G = (np.asarray(p_W, float) - t) @ R
-        boxes = g.boxes(width)
-        if _count_in_boxes(p_G, boxes, cfg.margin) > cfg.max_points_in_gripper:
-            return "collision_at_grasp"
-        # The gripper at the grasp, swept back to the pre-grasp (-z of G).
-        if _count_in_boxes(p_G, boxes, cfg.margin, [0, 0, -1], pregrasp) \
-                > cfg.max_points_in_gripper:
-            return "collision_on_approach"
         pre = X_WG.copy()
         pre[:3, 3] = t - pregrasp * R[:, 2]
         drop = safe_height - pre[2, 3]
-        if drop > 0:
-            up_G = R.T @ np.array([0.0, 0.0, 1.0])  # from the pre-grasp up to the safe height
-            p_pre = p_G + pregrasp * np.array([0, 0, 1.0])  # points in pre-grasp G
-            if _count_in_boxes(p_pre, boxes, cfg.margin, up_G, drop) > cfg.max_points_in_gripper:
-                return "collision_on_descent"
+        most = cfg.max_points_in_gripper
+        counts = counter(self._shapes_at(width), X_WG, p_W, pregrasp, drop, most)
+        # In the gripper at the grasp, swept back to the pre-grasp (-z of G), swept from the
+        # pre-grasp up to the safe height (when below it).
+        for k, reason in enumerate(("collision_at_grasp", "collision_on_approach",
+                                    "collision_on_descent")):
+            if k == 2 and not drop > 0:
+                break
+            lo, hi = counts.points(k)
+            if lo > most:
+                return reason
+            if hi > most:
+                return UNSURE
         if cfg.check_unseen and p_unseen is not None and len(p_unseen):
-            u_G = (np.asarray(p_unseen, float) - t) @ R
             # In any box at the grasp or swept back to the pre-grasp (no margin).
-            if _count_in_boxes(u_G, boxes, 0.0, [0, 0, -1], pregrasp) > cfg.max_unseen_in_gripper:
+            lo, hi = counts.unseen(p_unseen)
+            if lo > cfg.max_unseen_in_gripper:
                 return "collision_with_unseen"
-        if g.closing_region(width).contains(p_G).sum() < cfg.min_points_between_pads:
+            if hi > cfg.max_unseen_in_gripper:
+                return UNSURE
+        lo, hi = counts.points(3)
+        if hi < cfg.min_points_between_pads:
             return "too_few_points_between_pads"
-        if self.scene is not None:
-            n = max(2, cfg.approach_samples)
-            for s in np.linspace(0.0, 1.0, n):
-                X = X_WG.copy()
-                X[:3, 3] = t - s * pregrasp * R[:, 2]
-                if self.scene.collides(X, width):
-                    return "collision_with_scene"
-            if drop > 0:
-                top = pre.copy()
-                top[2, 3] = safe_height
-                if self.scene.collides(top, width):
-                    return "collision_with_scene"
+        if lo < cfg.min_points_between_pads:
+            return UNSURE
+        return self._scene_reason(X_WG, width, pre, drop)
+
+    def _scene_reason(self, X_WG, width, pre, drop):
+        """``collision_with_scene`` when the gripper meets the static scene along the
+        approach or at the top of the descent (Drake's queries), else None."""
+        if self.scene is None:
+            return None
+        pregrasp, safe_height = self.motion.pregrasp_distance, self.motion.safe_height
+        R, t = X_WG[:3, :3], X_WG[:3, 3]
+        poses = [X_WG.copy() for _ in approach_steps(max(2, self.config.approach_samples))]
+        for X, s in zip(poses, approach_steps(len(poses))):
+            X[:3, 3] = t - s * pregrasp * R[:, 2]
+        if drop > 0:  # and the top of the descent
+            poses.append(pre.copy())
+            poses[-1][2, 3] = safe_height
+        # Far from the scene at every pose (what each ``collides`` would find first)?
+        all_clear = getattr(self.scene, "all_clear", None)
+        if all_clear is not None and all_clear(poses, width):
+            return None
+        for X in poses:
+            if self.scene.collides(X, width):
+                return "collision_with_scene"
         return None
 
     def repair(self, X_WG, width, p_W, p_unseen=None, reason: str | None = None):

@@ -22,7 +22,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from .contacts import centred_opening, contact_angle, fits_between, lever_arms, lowered_pose
+from .contacts import centred_openings, contact_angle, fits_between, lever_arms, lowered_pose
 from .contacts import pad_coverage
 from .filtering import GraspFilter
 from .generators import LEARNED
@@ -135,18 +135,22 @@ def rank(state: PlanState) -> PlanState:
 
 
 class Filter(Stage):
-    """The first ``max_candidates`` candidates, in rank order, that pass the filter against
-    every observed point and the unseen space (skipped when the candidates are those the
-    last filter saw)."""
+    """The first ``keep`` (default ``max_candidates``) candidates, in rank order, that pass
+    the filter against every observed point and the unseen space (skipped when the
+    candidates are those the last filter saw)."""
 
     name = "filter"
+
+    def __init__(self, keep: int | None = None):
+        self.keep = keep
 
     def run(self, state: PlanState) -> PlanState:
         if state.filtered is state.candidates:
             return state
         t = state.target
         res = state.context.filter.filter(list(state.candidates), t.obstacles,
-                                          state.config.max_candidates, t.unseen_all)
+                                          self.keep or state.config.max_candidates,
+                                          t.unseen_all)
         return state.but(accepted=tuple(res.accepted), rejections=res.counts,
                          filtered=state.candidates)
 
@@ -231,9 +235,10 @@ def centred(state, k, body, unseen_all):
     c, f = state.config.filtering, state.context.filter
     if c.centring_clearance is None:
         return k
-    for max_shift in (c.max_centring, 0.0):
-        got = centred_opening(body, k.X_WG, k.width, state.config.gripper,
-                              c.centring_clearance, max_shift)
+    # Both tries (shifted, then opened alone) from one look at the body between the
+    # fingers (``centred_openings``): the numbers of two ``centred_opening`` calls.
+    for got in centred_openings(body, k.X_WG, k.width, state.config.gripper,
+                                c.centring_clearance, (c.max_centring, 0.0)):
         if got is None:
             continue
         shift, width = got

@@ -42,8 +42,14 @@ def stages_for(config: PlannerConfig, propose=None, ranker=None) -> list:
     the proposing stages to use instead of those ``config`` names (its method, then the
     fallback's geometric methods): e.g. ``[Propose("part", generator=my_generator)]``.
     ``ranker``: a ``ranker.GraspRanker``; the accepted grasps are then ordered by its
-    predicted success before ``choose`` (``ranker.PredictedRank``)."""
+    predicted success before ``choose`` (``ranked_stages.PredictedRank``). With
+    ``config.ranker`` set (the default) and a learned ``method`` (or ``proposers``), the
+    learned pipeline (``ranked_stages``), with ``ranker`` in place of ``config.ranker``'s."""
     c = config
+    if c.ranker is not None and (c.method in LEARNED or c.proposers is not None):
+        from .ranked_stages import ranked_stages
+
+        return _with_reachability(c, ranked_stages(c, ranker, propose))
     if propose is None:
         fallbacks = c.fallback.methods if c.method in LEARNED else ()
         propose = [Propose(c.method)] + [Propose(m, fallback=True) for m in fallbacks]
@@ -61,10 +67,20 @@ def stages_for(config: PlannerConfig, propose=None, ranker=None) -> list:
             out.append(SecondLook())
         out.append(Refine())
     if ranker is not None:
-        from .ranker import PredictedRank
+        from .ranked_stages import PredictedRank
 
         out.append(PredictedRank(ranker))
-    return out + [Choose()]
+    return _with_reachability(c, out + [Choose()])
+
+
+def _with_reachability(config: PlannerConfig, stages: list) -> list:
+    """``stages`` with the ``reachability`` stage (``reach.stage``: the arm's collision-free
+    IK, Drake) just before ``choose`` when ``config.reachability`` is set."""
+    if config.reachability is None:
+        return stages
+    from ..reach.stage import Reachability
+
+    return stages[:-1] + [Reachability(), stages[-1]]
 
 
 class PlanContext:

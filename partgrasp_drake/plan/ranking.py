@@ -13,24 +13,25 @@ from .generators import LEARNED, METHODS
 
 @dataclass
 class FallbackConfig:
-    """Geometric grasps for when the parts do not fit: never worse than a naive planner."""
+    """Geometric grasps for when the parts do not fit (the ``rules`` preset).
+
+    These thresholds decided among the generators' grasps before the learned ranking; they
+    were chosen on the outcomes of the novel set, which is now the test set, so they are
+    kept only as ``PlannerConfig.rules()`` for the comparison (``docs/validation.md``).
+    The default planner (``ranked_stages``) reads none of them."""
 
     #: Generators added when the best accepted part grasp fits worse than ``max_score``,
     #: or has gravity's lever arm about its closing line longer than ``max_lever_arm``,
-    #: or none is accepted. Handle grasps closing across a lever of 7-12 cm slipped at
-    #: pad friction 0.5. ``max_score`` is calibrated on the training library's 81 objects
-    #: (hard protocol, 3 trials each): 220, 224, 224 and 225 of 243 lifted at 0.3, 0.25,
-    #: 0.2 and 0.15, a plateau whose middle is taken. Part fits of cost 0.2-0.3 are
-    #: worse bets than the geometric grasps that join in: on the novel set's part-only
-    #: objects they held 28 of 44 times (two seeds), the geometric grasps 134 of 140.
+    #: or none is accepted. ``max_score`` is calibrated on the training library's 81
+    #: objects (hard protocol, 3 trials each): 220, 224, 224 and 225 of 243 lifted at 0.3,
+    #: 0.25, 0.2 and 0.15, a plateau whose middle is taken.
     methods: tuple[str, ...] = ("antipodal", "top-down", "edge-pinch", "bar-pinch")
     max_score: float = 0.2
     max_lever_arm: float = 0.05
     #: ... or closes along a line tilted from level by an angle in this band (degrees;
     #: None: any tilt). Walls, rims, posts and handles present vertical or level surfaces;
     #: a closing line outside the friction cone of both (atan(0.5) = 27 deg at pad
-    #: friction 0.5) slides off either: on the novel set's part-only objects, part grasps
-    #: tilted 25-65 deg held 8 of 36 times, those within 25 deg of level 53 of 74.
+    #: friction 0.5) slides off either.
     oblique_band_deg: tuple[float, float] | None = (25.0, 65.0)
     #: Their own ranking keys are scaled by this behind ``max_score``; any grasp (part or
     #: geometric) that fits worse than ``max_score``, levers longer than
@@ -46,10 +47,7 @@ class FallbackConfig:
     second_look: bool = True
     #: Added to a poor grasp's rank key when geometric grasps join in (1.0 puts it behind
     #: every grasp that is not), and ``oblique_penalty`` more when it closes obliquely:
-    #: the poor are not equally poor. On the novel set's part-only objects the poor
-    #: grasps chosen held 24 of 26 times when poor for a lever of 5-16 cm or a fit just
-    #: above ``max_score``, and 0 of 3 when they closed obliquely, where an oblique part
-    #: grasp had gone ahead of a level pinch poor only for its lever.
+    #: the poor are not equally poor (an oblique closing line slides at any lever).
     poor_penalty: float = 1.0
     oblique_penalty: float = 1.0
 

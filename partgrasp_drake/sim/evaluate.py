@@ -17,7 +17,9 @@ told:
   position (config);
 - ``pad_friction``: the friction of the gripper's fingers and pads;
 - ``depth_noise`` / ``dropout``: Gaussian depth noise (metres) and the fraction
-  of pixels without a return, seeded per trial.
+  of pixels without a return, seeded per trial;
+- ``robot``: what carries the gripper (``SceneConfig.robot``): ``gantry`` (default) or
+  ``arm`` (the planner then keeps only grasps the arm can reach: ``reach.stage``).
 
 Results go to a JSON-lines file as trials finish (``results.ResultsFile``:
 each record names the run's parameters, so ``resume`` continues only the same
@@ -47,6 +49,7 @@ log = logging.getLogger(__name__)
 
 PLACEMENT_RANGE = 0.04  # metres either side of the workspace centre
 CAMERAS = ("fixed", "random")
+ROBOTS = ("gantry", "arm")
 
 
 @dataclass(frozen=True)
@@ -62,8 +65,11 @@ class Protocol:
     elevation_deg: tuple[float, float] = (30.0, 55.0)
     distance: tuple[float, float] = (0.5, 0.8)
     aim_jitter: float = 0.02
+    robot: str = "gantry"
 
     def validate(self) -> None:
+        if self.robot not in ROBOTS:
+            raise ConfigError(f"--robot: expected one of {list(ROBOTS)}, got {self.robot!r}")
         if self.camera not in CAMERAS:
             raise ConfigError(f"--camera: expected one of {list(CAMERAS)}, got {self.camera!r}")
         if self.pad_friction is not None and not (math.isfinite(self.pad_friction)
@@ -117,28 +123,53 @@ def apply_options(config, options: dict | None, where: str = "planner"):
     return config
 
 
-def config_digests(method: str, options=None, preset: str = "default") -> dict:
+def uses_ranker(config, method: str) -> bool:
+    """Whether a planner with ``config`` and ``method`` orders its grasps by a ranker."""
+    from ..plan.generators import LEARNED
+
+    return config.ranker is not None and (method in LEARNED or config.proposers is not None)
+
+
+def config_digests(method: str, options=None, preset: str = "default",
+                   robot: str = "gantry") -> dict:
     """Hashes of the planner's effective configuration (its defaults, the evaluation
     scene's facts, ``options``) and of the simulated scene's defaults, for ``run``: a
-    results file is resumed only by a run whose defaults are the same."""
+    results file is resumed only by a run whose defaults are the same. With the gantry
+    the scene's ``robot`` and ``arm`` and the planner's ``reachability`` (None) are left
+    out: the digests of runs made before the arm existed stay what they were."""
     from ..systems.planner import planner_config_for
     from ..systems.scene_config import SceneConfig
 
-    return {"planner_config_sha256": config_sha256(
-                apply_options(planner_config_for(SceneConfig(), method, preset), options)),
-            "scene_config_sha256": config_sha256(SceneConfig())}
+    scene = SceneConfig(robot=robot)
+    planner = apply_options(planner_config_for(scene, method, preset), options)
+    if robot == "gantry":
+        return {"planner_config_sha256": _digest(planner, ("reachability",)),
+                "scene_config_sha256": _digest(scene, ("robot", "arm"))}
+    return {"planner_config_sha256": config_sha256(planner),
+            "scene_config_sha256": config_sha256(scene)}
+
+
+def _digest(config, leave_out) -> str:
+    """``config_sha256`` of ``config`` without the fields ``leave_out``."""
+    import hashlib
+    import json
+
+    d = {k: v for k, v in asdict(config).items() if k not in leave_out}
+    return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
 
 
 def make_planner(dictionary_path, method: str, blind: bool = False, options=None,
-                 preset: str = "default", ranker_path=None):
+                 preset: str = "default", ranker_path=None, robot: str = "gantry"):
     """The planner system for evaluation trials, configured for the evaluation's scene
     from ``preset`` (blind: told no camera position; ``options``: see ``apply_options``;
-    ``ranker_path``: a ``GraspRanker`` file whose predicted success orders the grasps)."""
+    ``ranker_path``: a ``GraspRanker`` file whose predicted success orders the grasps;
+    ``robot``: the scene's, ``arm`` turning the reachability stage on)."""
     from ..plan.generators import LEARNED
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
 
-    config = apply_options(planner_config_for(SceneConfig(), method, preset), options)
+    config = apply_options(planner_config_for(SceneConfig(robot=robot), method, preset),
+                           options)
     if blind:
         config.view_points = ()
     if ranker_path is None:
@@ -160,7 +191,9 @@ def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
     from ..systems.scene_config import SceneConfig, look_at_camera_config
 
     x, y, yaw = trial_placement(s)
-    config = SceneConfig()
+    if obj.place is not None:  # around the object's own place, its yaw within ±15°
+        x, y, yaw = obj.place[0] + x, obj.place[1] + y, obj.place[2] + (yaw - 180.0) / 12.0
+    config = SceneConfig(robot=protocol.robot)
     config.object.model = obj.model
     config.object.x, config.object.y, config.object.yaw_deg = x, y, yaw
     config.object.rest_rpy_deg = list(obj.rest_rpy_deg)
@@ -201,6 +234,7 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
         "prototype": best["prototype"] if best else None,
         "score": best["score"] if best else None,
         "chosen_method": plan.get("chosen_method"),
+        "predicted_success": best.get("predicted_success") if best else None,
         "planning_ms": plan.get("planning_ms"),
         "plan_status": plan.get("code"),
         "plan_message": plan.get("message"),
@@ -229,9 +263,11 @@ def run_one(obj: EvalObject, trial: int, seed: int, method: str, planner=None,
 def _run_task(task) -> dict:
     """One trial in whatever process runs it; the planner is prepared once per process."""
     obj, trial, seed, method, dictionary_path, protocol, options, preset, ranker = task
-    key = ("planner", dictionary_path, method, protocol.blind, repr(options), preset, ranker)
+    key = ("planner", dictionary_path, method, protocol.blind, repr(options), preset, ranker,
+           protocol.robot)
     planner = process_cache(key, lambda: make_planner(dictionary_path, method, protocol.blind,
-                                                      options, preset, ranker))
+                                                      options, preset, ranker,
+                                                      protocol.robot))
     return run_one(obj, trial, seed, method, planner, protocol=protocol)
 
 
@@ -276,7 +312,9 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     run = {"command": "evaluate", "seed": seed, "planner": planner,
            "trials_per_object": trials_per_object, "objects_sha256": file_sha256(objects_path),
            "models_sha256": models_sha256(objects),
-           "protocol": {k: v for k, v in asdict(protocol).items()},
+           # ``robot`` only when it is the arm: gantry runs resume as they did before it.
+           "protocol": {k: v for k, v in asdict(protocol).items()
+                        if not (k == "robot" and v == "gantry")},
            # How trials are judged: a results file is resumed only under the same verdicts.
            "criteria": asdict(TrialCriteria())}
     from ..plan.config import preset_config
@@ -292,7 +330,14 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     if planner_options:
         run["planner_options"] = planner_options
         apply_options(base, planner_options).validate()  # a bad option fails now
-    run.update(config_digests(planner, planner_options, preset))
+    if ranker_path is None and uses_ranker(base, planner):
+        # The run's ranker file is a parameter: a results file is not resumed by another.
+        from ..plan.ranker import DEFAULT_RANKER, load_ranker
+
+        load_ranker(base.ranker)  # fail now, with a clear message
+        run["ranker_sha256"] = file_sha256(DEFAULT_RANKER if base.ranker == "default"
+                                           else base.ranker)
+    run.update(config_digests(planner, planner_options, preset, protocol.robot))
     if planner in LEARNED:
         if dictionary_path is None:  # the shipped default
             from ..learn.dictionary import DEFAULT_DICTIONARY

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from .._progress import progress
+from ..plan.config import RANKED_GEOMETRIC
 from ..errors import ConfigError
 from ..world.object_sets import load_objects_file
 from .evaluate import Protocol, trial_scene, trial_seed
@@ -43,10 +44,9 @@ PAD_FRICTION = (0.3, 1.0)
 #: The planner filters and refines up to this many grasps per snapshot before the
 #: experience picks its candidates among them.
 POOL = 60
-#: The geometric generators that propose beside the part matcher: the default planner's
-#: fallback and the naive top-down bounding-box grasp (``centroid``, opened fully), which a
-#: ranker must be able to choose where it is the one that holds.
-GEOMETRIC = ("antipodal", "top-down", "edge-pinch", "bar-pinch", "centroid")
+#: The geometric generators that propose beside the part matcher: those the learned
+#: planner ranks (``plan.config.RANKED_GEOMETRIC``).
+GEOMETRIC = RANKED_GEOMETRIC
 
 
 def experience_planner(dictionary_path, method: str = "part"):
@@ -59,7 +59,8 @@ def experience_planner(dictionary_path, method: str = "part"):
     from ..systems.planner import planner_config_for
     from ..systems.scene_config import SceneConfig
 
-    config = planner_config_for(SceneConfig(), method)
+    # The rules' settings (no ranker: the experience is what a ranker learns from).
+    config = planner_config_for(SceneConfig(), method, "rules")
     config.max_candidates = POOL
     geometric = [m for m in GEOMETRIC if m != method]
     stages = [Observe(), Segment(), Unseen(), Propose(method), *map(Propose, geometric),
@@ -210,7 +211,7 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
            "objects_sha256": file_sha256(objects_path),
            "models_sha256": models_sha256(objects),
            "dictionary_sha256": file_sha256(dictionary_path),
-           "criteria": asdict(TrialCriteria()), **config_digests("part")}
+           "criteria": asdict(TrialCriteria()), **config_digests("part", preset="rules")}
     folder = Path(output)
     done = _open(folder, run, resume)
     todo = [(o, i, n, seed, candidates, dictionary_path)
@@ -260,9 +261,18 @@ def experience_xy(folders):
     from ..plan.grasp_features import FEATURE_NAMES
 
     table = read_experience(*folders)
-    missing = [n for n in FEATURE_NAMES if n not in table.column_names]
+    methods = np.asarray(table["method"].to_numpy(zero_copy_only=False), str) \
+        if "method" in table.column_names else None
+    missing = [n for n in FEATURE_NAMES if n not in table.column_names
+               and not (n.startswith("method=") and methods is not None)]
     if missing:
         raise ConfigError(f"{', '.join(map(str, folders))}: rows lack features {missing}")
-    X = np.column_stack([np.asarray(table[n].to_numpy(zero_copy_only=False), float)
-                         for n in FEATURE_NAMES])
+
+    def column(n):
+        # A generator added after the rows were collected: its one-hot is the method column.
+        if n not in table.column_names:
+            return (methods == n[len("method="):]).astype(float)
+        return np.asarray(table[n].to_numpy(zero_copy_only=False), float)
+
+    X = np.column_stack([column(n) for n in FEATURE_NAMES])
     return X, np.asarray(table["success"].to_numpy(zero_copy_only=False), bool)

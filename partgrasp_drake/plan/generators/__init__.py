@@ -12,6 +12,7 @@ Every generator is a callable ``ObservedCloud -> list[GraspCandidate]``
 ``top-down``       ``top_down.topdown_grasps``: top-down across the minor axis, along the major
 ``edge-pinch``     ``edge_pinch.edge_pinch_grasps``: thin horizontal parts pinched vertically
 ``bar-pinch``      ``bar_pinch.bar_pinch_grasps``: top-down across narrow raised features
+``box``            ``box.box_grasps``: top-down across the box, wide open, several heights
 =================  ======================================================================
 
 The geometric generators share their configuration (``common.BaselineConfig``) and
@@ -24,6 +25,7 @@ from functools import partial
 
 from .antipodal import antipodal_grasps
 from .bar_pinch import bar_pinch_grasps
+from .box import box_grasps
 from .centroid import centroid_grasps
 from .common import BaselineConfig
 from .edge_pinch import edge_pinch_grasps
@@ -37,9 +39,9 @@ _TEMPLATES = {"part": prototype_templates, "per-example": per_example_templates,
               "whole-object": whole_object_templates}
 _GEOMETRIC = {"antipodal": antipodal_grasps, "centroid": centroid_grasps,
               "top-down": topdown_grasps, "edge-pinch": edge_pinch_grasps,
-              "bar-pinch": bar_pinch_grasps}
+              "bar-pinch": bar_pinch_grasps, "box": box_grasps}
 METHODS = ("part", "antipodal", "whole-object", "per-example", "centroid", "top-down",
-           "edge-pinch", "bar-pinch")
+           "edge-pinch", "bar-pinch", "box")
 #: The methods that need a dictionary.
 LEARNED = tuple(_TEMPLATES)
 

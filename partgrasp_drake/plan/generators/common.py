@@ -18,6 +18,8 @@ planner:
 - ``edge-pinch`` (``edge_pinch``): thin horizontal parts (handles, rims, flat lips)
   pinched from the side with a vertical closing line: gravity then has no lever arm
   about the closing line, which is what pads at low friction need on a long handle.
+- ``box`` (``box``): the centroid grasp's relatives, for a grasp-success model to choose
+  among: both horizontal axes, several places and heights, wide open.
 
 The template baselines (``per-example``, ``whole-object``) are the matcher
 with other templates (``templates``); the package (``generators``) maps method
@@ -99,6 +101,15 @@ class BaselineConfig:
     #: ... the bands across the closing direction are this many to a finger's depth (the
     #: profile's resolution that way).
     bar_rows_per_finger: int = 4
+    #: Box (``box``): fingertips at least this far above the cloud's lowest point ...
+    box_tip_clearance: float = 0.006
+    #: ... the narrower opening is the local width plus this much per side, proposed
+    #: beside the full stroke when they differ by more than ``box_width_step`` ...
+    box_finger_clearance: float = 0.01
+    box_width_step: float = 0.015
+    #: ... and objects longer than this along the fingers' axis are also grasped a quarter
+    #: of the way to each end.
+    box_long: float = 0.08
     seed: int = 0
 
     def validate(self, where: str = "baselines") -> None:
@@ -118,7 +129,8 @@ class BaselineConfig:
                 raise ValueError(f"{where}.{name}: expected a length > 0 m, got {v!r}")
         for name in ("antipodal_min_span", "antipodal_finger_clearance", "dedupe_distance",
                      "centroid_depth", "edge_min_bottom_gap", "edge_finger_clearance",
-                     "bar_margin", "bar_min_span", "bar_finger_clearance", "bar_tip_clearance"):
+                     "bar_margin", "bar_min_span", "bar_finger_clearance", "bar_tip_clearance",
+                     "box_tip_clearance", "box_finger_clearance", "box_width_step", "box_long"):
             v = getattr(self, name)
             if not (_is_real(v) and v >= 0):
                 raise ValueError(f"{where}.{name}: expected a length >= 0 m, got {v!r}")

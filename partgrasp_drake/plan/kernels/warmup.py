@@ -83,7 +83,18 @@ def warm_up() -> None:
     GraspFilter(table_z=-1.0).check(X, 0.07, obs.points, unseen_points(obs))
     from ..filtering import StaticScene
 
-    StaticScene().collides(X, 0.07)
+    scene = StaticScene()
+    scene.collides(X, 0.07)
+    scene.all_clear([X, X], 0.07)
+    # The filter's bracketed counts (``filter_counts``; the unseen one runs only when the
+    # checks before it pass) and the refine stage's and the features' pre-selection.
+    from ..contacts import near_indices
+    import partgrasp_drake.plan.kernels.posed as KP
+
+    KP.posed_swept_counts(obs.points, np.ascontiguousarray(R, float),
+                          np.ascontiguousarray(tr, float), np.zeros((1, 3)), np.ones((1, 3)),
+                          np.array([0.0, 0.0, -1.0]), 0.1, 1e-9)
+    near_indices(obs.points, R, tr, np.zeros(3), np.full(3, 0.05))
     # The geometric generators' loops.
     from ..generators.bar_pinch import bar_pinch_grasps
     from ..generators.antipodal import antipodal_grasps
