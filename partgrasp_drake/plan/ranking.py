@@ -16,8 +16,8 @@ class FallbackConfig:
     """Geometric grasps for when the parts do not fit (the ``rules`` preset).
 
     These thresholds decided among the generators' grasps before the learned ranking; they
-    were chosen on the outcomes of the novel set, which is now the test set, so they are
-    kept only as ``PlannerConfig.rules()`` for the comparison (``docs/validation.md``).
+    were chosen on the outcomes of what is now the test set, so they are kept only as
+    ``PlannerConfig.rules()`` for the comparison (``docs/validation.md``).
     The default planner (``ranked_stages``) reads none of them."""
 
     #: Generators added when the best accepted part grasp fits worse than ``max_score``,

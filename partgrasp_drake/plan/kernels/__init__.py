@@ -40,8 +40,8 @@ from pathlib import Path
 
 
 #: The kernel modules, stamped together (``_drop_stale_caches``).
-_PARTS = ("cloud", "filter", "fit", "generators", "grid", "matching", "observation", "scoring",
-          "voxels")
+_PARTS = ("cloud", "filter", "fit", "generators", "grid", "matching", "observation", "posed",
+          "scoring", "voxels")
 
 
 def _drop_stale_caches() -> None:

@@ -8,14 +8,16 @@ differently from BLAS (by ~1e-16 m), so each count is made twice, with the half 
 less and more ``tol``: a point whose verdict the rounding could change is counted in one
 and not the other, and the caller falls back on the reference when that decides a check.
 
-Not stamped with the other parts (``kernels._PARTS``): it calls no other kernel module, so
-numba's own check of this file keeps its cache right. Stamp it if it ever does.
+Stamped with the other parts (``kernels._PARTS``): ``all_boxes_clear`` calls
+``filter.boxes_clear``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
+
+from .filter import boxes_clear
 
 JIT = dict(cache=True, nogil=True, error_model="numpy")
 
@@ -198,31 +200,9 @@ def posed_in_box(p, R, t, center, half, tol):
 def all_boxes_clear(c0, slope, R_G, halves, spheres, lo, hi, Xs, width, limit):
     """Whether ``filter.boxes_clear`` holds at every pose of Xs (K, 4, 4): the gripper's
     boxes, placed by each pose and made axis-aligned in W, farther than ``limit`` from
-    every static box [lo, hi]. Its arithmetic, term by term, one call for all the poses
-    the filter asks the scene about (the approach's samples and the top of the descent)."""
+    every static box [lo, hi]; one call for all the poses the filter asks the scene about
+    (the approach's samples and the top of the descent)."""
     for k in range(Xs.shape[0]):
-        R = Xs[k, :3, :3]
-        for g in range(c0.shape[0]):
-            c = np.empty(3)
-            e = np.empty(3)
-            for a in range(3):
-                c[a] = Xs[k, a, 3]
-                for b in range(3):
-                    c[a] += R[a, b] * (c0[g, b] + width * slope[g, b])
-                if spheres[g]:
-                    e[a] = halves[g, a]
-                else:
-                    e[a] = 0.0
-                    for b in range(3):
-                        m = 0.0
-                        for j in range(3):
-                            m += R[a, j] * R_G[g, j, b]
-                        e[a] += abs(m) * halves[g, b]
-            for s in range(lo.shape[0]):
-                d2 = 0.0
-                for a in range(3):
-                    gap = max(lo[s, a] - (c[a] + e[a]), 0.0) + max((c[a] - e[a]) - hi[s, a], 0.0)
-                    d2 += gap * gap
-                if not np.sqrt(d2) > limit:
-                    return False
+        if not boxes_clear(c0, slope, R_G, halves, spheres, lo, hi, Xs[k], width, limit):
+            return False
     return True
