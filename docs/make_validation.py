@@ -178,8 +178,8 @@ def main(argv=None) -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     generated = make_objects(GENERATED.parent, GENERATED_COUNT, 0, "validation",
                              show_progress=False)
-    how = [f"Every row: `partgrasp evaluate --camera random --pad-friction 0.5 "
-           f"--trials-per-object {{n}} --seed 0` with its `--planner` and `--preset`; the "
+    how = ["Every row: `partgrasp evaluate --camera random --pad-friction 0.5 "
+           "--trials-per-object {n} --seed 0` with its `--planner` and `--preset`; the "
            "rows without parts or without geometric generators set the ranked planner's "
            "`proposers`. A trial succeeds when the object is lifted 10 cm and held through "
            "the hold; a push before closing is counted apart (`pushed`), not failed.", ""]

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import numpy as np
+
 from .grasp_features import FEATURE_NAMES, grasp_features_batch
 from .object_stages import Filter, Propose, Rank, Refine
 from .ranker import GraspRanker, load_ranker
@@ -63,10 +65,6 @@ class PredictedRank(Stage):
         self.ranker, self.keep = ranker, keep
 
     def run(self, state):
-        from dataclasses import replace
-
-        import numpy as np
-
         if not state.accepted:
             return state
         # All grasps' features at once (``grasp_features_batch``: the numbers of

@@ -29,7 +29,9 @@ __all__ = ["PartGraspPlanner", "PlannerConfig", "PlannerStatus", "CameraPoseList
 
 
 class PartGraspPlanner(LeafSystem):
-    """Plans a grasp on the object in a point cloud, by fitting dictionary parts.
+    """Plans a grasp on the object in a point cloud: dictionary parts fitted and geometric
+    grasps proposed, the best chosen by the shipped grasp-success model
+    (``PlannerConfig.default()``; ``PlannerConfig.rules()`` for the hand-set rules).
 
     .. pydrake_system::
 
@@ -58,7 +60,7 @@ class PartGraspPlanner(LeafSystem):
     ``grasp_width`` before approaching (it is the opening to command, within
     the gripper's stroke). With no grasp they hold the identity and 0 and
     ``status`` says why. ``grasp_candidates`` is the ranked, filtered
-    ``list[GraspCandidate]``; ``status`` a ``PlannerStatus`` (``code``
+    ``list[GraspCandidate]`` (with a ranker, sorted by ``predicted_success``); ``status`` a ``PlannerStatus`` (``code``
     planned, no_grasp or invalid_input, a message, the observed points' count
     and bounds, rejection counts per reason, planning time).
 
