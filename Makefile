@@ -121,7 +121,8 @@ experience-validation: install
 DEFAULT_RANKER := partgrasp_drake/data/default_ranker.npz
 ranker: install
 	$(BIN)/partgrasp train-ranker $$(dirname $$(ls out/experience/*/_manifest.json)) \
-		--validation $$(dirname $$(ls out/experience-validation/*/_manifest.json 2>/dev/null)) \
+		--validation $$(for m in out/experience-validation/*/_manifest.json; do \
+			[ -f "$$m" ] && dirname "$$m"; done) \
 		-o $(DEFAULT_RANKER) --seed 0
 
 # docs/ranker.md and its figures (model choice, calibration, learning curve, success by

@@ -6,7 +6,7 @@ import pytest
 
 from partgrasp_drake.errors import ConfigError
 from partgrasp_drake.plan import _trees
-from partgrasp_drake.plan.config import PlannerConfig
+from partgrasp_drake.plan.config import RANKED_GEOMETRIC, PlannerConfig
 from partgrasp_drake.plan.grasp_features import FEATURE_NAMES
 from partgrasp_drake.plan.ranked_stages import Interleave
 from partgrasp_drake.plan.ranker import GraspRanker, load_ranker
@@ -97,7 +97,8 @@ def test_the_default_planner_orders_every_generators_grasps_by_predicted_success
     assert status.chosen_method == cands[0].method
     ran = {r.name: r for r in status.stages}
     proposed = [n for n in ran if n.startswith("propose:")]
-    assert len(proposed) == 7 and ran["rank:predicted"].n_out == len(cands)
+    assert proposed == [f"propose:{m}" for m in ("part",) + RANKED_GEOMETRIC]
+    assert ran["rank:predicted"].n_out == len(cands)
     # The grasps scored come from several generators (taken in turn), not one.
     assert ran["filter"].n_out > len(cands)
     # The rules preset plans without predictions.

@@ -12,7 +12,7 @@ from .._config import from_mapping
 from .generators.common import BaselineConfig
 from ..errors import ConfigError
 from .filtering import FilterConfig
-from .generators import METHODS
+from .generators import LEARNED, METHODS
 from ..world.gripper import DEFAULT_GRIPPER, GripperModel
 from .matching import MatchingConfig
 from .observation import ObservationConfig
@@ -189,6 +189,12 @@ class PlannerConfig:
         c.ranking = replace(c.ranking, torque_weight=0.0)
         c.segmentation = replace(c.segmentation, enabled=False)
         return c
+
+    def ranks(self, method: str | None = None) -> bool:
+        """Whether a planner with this config (and ``method``, default its own) orders its
+        grasps by ``ranker``: the learned pipeline (``ranked_stages``)."""
+        m = self.method if method is None else method
+        return self.ranker is not None and (m in LEARNED or self.proposers is not None)
 
     def validate(self, where: str = "planner") -> None:
         """Raises ``ConfigError`` naming the field when a value is out of range."""

@@ -46,7 +46,7 @@ def stages_for(config: PlannerConfig, propose=None, ranker=None) -> list:
     ``config.ranker`` set (the default) and a learned ``method`` (or ``proposers``), the
     learned pipeline (``ranked_stages``), with ``ranker`` in place of ``config.ranker``'s."""
     c = config
-    if c.ranker is not None and (c.method in LEARNED or c.proposers is not None):
+    if c.ranks():
         from .ranked_stages import ranked_stages
 
         return _with_reachability(c, ranked_stages(c, ranker, propose))

@@ -123,13 +123,6 @@ def apply_options(config, options: dict | None, where: str = "planner"):
     return config
 
 
-def uses_ranker(config, method: str) -> bool:
-    """Whether a planner with ``config`` and ``method`` orders its grasps by a ranker."""
-    from ..plan.generators import LEARNED
-
-    return config.ranker is not None and (method in LEARNED or config.proposers is not None)
-
-
 def config_digests(method: str, options=None, preset: str = "default",
                    robot: str = "gantry") -> dict:
     """Hashes of the planner's effective configuration (its defaults, the evaluation
@@ -330,7 +323,7 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     if planner_options:
         run["planner_options"] = planner_options
         apply_options(base, planner_options).validate()  # a bad option fails now
-    if ranker_path is None and uses_ranker(base, planner):
+    if ranker_path is None and base.ranks(planner):
         # The run's ranker file is a parameter: a results file is not resumed by another.
         from ..plan.ranker import DEFAULT_RANKER, load_ranker
 
