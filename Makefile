@@ -80,25 +80,38 @@ validation-test: install
 
 # Grasps of every generator executed on the train split, one Parquet row each
 # (docs/formats.md#experience): the training library's objects (2 snapshots) and 600
-# generated ones (make-objects, train split; 6 snapshots over seeds 1 and 2), 6 grasps a
-# snapshot: about 22 000 rows, about 3.5 h on 2 processes. Resumable: run it again to
+# generated ones of the first five families (make-objects, train split; 6 snapshots over
+# seeds 1 and 2) and 240 of the broad `chunk` hulls (3 snapshots), 6 grasps a snapshot:
+# about 26 000 rows, about 4 h on 2 processes. Resumable: run it again to
 # continue where it stopped (a folder made with other parameters is refused, not mixed).
 # The shipped ranker was fitted to folders made by earlier builds of the same command
-# (out/experience/library, train, train600; their _manifest.json say how): `make ranker`
+# (out/experience/library, train, train600, and the *-point folders, collected before the
+# table became hydroelastic: their objects stand on feet, whose resting contact that barely
+# changes; their _manifest.json say how) and to what this one collected: `make ranker`
 # fits every folder in out/experience/.
 EXPERIENCE_FLAGS ?= --candidates 6 --workers 2
 TRAIN600 := out/objects/train600/objects.yaml
+# The families the 600 objects and the generated validation split were drawn from (`chunk`
+# came later and has its own set, so that those sets and their experience stay valid).
+FIVE_FAMILIES := hull slab bar handled lidded
+CHUNKS := out/objects/train-chunk/objects.yaml
 out/experience/library_objects.yaml: | install
 	mkdir -p out/experience
 	$(BIN)/python docs/calibrate_fallback.py --objects-file-only $@
 $(TRAIN600): | install
-	$(BIN)/partgrasp make-objects --count 600 --seed 0 --split train -o out/objects/train600
-experience: out/experience/library_objects.yaml $(TRAIN600)
+	$(BIN)/partgrasp make-objects --count 600 --seed 0 --split train \
+		--families $(FIVE_FAMILIES) -o out/objects/train600
+$(CHUNKS): | install
+	$(BIN)/partgrasp make-objects --count 240 --seed 1 --split train --families chunk \
+		-o out/objects/train-chunk
+experience: out/experience/library_objects.yaml $(TRAIN600) $(CHUNKS)
+	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 1 \
+		-o out/experience/train600-s1 --snapshots-per-object 4 $(EXPERIENCE_FLAGS) --resume
+	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 1 \
+		-o out/experience/chunk-s1 --snapshots-per-object 3 $(EXPERIENCE_FLAGS) --resume
 	$(BIN)/partgrasp collect-experience --objects out/experience/library_objects.yaml \
 		--seed 1 -o out/experience/library-s1 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) \
 		--resume
-	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 1 \
-		-o out/experience/train600-s1 --snapshots-per-object 4 $(EXPERIENCE_FLAGS) --resume
 	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 2 \
 		-o out/experience/train600-s2 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) --resume
 
@@ -108,7 +121,7 @@ experience: out/experience/library_objects.yaml $(TRAIN600)
 VALIDATION_OBJECTS := ../shared/validation/irregular/objects.yaml
 experience-validation: install
 	$(BIN)/partgrasp make-objects --count 60 --seed 0 --split validation \
-		-o out/validation/objects
+		--families $(FIVE_FAMILIES) -o out/validation/objects
 	$(BIN)/partgrasp collect-experience --objects out/validation/objects/objects.yaml \
 		-o out/experience-validation/generated --snapshots-per-object 1 \
 		$(EXPERIENCE_FLAGS) --resume
@@ -134,6 +147,7 @@ bench: install
 	$(BIN)/python benchmarks/distance_matrix.py --json out/bench/distance_matrix.json
 	$(BIN)/python benchmarks/trial_cost.py --json out/bench/trial_cost.json
 	$(BIN)/python benchmarks/planning_latency.py --json out/bench/planning_latency.json
+	$(BIN)/python benchmarks/reachability.py --json out/bench/reachability.json
 
 clean:
 	rm -rf $(VENV) out build dist .pytest_cache

@@ -27,6 +27,9 @@ PAGE = ROOT / "docs" / "validation.md"
 #: The generated validation split (``make-objects --split validation``), made on demand.
 GENERATED = OUT / "objects" / "objects.yaml"
 GENERATED_COUNT = 60
+#: Its families: the five the set was first drawn from (`chunk` came later; the shared
+#: irregular objects are the validation of that kind).
+GENERATED_FAMILIES = ["hull", "slab", "bar", "handled", "lidded"]
 HARD = dict(camera="random", pad_friction=0.5)
 #: label -> (planner, preset, planner options); the naive top-down bounding-box grasp,
 #: opened fully, is ``centroid``.
@@ -177,7 +180,7 @@ def main(argv=None) -> int:
         return 2
     OUT.mkdir(parents=True, exist_ok=True)
     generated = make_objects(GENERATED.parent, GENERATED_COUNT, 0, "validation",
-                             show_progress=False)
+                             GENERATED_FAMILIES, show_progress=False)
     how = ["Every row: `partgrasp evaluate --camera random --pad-friction 0.5 "
            "--trials-per-object {n} --seed 0` with its `--planner` and `--preset`; the "
            "rows without parts or without geometric generators set the ranked planner's "
@@ -195,7 +198,8 @@ def main(argv=None) -> int:
     lines += part
     part, *sets[f"validation: generated ({GENERATED_COUNT} objects)"] = _section(
         f"Generated validation split (`make-objects --count {GENERATED_COUNT} --seed 0 "
-        "--split validation`: hulls, slabs, bars, handled and lidded bodies, 0.05-1.5 kg)",
+        "--split validation --families " + " ".join(GENERATED_FAMILIES)
+        + "`: hulls, slabs, bars, handled and lidded bodies, 0.05-1.5 kg)",
         generated, "vgen_", args.trials, args.workers, args.ranker)
     lines += part
     write_text_atomic(PAGE, "\n".join(lines).rstrip() + "\n")

@@ -23,7 +23,7 @@ from partgrasp_drake.world.objects import load_object
 from partgrasp_drake.world.transforms import make_pose
 
 EPS = 2e-6  # m: vertices are rounded to micrometres
-PER_FAMILY = {"hull": 40, "slab": 12, "bar": 12, "handled": 16, "lidded": 12}
+PER_FAMILY = {"hull": 40, "slab": 12, "bar": 12, "handled": 16, "lidded": 12, "chunk": 16}
 
 
 @pytest.fixture(scope="module")
@@ -35,8 +35,8 @@ def objects():
 
 @pytest.fixture(scope="module")
 def made(tmp_path_factory):
-    """A set of 10 objects (every family twice) written by make_objects."""
-    return make_objects(tmp_path_factory.mktemp("set") / "objs", 10, 0, "train",
+    """A set of objects (every family twice) written by make_objects."""
+    return make_objects(tmp_path_factory.mktemp("set") / "objs", 2 * len(FAMILIES), 0, "train",
                         show_progress=False)
 
 
@@ -233,6 +233,11 @@ def test_families_stay_within_their_stated_sizes(objects):
             assert o.size[0] <= 0.095 + EPS
     wide = np.mean([o.params["wide"] for o in objects["hull"]])
     assert 0.1 <= wide <= 0.35
+    for o in objects["chunk"]:  # broad both ways: near or beyond the stroke across
+        assert _in(o.size[0], 0.07, 0.16) and o.size[1] >= 0.05 - EPS
+        assert o.size[1] >= 0.55 * o.size[0] - EPS and o.size[1] <= o.size[0] + EPS
+        assert o.size[2] <= 0.15 + EPS and 3 <= len(o.params["primitives"]) <= 8
+    assert max(o.size[1] for o in objects["chunk"]) > 0.11   # some beyond the stroke
     for o in objects["slab"]:  # lying flat
         p = o.params
         assert _in(p["thickness"], 0.01, 0.04)

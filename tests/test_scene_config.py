@@ -35,7 +35,7 @@ perception: {voxel_size: 0.003}
     cfg = load_scene_config(path)
     assert isinstance(cfg.plant, MultibodyPlantConfig) and isinstance(cfg.cameras[0], CameraConfig)
     # Fields not in the file keep our defaults, not Drake's.
-    assert cfg.plant.time_step == 0.001 and cfg.plant.contact_model == "point"
+    assert cfg.plant.time_step == 0.001 and cfg.plant.contact_model == "hydroelastic_with_fallback"
     assert cfg.plant.discrete_contact_approximation == "sap"
     assert cfg.object.model == str(tmp_path / "my_objects/thing.sdf")  # relative to the file
     assert cfg.table.model == str(tmp_path / "my_table.sdf") and cfg.table.top_z == 0.1

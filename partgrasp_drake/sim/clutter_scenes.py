@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ConfigError
+from ..world.models import TABLE_MODULUS
 from ..world.transforms import make_pose, rotation_angle
 from .clutter_checks import (AREA_HALF, check_objects, extent,  # noqa: F401 (API)
                              object_model, supports)
@@ -144,10 +145,11 @@ def drop_pose(model, rng, table_z: float = 0.0) -> np.ndarray:
 
 class Settler:
     """The table and a scene's objects in a plant of their own (no gripper, no camera):
-    lets objects fall and come to rest. Built once per scene's set of objects."""
+    lets objects fall and come to rest. Built once per scene's set of objects. The objects
+    rest on the table as in a trial's scene (``systems.table_contact``, ``table_modulus``)."""
 
     def __init__(self, objects, plant_config, table_model: str, table_z: float = 0.0,
-                 walls: bool = False):
+                 walls: bool = False, table_modulus: float | None = TABLE_MODULUS):
         from pydrake.multibody.parsing import Parser
         from pydrake.multibody.plant import AddMultibodyPlant
         from pydrake.systems.analysis import Simulator
@@ -155,18 +157,22 @@ class Settler:
 
         from ..world.models import add_package, add_static_model
 
+        from ..systems.table_contact import add_table_contact
+
         builder = DiagramBuilder()
-        plant, _ = AddMultibodyPlant(plant_config, builder)
+        plant, scene_graph = AddMultibodyPlant(plant_config, builder)
         parser = Parser(plant)
         add_package(parser)
         parser.SetAutoRenaming(True)
         X_WT = np.eye(4)
         X_WT[2, 3] = table_z
-        add_static_model(parser, table_model, X_WT, "table")
-        self.bodies = []
+        table = add_static_model(parser, table_model, X_WT, "table")
+        self.bodies, instances = [], []
         for o in objects:
             (inst,) = parser.AddModels(str(o.model))
+            instances.append(inst)
             self.bodies.append(plant.get_body(plant.GetBodyIndices(inst)[0]))
+        add_table_contact(plant, scene_graph, table[:1], instances, table_modulus)
         self.walls = None
         if walls:
             (inst,) = parser.AddModelsFromString(_walls_sdf(), "sdf")

@@ -50,6 +50,7 @@ from .perception import CameraRig, add_cameras
 from .scene_config import (ObjectConfig, SceneConfig, TableConfig, WsgConfig,  # noqa: F401
                            camera_poses, load_scene_config, static_models)
 from .sequencer import GraspSequencer
+from .table_contact import add_table_contact
 
 
 def object_rest_pose(object_model: ObjectModel, x: float, y: float, yaw_deg: float,
@@ -233,6 +234,7 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     oc = config.object
     X_WO = object_config_pose(object_model, oc, config.table.top_z)
     objects = [obj] + [i for i, _ in extra]
+    add_table_contact(plant, scene_graph, table[:1], objects, config.table.hydroelastic_modulus)
     bases = []
     for inst, model, c in zip(objects, [object_model] + [m for _, m in extra],
                               [oc, *config.objects]):

@@ -31,7 +31,7 @@ from pydrake.systems.sensors import CameraConfig
 from .._config import name_list, printable, shown
 from .._io import check_yaml
 from ..errors import ConfigError
-from ..world.models import TABLE_URI
+from ..world.models import TABLE_MODULUS, TABLE_URI
 from ..world.schedule import SequencerConfig
 from .arm_config import ROBOTS, ArmConfig  # noqa: F401 (ArmConfig: a field type)
 from .gantry import GantryConfig
@@ -45,12 +45,13 @@ _APPROXIMATIONS = ("sap", "similar", "lagged")  # those that honour actuator PD 
 
 def default_plant_config() -> MultibodyPlantConfig:
     """Our plant: 2 ms steps (point contact with SAP lifts every PoC object; 10 ms lets
-    grasps fail), point contact, SAP (TAMSI ignores the gantry's PD gains), output ports
+    grasps fail), point contact but where both geometries are hydroelastic (only the
+    objects on the table: ``systems.table_contact``), SAP (TAMSI ignores the gantry's PD gains), output ports
     computed from the current state rather than sampled at each step
     (``use_sampled_output_ports=False``): the plant then steps with a discrete update
     instead of an unrestricted one, which spares about a tenth of a trial's time with the
     same outcomes (docs/performance.md)."""
-    return MultibodyPlantConfig(time_step=0.002, contact_model="point",
+    return MultibodyPlantConfig(time_step=0.002, contact_model="hydroelastic_with_fallback",
                                 discrete_contact_approximation="sap",
                                 penetration_allowance=0.001,
                                 use_sampled_output_ports=False)
@@ -80,10 +81,19 @@ def default_cameras() -> list[CameraConfig]:
 @dataclass
 class TableConfig:
     """The static table: its model (top surface at z = 0 of the model frame, and static, like
-    ``models/scene/table.sdf``) and the world height of its top."""
+    ``models/scene/table.sdf``), the world height of its top, and the modulus (Pa) of its
+    compliant hydroelastic contact with the objects (``systems.table_contact``: objects rest
+    on a patch instead of creeping on one point; None: point contact)."""
 
     model: str = TABLE_URI
     top_z: float = 0.0
+    hydroelastic_modulus: float | None = TABLE_MODULUS
+
+    def validate(self, where: str = "table") -> None:
+        m = self.hydroelastic_modulus
+        if m is not None and not (math.isfinite(m) and m > 0):
+            raise ValueError(f"{where}.hydroelastic_modulus: expected a positive number (Pa) "
+                             f"or null, got {m}")
 
 
 @dataclass
@@ -159,6 +169,7 @@ class SceneConfig:
     def validate(self, where: str = "scene") -> None:
         """Raises ``ValueError`` naming the field when a value is out of range."""
         validate_plant_config(self.plant, f"{where}.plant")
+        self.table.validate(f"{where}.table")
         self.object.validate(f"{where}.object")
         for i, o in enumerate(self.objects):
             o.validate(f"{where}.objects[{i}]")

@@ -88,4 +88,8 @@ def add_static_model(parser, url: str, X_WM, name: str = "static_model") -> list
 
 GRIPPER_URI = PACKAGE_PREFIX + "gripper/wsg50_style.sdf"
 TABLE_URI = PACKAGE_PREFIX + "scene/table.sdf"
+#: The table's hydroelastic modulus by default (Pa; ``systems.table_contact``): a hard
+#: top; a face resting on it sinks under 0.1 mm, our objects' 3 mm sphere feet 0.3 mm
+#: (median; 1.1 mm at most for 1.5 kg). 1e7 Pa let the feet sink their whole 1.5 mm.
+TABLE_MODULUS = 1e9
 ARM_URI = PACKAGE_PREFIX + "arm/iiwa14_style.sdf"

@@ -10,6 +10,10 @@ in metres, uniform draws unless stated:
   its rest pose so that its length (x at rest: across the footprint's narrowest direction
   y) is 3-9.5 cm, or, for about 1 in 5 (``wide``), 10-14 cm (near or beyond the gripper's
   110 mm stroke) with its width (y) at most 4-9 cm; at most 20 cm tall.
+- ``chunk``: the convex hull of 3-8 randomly posed boxes and cylinders, broad both ways:
+  scaled in its rest pose to a length of 7-16 cm and a width of 55-100 % of it (at least
+  5 cm), so that across its narrowest side it is near, at or beyond the 110 mm stroke,
+  and in height by the mean of those two scales (its own proportions), at most 15 cm.
 - ``slab``: a box, disc or convex polygon prism lying flat: thickness 1-4 cm (at most 95 %
   of the width across, so it lies flat), sides 4-18 cm.
 - ``bar``: a box (sides 1-4 cm) or cylinder (diameter 1-4 cm) 10-25 cm long.
@@ -82,8 +86,8 @@ def _u(rng, lo, hi) -> float:
 
 # --- families -------------------------------------------------------------------------------
 
-def hull(rng):
-    k = int(rng.integers(2, 6))
+def _primitives(rng, k):
+    """``k`` randomly posed boxes and cylinders (design units, about 1 across)."""
     pieces, kinds = [], []
     for _ in range(k):
         R, c = random_rotation(rng), rng.uniform(-0.35, 0.35, 3)
@@ -93,27 +97,61 @@ def hull(rng):
         else:
             pieces.append(cylinder_points(_u(rng, 0.1, 0.5), _u(rng, 0.2, 1.0), c, R, n=16))
             kinds.append("cylinder")
-    wide = bool(rng.random() < 0.2)
-    target = _u(rng, 0.10, 0.14) if wide else _u(rng, 0.03, 0.095)
-    side_cap = _u(rng, 0.04, 0.09)
-    P = np.vstack(pieces)
-    for it in range(6):  # scale in the rest pose; again if that changes the rest face
+    return np.vstack(pieces), kinds
+
+
+def _scaled_at_rest(P, scale):
+    """``P`` scaled along its rest-pose axes by ``scale(ext)`` (ext: extents at rest, x the
+    longer footprint side), again while that changes the rest face; uniform on the last try,
+    which keeps the rest face."""
+    for it in range(6):
         v, t = hull_mesh(P)
         vol, m1, _ = moments(v, t)
         com = m1 / vol
         R = rest_rotation(v, rest_face(v, com))
         ext = np.ptp((v - com) @ R.T, axis=0)   # x at rest is the longer (rest_rotation)
+        s = scale(ext)
+        if np.allclose(s, 1.0, atol=1e-9):
+            break
+        if it == 5:
+            s[:] = np.min(s)
+        P = (((P - com) @ R.T) * s) @ R
+    return P
+
+
+def hull(rng):
+    k = int(rng.integers(2, 6))
+    P, kinds = _primitives(rng, k)
+    wide = bool(rng.random() < 0.2)
+    target = _u(rng, 0.10, 0.14) if wide else _u(rng, 0.03, 0.095)
+    side_cap = _u(rng, 0.04, 0.09)
+
+    def scale(ext):
         s = np.full(3, target / ext[0])
         if wide and ext[1] * s[1] > side_cap:
             s[1] = side_cap / ext[1]
         s[2] = min(s[2], 0.20 / ext[2])
-        if np.allclose(s, 1.0, atol=1e-9):
-            break
-        if it == 5:  # not settled: scale uniformly, which keeps the rest face
-            s[:] = min(target / ext[0], 0.20 / ext[2])
-        P = (((P - com) @ R.T) * s) @ R
+        return s
+
+    P = _scaled_at_rest(P, scale)
     names = ", ".join(kinds)
     return [P], {"primitives": kinds, "wide": wide}, f"convex hull of {k} primitives ({names})"
+
+
+def chunk(rng):
+    k = int(rng.integers(3, 9))
+    P, kinds = _primitives(rng, k)
+    length = _u(rng, 0.07, 0.16)
+    width = max(0.05, length * _u(rng, 0.55, 1.0))
+
+    def scale(ext):
+        s = np.array([length / ext[0], width / ext[1], 0.0])
+        s[2] = min(math.sqrt(s[0] * s[1]), 0.15 / ext[2])   # its own proportions, capped
+        return s
+
+    P = _scaled_at_rest(P, scale)
+    names = ", ".join(kinds)
+    return [P], {"primitives": kinds}, f"broad convex hull of {k} primitives ({names})"
 
 
 def slab(rng):
@@ -267,7 +305,8 @@ def lidded(rng):
         f"low {body} body {dims} cm with a {kw * 100:.1f} cm lid knob"
 
 
-FAMILIES = {"hull": hull, "slab": slab, "bar": bar, "handled": handled, "lidded": lidded}
+FAMILIES = {"hull": hull, "slab": slab, "bar": bar, "handled": handled, "lidded": lidded,
+            "chunk": chunk}
 
 
 # --- finishing -------------------------------------------------------------------------------
