@@ -26,7 +26,7 @@ def _config(model="cylinder_medium", yaw=30.0):
     return cfg
 
 
-def _reference_sample(monitor, context):
+def _reference_sample(monitor, context, scene):
     """TrialMonitor's sample as the code before the int-indexed kinds computed it."""
     poses = monitor._poses.Eval(context)
     flags = dict.fromkeys(_FLAGS, False)
@@ -35,6 +35,15 @@ def _reference_sample(monitor, context):
     pairs = [(c.bodyA_index(), c.bodyB_index(), c.contact_point) for c in
              (contacts.point_pair_contact_info(i)
               for i in range(contacts.num_point_pair_contacts()))]
+    # The objects rest on the table through hydroelastic contact (systems.table_contact).
+    inspector = scene.scene_graph.model_inspector()
+
+    def body(gid):
+        return scene.plant.GetBodyFromFrameId(inspector.GetFrameId(gid)).index()
+
+    pairs += [(body(s.id_M()), body(s.id_N()), s.centroid) for s in
+              (contacts.hydroelastic_contact_info(i).contact_surface()
+               for i in range(contacts.num_hydroelastic_contacts()))]
     for a, b, point in pairs:
         for x, y in ((a, b), (b, a)):
             if y in monitor._object:
@@ -69,7 +78,7 @@ def test_monitor_sample_equals_the_reference_through_a_trial():
         ctx = monitor.GetMyContextFromRoot(sim.get_context())
         got = np.array(monitor.get_output_port().Eval(ctx))
         assert got.shape == (SAMPLE_SIZE,)
-        np.testing.assert_array_equal(got, _reference_sample(monitor, ctx))
+        np.testing.assert_array_equal(got, _reference_sample(monitor, ctx, world.scene))
         seen |= got[34:34 + len(_FLAGS)] > 0.5
     # The trial went through contacts of both fingers and of the object with the table.
     assert seen[0] and seen[1] and seen[4]
