@@ -57,6 +57,10 @@ def test_the_stage_runs_just_before_choose_only_when_configured():
                    PlannerConfig.paper(reachability=ReachabilityConfig())):
         names = [s.name for s in stages_for(config)]
         assert names[-2:] == ["reachability", "choose"]
+    # Ranked with an arm, the reachability stage gets the whole ranked pool to walk.
+    keeps = [[s.keep for s in stages_for(c) if s.name == "rank:predicted"]
+             for c in (PlannerConfig(), PlannerConfig(reachability=ReachabilityConfig()))]
+    assert keeps == [[PlannerConfig().max_candidates], [None]]
     assert planner_config_for(SceneConfig()).reachability is None
     rc = planner_config_for(SceneConfig(robot="arm")).reachability
     assert rc is not None and rc.end_effector_frame == "flange"

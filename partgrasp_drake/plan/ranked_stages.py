@@ -32,9 +32,13 @@ def ranked_stages(config, ranker=None, propose=None) -> list:
     if propose is None:
         names = config.proposers or (config.method, *RANKED_GEOMETRIC)
         propose = [Propose(m) for m in dict.fromkeys(names)]
+    # With an arm the reachability stage (``pipeline``) walks the whole ranked pool, most
+    # likely first: an unreachable best grasp gives way to the next most likely one, not to
+    # the filter's further grasps, which the model has not ordered.
+    keep = None if config.reachability is not None else config.max_candidates
     return [Observe(), Segment(), Unseen(), *propose, Rank(), Interleave(),
-            Filter(keep=config.ranker_pool), Refine(),
-            PredictedRank(ranker, keep=config.max_candidates), Choose()]
+            Filter(keep=config.ranker_pool), Refine(), PredictedRank(ranker, keep=keep),
+            Choose()]
 
 
 class Interleave(Stage):
