@@ -177,11 +177,11 @@ def main(argv=None) -> int:
              f"{100 * pick_rate(-_col(tv, 'candidate').astype(float), yv, tv):.0f} %).", "",
              "## Model choice (fitted to train, scored on validation)", "",
              "| model | log loss | Brier | ROC AUC | pick rate |", "|---|---|---|---|---|"]
-    fitted = {}
+    fitted, scores = {}, {}
     for label, params in MODELS.items():
         m = GraspRanker(random_state=0, **params).fit(Xt, yt)
         fitted[label] = m
-        s = _scores(m, Xv, yv, tv)
+        s = scores[label] = _scores(m, Xv, yv, tv)
         lines.append(f"| {label} | {s['log_loss']:.3f} | {s['brier']:.3f} | {s['auc']:.3f} | "
                      f"{100 * s['pick']:.1f} % |")
     best = next(iter(MODELS))
@@ -198,11 +198,12 @@ def main(argv=None) -> int:
             pts.append((int(keep.sum()), s["pick"], s["auc"]))
         curve[label.split(" (")[0]] = pts
     _curve_figure(curve, FIGURES / "ranker_learning_curve.png")
-    lines += ["", "The shipped model is the first row's (`make ranker`): it was chosen by ROC AUC "
-              "(ordering grasps is its job) on the generated split's validation experience; "
-              "the pick rates here do not separate the models (112 snapshots), and the "
-              "smaller boosted model is the better calibrated one, a candidate once more "
-              "experience is in.", "",
+    by_loss = min(scores, key=lambda k: scores[k]["log_loss"])
+    by_auc = max(scores, key=lambda k: scores[k]["auc"])
+    lines += ["", "The shipped model is the first row's (`make ranker`), chosen on validation. "
+              f"Here the lowest log loss is {by_loss}'s and the highest ROC AUC "
+              f"{by_auc}'s; the pick rates hardly separate the models "
+              f"({len(set(zip(_col(tv, 'object'), _col(tv, 'snapshot'))))} snapshots).", "",
               "## Calibration", "",
               "![calibration](figures/ranker_calibration.png)", "",
               "## Learning curve", "",
