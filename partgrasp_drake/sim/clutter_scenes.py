@@ -155,9 +155,8 @@ class Settler:
         from pydrake.systems.analysis import Simulator
         from pydrake.systems.framework import DiagramBuilder
 
-        from ..world.models import add_package, add_static_model
-
         from ..systems.table_contact import add_table_contact
+        from ..world.models import add_package, add_static_model
 
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlant(plant_config, builder)

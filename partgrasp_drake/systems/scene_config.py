@@ -46,8 +46,8 @@ _APPROXIMATIONS = ("sap", "similar", "lagged")  # those that honour actuator PD 
 def default_plant_config() -> MultibodyPlantConfig:
     """Our plant: 2 ms steps (point contact with SAP lifts every PoC object; 10 ms lets
     grasps fail), point contact but where both geometries are hydroelastic (only the
-    objects on the table: ``systems.table_contact``), SAP (TAMSI ignores the gantry's PD gains), output ports
-    computed from the current state rather than sampled at each step
+    objects on the table: ``systems.table_contact``), SAP (TAMSI ignores the gantry's PD
+    gains), output ports computed from the current state rather than sampled at each step
     (``use_sampled_output_ports=False``): the plant then steps with a discrete update
     instead of an unrestricted one, which spares about a tenth of a trial's time with the
     same outcomes (docs/performance.md)."""

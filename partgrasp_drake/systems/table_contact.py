@@ -21,8 +21,6 @@ from pydrake.geometry import (AddCompliantHydroelasticProperties, AddRigidHydroe
                               ProximityProperties, RoleAssign)
 from pydrake.multibody.plant import ContactModel
 
-from ..world.models import TABLE_MODULUS  # noqa: F401 (the default, re-exported)
-
 #: Rigid hydroelastic meshes of spheres and cylinders (sphere feet are 3 mm) are tessellated
 #: at this resolution (m); meshes and boxes are used as they are.
 RIGID_RESOLUTION = 0.003

@@ -100,10 +100,10 @@ def _primitives(rng, k):
     return np.vstack(pieces), kinds
 
 
-def _scaled_at_rest(P, scale):
+def _scaled_at_rest(P, scale, uniform):
     """``P`` scaled along its rest-pose axes by ``scale(ext)`` (ext: extents at rest, x the
-    longer footprint side), again while that changes the rest face; uniform on the last try,
-    which keeps the rest face."""
+    longer footprint side), again while that changes the rest face; on the last try by
+    ``uniform(ext)`` alike in every axis, which keeps the rest face."""
     for it in range(6):
         v, t = hull_mesh(P)
         vol, m1, _ = moments(v, t)
@@ -114,7 +114,7 @@ def _scaled_at_rest(P, scale):
         if np.allclose(s, 1.0, atol=1e-9):
             break
         if it == 5:
-            s[:] = np.min(s)
+            s[:] = uniform(ext)
         P = (((P - com) @ R.T) * s) @ R
     return P
 
@@ -133,7 +133,7 @@ def hull(rng):
         s[2] = min(s[2], 0.20 / ext[2])
         return s
 
-    P = _scaled_at_rest(P, scale)
+    P = _scaled_at_rest(P, scale, lambda ext: min(target / ext[0], 0.20 / ext[2]))
     names = ", ".join(kinds)
     return [P], {"primitives": kinds, "wide": wide}, f"convex hull of {k} primitives ({names})"
 
@@ -149,7 +149,7 @@ def chunk(rng):
         s[2] = min(math.sqrt(s[0] * s[1]), 0.15 / ext[2])   # its own proportions, capped
         return s
 
-    P = _scaled_at_rest(P, scale)
+    P = _scaled_at_rest(P, scale, lambda ext: min(length / ext[0], 0.15 / ext[2]))
     names = ", ".join(kinds)
     return [P], {"primitives": kinds}, f"broad convex hull of {k} primitives ({names})"
 
