@@ -1,6 +1,7 @@
 """The reachability stage (reach/): its configuration, its place in the pipeline, and what
 it keeps and rejects; ``SceneConfig.robot`` and ``arm``."""
 
+import numpy as np
 import pytest
 from conftest import single_view
 
@@ -85,3 +86,94 @@ def test_unreachable_grasps_are_rejected_and_counted():
     assert none == [] and status.code == "no_grasp"
     assert status.rejections["unreachable"] >= 1
     assert "unreachable" in status.message
+
+
+def test_a_turn_about_the_closing_line_keeps_the_pads_and_moves_the_approach():
+    from partgrasp_drake.reach.stage import turned_about_closing_line
+    from partgrasp_drake.world.transforms import make_pose
+
+    X = make_pose((0.1, -0.2, 0.07), rpy=(1.2, -0.3, 0.4))
+    T = turned_about_closing_line(X, 60.0)
+    assert np.allclose(T[:3, 3], X[:3, 3]) and np.allclose(T[:3, 0], X[:3, 0])
+    assert np.degrees(np.arccos(T[:3, 2] @ X[:3, 2])) == pytest.approx(60.0)
+    assert T[:3, 2] @ X[:3, 1] == pytest.approx(-np.sin(np.radians(60.0)))  # toward -y of G
+    assert np.allclose(turned_about_closing_line(T, -60.0), X)
+    with pytest.raises(ConfigError, match=r"^planner\.reachability\.turns_deg: expected "
+                                          r"angles in \(0, 180\)"):
+        PlannerConfig(reachability=ReachabilityConfig(turns_deg=(30.0, 0.0))).validate()
+
+
+def _candidate(p, x=0.0):
+    from partgrasp_drake.plan.candidates import GraspCandidate
+
+    X = np.eye(4)
+    X[0, 3] = x
+    return GraspCandidate(X_WG=X, width=0.05, prototype=-1, score=None, rank_key=x,
+                          method="antipodal", predicted_success=p)
+
+
+def test_turns_wait_their_turn_by_predicted_success():
+    from types import SimpleNamespace as NS
+
+    from partgrasp_drake.reach.stage import Reachability
+
+    refused = []
+
+    def check(X, width, p_W, p_unseen):  # the filter refuses the turns toward +y of G
+        refused.append(X[1, 2] > 0)
+        return "collision_at_grasp" if refused[-1] else None
+
+    state = NS(target=NS(obstacles=None, unseen_all=None),
+               context=NS(filter=NS(check=check)))
+    # The scorer: a turn toward -y of G holds less the more it turns.
+    scorer = NS(predict=lambda s, ks: np.array([0.9 - abs(np.arccos(k.X_WG[2, 2])) / 3
+                                                 for k in ks]))
+    rc = ReachabilityConfig(turns_deg=(30.0, 60.0))
+    pool = [(_candidate(0.8, 1.0), False), (_candidate(0.6, 2.0), False),
+            (_candidate(0.1, 3.0), False)]
+    out = Reachability(scorer=scorer)._with_turns(state, rc, _candidate(0.95), pool)
+    assert len(refused) == 4 and sum(refused) == 2
+    ps = [round(k.predicted_success, 3) for k, _ in out]
+    turns = [t for _, t in out]
+    # 30 degrees: 0.9 - 0.175 = 0.725 (between 0.8 and 0.6); 60: 0.551 (between 0.6, 0.1)
+    assert ps == [0.8, 0.725, 0.6, 0.551, 0.1] and turns == [False, True, False, True, False]
+    # Without a scorer the turns come first, right after the grasp they turn.
+    plain = Reachability()._with_turns(state, rc, _candidate(0.95), pool)
+    assert [t for _, t in plain] == [True, True, False, False, False]
+    assert [k.X_WG[0, 3] for k, _ in plain[:2]] == [0.0, 0.0]
+
+
+@pytest.mark.slow
+def test_a_grasp_out_of_reach_is_turned_until_the_arm_reaches_it(monkeypatch):
+    from types import SimpleNamespace as NS
+
+    from partgrasp_drake.reach.stage import Reachability
+
+    cloud, _ = single_view(BOTTLE)
+    first = {}
+
+    class OnlyTurns:
+        """Reaches nothing but turns of the first grasp it is asked for."""
+
+        def reach(self, X_WG, pregrasp, lift, seeds=()):
+            X = first.setdefault("X", np.asarray(X_WG).copy())
+            same_pads = (np.allclose(X_WG[:3, 3], X[:3, 3])
+                         and abs(abs(X_WG[:3, 0] @ X[:3, 0]) - 1) < 1e-9)
+            if same_pads and X_WG[:3, 2] @ X[:3, 2] < 0.99:
+                return NS(grasp=np.zeros(7))
+            return None
+
+    monkeypatch.setattr(Reachability, "kinematics", lambda self, c: OnlyTurns())
+    rc = ReachabilityConfig(cloud_clearance=None)
+    planned, status = GraspPlanner(None, PlannerConfig(reachability=rc)).plan(cloud)
+    assert status.code == "planned" and len(planned) == 1
+    X, got = first["X"], planned[0]
+    assert np.allclose(got.X_WG[:3, 3], X[:3, 3])
+    angle = np.degrees(np.arccos(np.clip(got.X_WG[:3, 2] @ X[:3, 2], -1, 1)))
+    assert min(abs(angle - a) for a in rc.turns_deg) < 1e-6
+    assert 0 <= got.predicted_success <= 1 and status.rejections["unreachable"] >= 1
+
+    first.clear()
+    rc = ReachabilityConfig(cloud_clearance=None, turns_deg=())
+    none, status = GraspPlanner(None, PlannerConfig(reachability=rc)).plan(cloud)
+    assert none == [] and status.code == "no_grasp"

@@ -79,8 +79,11 @@ def _with_reachability(config: PlannerConfig, stages: list) -> list:
     if config.reachability is None:
         return stages
     from ..reach.stage import Reachability
+    from .ranked_stages import PredictedRank
 
-    return stages[:-1] + [Reachability(), stages[-1]]
+    # Turned grasps (``ReachabilityConfig.turns_deg``) are scored by the plan's ranker.
+    scorer = next((s for s in stages if isinstance(s, PredictedRank)), None)
+    return stages[:-1] + [Reachability(scorer=scorer), stages[-1]]
 
 
 class PlanContext:

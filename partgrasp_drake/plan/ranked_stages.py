@@ -71,19 +71,24 @@ class PredictedRank(Stage):
     def run(self, state):
         if not state.accepted:
             return state
+        p = self.predict(state, state.accepted)
+        ranked = sorted(zip(-p, range(len(p)), state.accepted), key=lambda e: e[:2])
+        return state.but(accepted=tuple(replace(k, predicted_success=float(-q))
+                                        for q, _, k in ranked[:self.keep]))
+
+    def predict(self, state: PlanState, candidates) -> np.ndarray:
+        """The ranker's predicted success of each of ``candidates`` (grasps on the state's
+        target), in their order."""
         # All grasps' features at once (``grasp_features_batch``: the numbers of
         # ``grasp_features``), as columns in the order the ranker was fitted with; a name
         # it knows that the features lack is missing (NaN), as a mapping row reads it.
-        F = grasp_features_batch(state, state.accepted)
+        F = grasp_features_batch(state, candidates)
         names = getattr(self.ranker, "feature_names_", FEATURE_NAMES)
         column = {n: i for i, n in enumerate(FEATURE_NAMES)}
         cols = [column.get(n) for n in names]
         X = F[:, cols] if None not in cols else np.column_stack(
             [F[:, j] if j is not None else np.full(len(F), np.nan) for j in cols])
-        p = self.ranker.predict_proba(X)[:, 1]
-        ranked = sorted(zip(-p, range(len(p)), state.accepted), key=lambda e: e[:2])
-        return state.but(accepted=tuple(replace(k, predicted_success=float(-q))
-                                        for q, _, k in ranked[:self.keep]))
+        return self.ranker.predict_proba(X)[:, 1]
 
     def counts(self, before, after):
         return len(before.accepted), len(after.accepted)

@@ -66,6 +66,14 @@ class ReachabilityConfig:
     #: A parallel gripper is symmetric under a half turn about z of G: when a grasp is
     #: unreachable its twin is tried (and, if reachable, replaces it).
     use_gripper_symmetry: bool = True
+    #: When a grasp and its twin are both unreachable, the same grasp turned about its
+    #: closing line (x of G) by plus and minus each of these angles (degrees) is tried:
+    #: the pads close on the same points with the hand coming from higher or lower, or
+    #: from another side. A low side grasp, say, is out of this arm's reach (its wrist
+    #: would meet the table) and in reach turned 60 degrees toward top-down. A turned
+    #: grasp must pass the planner's filter; with a ranker it is scored again and waits
+    #: its turn among the others by predicted success. Empty: none tried.
+    turns_deg: tuple[float, ...] = (30.0, 60.0)
     #: Stop after this many reachable grasps per target (the first is executed); the
     #: others are not checked and are dropped.
     keep: int = 1
@@ -103,6 +111,9 @@ class ReachabilityConfig:
                              f"got {self.max_joint_step_deg}")
         if self.max_iterations < 1:
             raise ValueError(f"{where}.max_iterations: expected >= 1, got {self.max_iterations}")
+        if not all(math.isfinite(a) and 0 < a < 180 for a in self.turns_deg):
+            raise ValueError(f"{where}.turns_deg: expected angles in (0, 180) degrees, "
+                             f"got {list(self.turns_deg)}")
         if self.keep < 1:
             raise ValueError(f"{where}.keep: expected >= 1, got {self.keep}")
         if self.max_checks < 1:

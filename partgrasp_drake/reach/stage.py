@@ -9,10 +9,17 @@ pre-grasp and the lift (``PlannerConfig.motion``: ``pregrasp_distance``,
 home; the grasp's half-turn twin is tried when the grasp is not reachable
 (``use_gripper_symmetry``: the twin replaces it). A grasp with no solution is rejected
 as ``unreachable``; one whose arm links come within ``cloud_clearance`` of the observed
-points as ``arm_collision``; both counts join the filter's in ``status.rejections``. It
-stops at ``keep`` reachable grasps; when the filter's accepted grasps run out first, it
-asks the filter (memoised) for more, up to ``max_checks`` in all, refined as ``refine``
-refines them.
+points as ``arm_collision``; both counts join the filter's in ``status.rejections``.
+
+A rejected grasp is not given up yet: the same grasp turned about its closing line
+(``turns_deg``) keeps its contacts and moves the hand. The turns the planner's filter
+accepts join the grasps still to check: with a ranker (``scorer``: the plan's
+``PredictedRank``) each is scored and checked in order of predicted success among the
+others, the most likely to hold that the arm reaches first; without one, right after the
+grasp they turn. Every grasp checked, a turn as much as a candidate, counts toward
+``max_checks``, so the stage's cost stays bounded. It stops at ``keep`` reachable grasps;
+when the filter's accepted grasps run out first, it asks the filter (memoised) for more,
+refined as ``refine`` refines them.
 """
 
 from __future__ import annotations
@@ -27,15 +34,27 @@ from .config import ReachabilityConfig
 _FLIP = np.diag([-1.0, -1.0, 1.0, 1.0])  # half turn about z of G
 
 
+def turned_about_closing_line(X_WG, angle_deg: float) -> np.ndarray:
+    """``X_WG`` turned by ``angle_deg`` about x of G through its origin: the pads stay on
+    the closing line, the approach direction z turns toward -y of G (positive angles)."""
+    a = np.radians(angle_deg)
+    c, s = np.cos(a), np.sin(a)
+    R = np.eye(4)
+    R[1:3, 1:3] = [[c, -s], [s, c]]
+    return np.asarray(X_WG, float) @ R
+
+
 class Reachability(Stage):
     """Rejects the grasps the arm cannot reach (see the module doc). ``config``: the robot
     (default: the plan's ``PlannerConfig.reachability``); ``kinematics``: a prepared
-    ``ArmKinematics`` to use instead of building one."""
+    ``ArmKinematics`` to use instead of building one; ``scorer``: what scores turned
+    grasps (``predict(state, candidates)``: their predicted success), or None."""
 
     name = "reachability"
 
-    def __init__(self, config: ReachabilityConfig | None = None, kinematics=None):
-        self.config, self._kinematics = config, kinematics
+    def __init__(self, config: ReachabilityConfig | None = None, kinematics=None,
+                 scorer=None):
+        self.config, self._kinematics, self.scorer = config, kinematics, scorer
 
     def kinematics(self, planner_config):
         """The ``ArmKinematics`` for ``planner_config`` (built once)."""
@@ -56,18 +75,24 @@ class Reachability(Stage):
         kin = self.kinematics(c)
         obstacles = state.target.obstacles
         kept, seen, counts, last = [], set(), {"unreachable": 0, "arm_collision": 0}, None
-        pool, asked = list(state.accepted), False
-        while len(kept) < rc.keep and len(seen) < rc.max_checks:
+        # The grasps to check, in order, each with whether it is a turn of another.
+        pool, asked, checks = [(k, False) for k in state.accepted], False, 0
+        while len(kept) < rc.keep and checks < rc.max_checks:
             if not pool:
                 if asked:
                     break
-                pool, asked = self._more(state, seen, rc.max_checks), True
+                pool = [(k, False) for k in self._more(state, seen, rc.max_checks)]
+                asked = True
                 continue
-            k = pool.pop(0)
-            seen.add(_key(k))
+            k, turn = pool.pop(0)
+            checks += 1
+            if not turn:
+                seen.add(_key(k))
             got, why = self._reach(kin, rc, c.motion, k, obstacles, last)
             if got is None:
                 counts[why] += 1
+                if not turn and rc.turns_deg:
+                    pool = self._with_turns(state, rc, k, pool)
                 continue
             kept.append(got[0])
             last = got[1].grasp
@@ -76,6 +101,33 @@ class Reachability(Stage):
             if n:
                 rejections[why] = rejections.get(why, 0) + n
         return state.but(accepted=tuple(kept), rejections=rejections)
+
+    def _with_turns(self, state: PlanState, rc, k, pool: list) -> list:
+        """``pool`` with the turns of ``k`` that pass the plan's filter (see the module
+        doc)."""
+        t = state.target
+        unseen = None if k.unseen_ignored else t.unseen_all
+        turns = []
+        for a in rc.turns_deg:
+            for X in (turned_about_closing_line(k.X_WG, a),
+                      turned_about_closing_line(k.X_WG, -a)):
+                if state.context.filter.check(X, k.width, t.obstacles, unseen) is None:
+                    turns.append(replace(k, X_WG=X))
+        if not turns:
+            return pool
+        if self.scorer is None:
+            return [(v, True) for v in turns] + pool
+        p = self.scorer.predict(state, turns)
+        turns = [replace(v, predicted_success=float(q)) for v, q in zip(turns, p)]
+        turns.sort(key=lambda v: -v.predicted_success)  # stable: smaller turns first on ties
+        out, i = [], 0
+        for entry in pool:
+            q = entry[0].predicted_success
+            while i < len(turns) and (q is None or turns[i].predicted_success > q):
+                out.append((turns[i], True))
+                i += 1
+            out.append(entry)
+        return out + [(v, True) for v in turns[i:]]
 
     def counts(self, before, after):
         return len(before.accepted), len(after.accepted)
