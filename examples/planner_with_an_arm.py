@@ -136,7 +136,9 @@ def main() -> int:
     builder.Connect(poses.get_output_port(), planner.GetInputPort("camera_poses"))
 
     # The sequencer plans the arm's joint trajectories by IK when it latches the grasp.
-    kinematics = ArmKinematics(robot, static_models=[(TABLE_URI, np.eye(4))], table_z=0.0)
+    # The executed motion puts G within 0.1 mm and 0.05 degrees of the grasp (``exact``).
+    kinematics = ArmKinematics(robot, static_models=[(TABLE_URI, np.eye(4))], table_z=0.0,
+                               exact=(1e-4, 0.05))
     sequencer = builder.AddSystem(ArmGraspSequencer(kinematics, motion, move_time=2.0,
                                                     step=0.002))
     builder.Connect(planner.GetOutputPort("X_WG"), sequencer.GetInputPort("X_WG"))

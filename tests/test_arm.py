@@ -123,6 +123,39 @@ def test_ik_agrees_with_forward_kinematics(kinematics):
     assert solved >= 8
 
 
+def test_the_executed_motion_is_solved_to_the_arms_tight_tolerances():
+    """The sequencer's kinematics (``exact``) tighten a solution from the reach check's
+    0.5 mm / 0.5 degrees to ``ArmConfig``'s 0.1 mm / 0.05 degrees."""
+    from partgrasp_drake.systems.arm import arm_kinematics_for
+    from partgrasp_drake.systems.scene_config import SceneConfig
+
+    config = SceneConfig(robot="arm")
+    loose, exact = arm_kinematics_for(config), arm_kinematics_for(config, exact=True)
+    rng = np.random.default_rng(3)
+    worst = {"loose": 0.0, "exact": 0.0}
+    solved = 0
+    for _ in range(30):
+        q = rng.uniform(exact.lower * 0.7, exact.upper * 0.7)
+        X = exact.fk(q)
+        if X[2, 3] < 0.05 or exact.min_distance(q) < 0.02:
+            continue
+        got = {name: k.solve(X, [k.home]) for name, k in (("loose", loose), ("exact", exact))}
+        if any(v is None for v in got.values()):
+            continue
+        solved += 1
+        for name, q_ik in got.items():
+            X_ik = exact.fk(q_ik)
+            worst[name] = max(worst[name],
+                              np.degrees(rotation_angle(X_ik[:3, :3], X[:3, :3])))
+            if name == "exact":
+                assert np.linalg.norm(X_ik[:3, 3] - X[:3, 3]) <= 1e-4 + 1e-7
+        if solved == 6:
+            break
+    assert solved >= 6
+    assert worst["exact"] <= config.arm.orientation_tolerance_deg + 1e-6
+    assert worst["loose"] > 2 * config.arm.orientation_tolerance_deg  # the check is looser
+
+
 def test_out_of_reach_has_no_solution(kinematics):
     from partgrasp_drake.world.transforms import make_pose
 

@@ -58,11 +58,15 @@ class ArmKinematics:
 
     ``static_models``: (URL or path, 4x4 ``X_WM``) pairs welded to W; none and a
     ``table_z``: a 2 m slab whose top is at ``table_z``. ``gripper``: the boxes attached
-    to E (``config.attach_gripper``). Bad models raise ``ModelError``.
+    to E (``config.attach_gripper``). ``exact``: (m, degrees) tolerances that every
+    solution is then tightened to, from the solution to the config's tolerances (the
+    motion a robot executes; a reach check needs no more than the config's); where the
+    tighter problem fails, the looser solution stands. Bad models raise ``ModelError``.
     """
 
     def __init__(self, config: ReachabilityConfig, *, static_models=(),
-                 table_z: float | None = None, gripper: GripperModel = DEFAULT_GRIPPER):
+                 table_z: float | None = None, gripper: GripperModel = DEFAULT_GRIPPER,
+                 exact: tuple[float, float] | None = None):
         from pydrake.geometry import (Box, CollisionFilterDeclaration, GeometrySet,
                                       ProximityProperties)
         from pydrake.math import RigidTransform
@@ -74,7 +78,7 @@ class ArmKinematics:
         from ..world.models import add_package, add_static_model
 
         config.validate()
-        self.config = config
+        self.config, self.exact = config, exact
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         parser = Parser(plant)
@@ -185,7 +189,14 @@ class ArmKinematics:
         with the ``MinimumDistanceLowerBoundConstraint`` added. ``collision=False``: the
         pose and limits only."""
         ref = self.home if q_ref is None else np.asarray(q_ref, float)
-        free = self._program(X_WG, ref, max_step, collision=False)
+        q = self._solve(X_WG, seeds, ref, max_step, collision, None)
+        if q is None or self.exact is None:
+            return q
+        tight = self._solve(X_WG, [q], ref, max_step, collision, self.exact)
+        return q if tight is None else tight
+
+    def _solve(self, X_WG, seeds, ref, max_step, collision, tolerances):
+        free = self._program(X_WG, ref, max_step, False, tolerances)
         constrained = None
         for seed in seeds:
             q = self._run(free, seed)
@@ -194,26 +205,28 @@ class ArmKinematics:
             if not collision or self.min_distance(q) >= self.config.min_distance - 1e-6:
                 return q
             if constrained is None:
-                constrained = self._program(X_WG, ref, max_step, collision=True)
+                constrained = self._program(X_WG, ref, max_step, True, tolerances)
             q = self._run(constrained, q)
             if q is not None:
                 return q
         return None
 
-    def _program(self, X_WG, ref, max_step, collision: bool):
-        """(program, q) of one IK problem (see ``solve``)."""
+    def _program(self, X_WG, ref, max_step, collision: bool, tolerances=None):
+        """(program, q) of one IK problem (see ``solve``); ``tolerances`` (m, degrees):
+        instead of the config's."""
         from pydrake.math import RigidTransform
         from pydrake.multibody.inverse_kinematics import InverseKinematics
 
         c, plant = self.config, self.plant
+        p_tol, o_tol = tolerances or (c.position_tolerance, c.orientation_tolerance_deg)
         X = RigidTransform(np.asarray(X_WG, float))
         ik = InverseKinematics(plant, self._plant_context)
         q = ik.q()
-        tol = c.position_tolerance / np.sqrt(3)  # a box whose corners are within tolerance
+        tol = p_tol / np.sqrt(3)  # a box whose corners are within tolerance
         p = X.translation()
         ik.AddPositionConstraint(self._ee, self._p_EG, plant.world_frame(), p - tol, p + tol)
         ik.AddOrientationConstraint(plant.world_frame(), X.rotation(), self._ee, self._R_EG,
-                                    np.radians(c.orientation_tolerance_deg))
+                                    np.radians(o_tol))
         if collision:
             ik.AddMinimumDistanceLowerBoundConstraint(c.min_distance, c.influence_distance)
         prog = ik.get_mutable_prog()

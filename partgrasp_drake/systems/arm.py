@@ -74,12 +74,17 @@ def reachability_for(scene_config: SceneConfig) -> ReachabilityConfig:
         home_q_deg=tuple(float(v) for v in scene_config.arm.home_q_deg))
 
 
-def arm_kinematics_for(scene_config: SceneConfig, reachability: ReachabilityConfig | None = None):
+def arm_kinematics_for(scene_config: SceneConfig, reachability: ReachabilityConfig | None = None,
+                       exact: bool = False):
     """An ``ArmKinematics`` of the scene's arm among its static models (``reachability``:
-    its settings; default ``reachability_for(scene_config)``)."""
+    its settings; default ``reachability_for(scene_config)``). ``exact``: its solutions
+    tightened to ``scene_config.arm``'s tolerances (the motion the arm executes)."""
     from ..reach.ik import ArmKinematics
     from .scene_config import static_models
 
+    arm = scene_config.arm
     return ArmKinematics(reachability or reachability_for(scene_config),
                          static_models=static_models(scene_config),
-                         table_z=scene_config.table.top_z)
+                         table_z=scene_config.table.top_z,
+                         exact=(arm.position_tolerance, arm.orientation_tolerance_deg)
+                         if exact else None)

@@ -23,9 +23,11 @@ class ArmConfig:
     the table's -y edge (the table is 1 m square), facing +y. ``home_q_deg`` are the
     joint angles (degrees, joints 1 to 7) before and after a grasp: up, clear of the
     cameras' view of the table. ``kp`` (N m/rad) and ``kd`` (N m s/rad) are the joints'
-    PD gains: stiff enough that the arm's inertia lags G by at most about 3 mm on the
-    straight moves (there is no feedforward; a quarter of them lags 10 mm and lets heavy
-    objects slip). ``move_time`` (s) is the move from home to above the pre-grasp (it replaces
+    PD gains: stiff, as a position-controlled arm is (the model's effort limits cap the
+    torques). At a quarter of ``kp`` and half of ``kd`` (the same damping ratio) G lagged
+    its path by about 1 mm sideways as the lift began, and marginal grasps that the gantry
+    holds slid out of the pads (shared irregular validation objects). ``move_time`` (s)
+    is the move from home to above the pre-grasp (it replaces
     ``sequencer.durations.to_safe_height``: the arm turns its joints, it does not fly).
     The straight moves (down to the pre-grasp, approach, lift) follow IK waypoints
     ``waypoint_spacing`` (m) apart."""
@@ -36,11 +38,19 @@ class ArmConfig:
     home_q_deg: list[float] = field(
         default_factory=lambda: [0.0, -5.0, 0.0, -95.0, 0.0, 90.0, 0.0])
     kp: list[float] = field(
-        default_factory=lambda: [8000.0, 8000.0, 4000.0, 4000.0, 1600.0, 1200.0, 800.0])
+        default_factory=lambda: [32000.0, 32000.0, 16000.0, 16000.0, 6400.0, 4800.0, 3200.0])
     kd: list[float] = field(
-        default_factory=lambda: [240.0, 240.0, 100.0, 100.0, 30.0, 20.0, 10.0])
+        default_factory=lambda: [480.0, 480.0, 200.0, 200.0, 60.0, 40.0, 20.0])
     move_time: float = 2.0
     waypoint_spacing: float = 0.02
+    #: The executed keyframes and waypoints put G within these of their poses (m,
+    #: degrees), tightened from the planner's reach check (``ReachabilityConfig``: 0.5 mm,
+    #: 0.5 degrees, enough to know a grasp is in reach); where the tighter solve fails, the
+    #: looser solution is executed. The gantry places G exactly: on the shared irregular
+    #: validation objects, grasps it held were squeezed out of the pads by the arm tilted
+    #: 0.5 degrees off them.
+    position_tolerance: float = 0.0001
+    orientation_tolerance_deg: float = 0.05
 
     def validate(self, where: str = "arm") -> None:
         """Raises ``ValueError`` naming the field when a value is out of range."""
@@ -54,6 +64,12 @@ class ArmConfig:
                 raise ValueError(f"{where}.{name}: expected gains >= 0")
         if not 0 < self.move_time <= 10:
             raise ValueError(f"{where}.move_time: expected in (0, 10] s, got {self.move_time}")
+        if not (math.isfinite(self.position_tolerance) and self.position_tolerance > 0):
+            raise ValueError(f"{where}.position_tolerance: expected > 0 m, "
+                             f"got {self.position_tolerance}")
+        if not 0 < self.orientation_tolerance_deg <= 180:
+            raise ValueError(f"{where}.orientation_tolerance_deg: expected in (0, 180], "
+                             f"got {self.orientation_tolerance_deg}")
         if not 0.002 <= self.waypoint_spacing <= 0.2:
             raise ValueError(f"{where}.waypoint_spacing: expected in [0.002, 0.2] m, "
                              f"got {self.waypoint_spacing}")

@@ -249,8 +249,10 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
 
     # The sequencer's commands are read once per plant step: precomputed on those times.
     if arm is not None:
+        # The motion solved to the arm's own (tight) tolerances: see ``ArmConfig``.
         sequencer = builder.AddNamedSystem("grasp_sequencer", ArmGraspSequencer(
-            arm_kinematics_for(config), config.sequencer, move_time=config.arm.move_time,
+            arm_kinematics_for(config, exact=True), config.sequencer,
+            move_time=config.arm.move_time,
             waypoint_spacing=config.arm.waypoint_spacing, step=config.plant.time_step))
         builder.Connect(sequencer.GetOutputPort("arm_desired_state"),
                         plant.get_desired_state_input_port(arm))
