@@ -26,6 +26,12 @@ def add_collect_experience(sub):
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--dictionary", metavar="DICT.npz",
                    help="the part dictionary (default: the one shipped with the package)")
+    p.add_argument("--depth-noise-max", type=float, default=0.0, metavar="M",
+                   help="per object, Gaussian depth noise drawn uniformly in [0, M] metres "
+                        "(default 0: none)")
+    p.add_argument("--dropout-max", type=float, default=0.0, metavar="F",
+                   help="per object, a fraction of depth pixels without a return drawn "
+                        "uniformly in [0, F] (default 0: none)")
     add_trial_run_args(p, "skip the snapshots already in the folder")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=_cmd_collect_experience)
@@ -38,6 +44,8 @@ def _cmd_collect_experience(args) -> int:
                              args.output, seed=args.seed, workers=args.workers,
                              scheduler=args.scheduler, resume=args.resume,
                              dictionary_path=args.dictionary,
+                             depth_noise_max=args.depth_noise_max,
+                             dropout_max=args.dropout_max,
                              show_progress=not args.no_progress)
     print(json.dumps(out))
     return 0

@@ -278,6 +278,32 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
         keep = n_near >= config.outlier_min_points
         counts["outliers"] = int((~keep).sum())
         v = v[keep]
+    if config.table_noise_points > 0 and table_z is not None and len(v):
+        # Table noise (added after d6ef519): small groups of low points, none near a
+        # higher point; the groups grown one link at a time.
+        z_low = table_z + config.table_margin + config.low_band
+        low = [i for i in range(len(v)) if v[i, 2] < z_low]
+        high = v[v[:, 2] >= z_low]
+        group = {i: None for i in low}
+        for start in low:
+            if group[start] is not None:
+                continue
+            group[start], todo = start, [start]
+            while todo:
+                i = todo.pop()
+                for j in low:
+                    if group[j] is None and np.linalg.norm(v[i] - v[j]) <= config.outlier_radius:
+                        group[j] = start
+                        todo.append(j)
+        drop = np.zeros(len(v), bool)
+        for g in set(group.values()):
+            members = [i for i in low if group[i] == g]
+            anchored = any(len(high) and np.min(np.linalg.norm(high - v[i], axis=1))
+                           <= config.low_radius for i in members)
+            if len(members) < config.table_noise_points and not anchored:
+                drop[members] = True
+        counts["table_noise"] = int(drop.sum())
+        v = v[~drop]
     if config.max_plane_extent > 0 and len(v) >= config.min_points:
         v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:

@@ -131,6 +131,39 @@ def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp
     assert len(list(out.glob("part-*.parquet"))) == 1
     other = [a if a != "2" else "3" for a in args]  # --candidates 3
     assert main(other + ["--resume"]) == 2  # made with other parameters
+    assert "depth_noise_max" not in manifest  # noise-free runs keep their old manifest
+    # With noise: drawn per object, recorded per row and in the manifest.
+    noisy = tmp_path / "noisy"
+    assert main([a if a != str(out) else str(noisy) for a in args]
+                + ["--depth-noise-max", "0.003", "--dropout-max", "0.1"]) == 0
+    from partgrasp_drake.sim.experience import read_experience, snapshot_noise
+
+    rows = read_experience(noisy).to_pylist()
+    assert {(r["depth_noise"], r["dropout"]) for r in rows} == {snapshot_noise(0, "jar", 0.003,
+                                                                              0.1)}
+    made = json.loads((noisy / "_manifest.json").read_text())
+    assert made["depth_noise_max"] == 0.003 and made["dropout_max"] == 0.1
+
+
+def test_snapshot_noise_is_drawn_per_object_within_the_maxima(tmp_path, write_yaml):
+    from partgrasp_drake.cli import main
+    from partgrasp_drake.sim.experience import snapshot_noise
+
+    assert snapshot_noise(3, "jar", 0.0, 0.0) == (0.0, 0.0)
+    draws = [snapshot_noise(3, f"obj{i}", 0.003, 0.1) for i in range(50)]
+    assert draws == [snapshot_noise(3, f"obj{i}", 0.003, 0.1) for i in range(50)]
+    sigma, dropout = np.array(draws).T
+    assert 0 <= sigma.min() and sigma.max() <= 0.003 and 0 <= dropout.min()
+    assert dropout.max() <= 0.1 and np.ptp(sigma) > 0.002  # spread over the range
+    assert snapshot_noise(4, "obj0", 0.003, 0.1) != draws[0]  # another seed, another draw
+    objects = write_yaml({"objects": [
+        {"name": "jar", "model": "package://partgrasp_drake/objects/novel/spice_jar.sdf"}]},
+        "objects.yaml")
+    base = ["collect-experience", "--objects", str(objects), "--snapshots-per-object", "1",
+            "--candidates", "1", "-o", str(tmp_path / "exp"), "--no-progress"]
+    assert main(base + ["--depth-noise-max", "0.5"]) == 2  # refused: one-line error
+    assert main(base + ["--dropout-max", "1.0"]) == 2
+    assert not (tmp_path / "exp").exists()
 
 
 @pytest.mark.sim

@@ -40,6 +40,17 @@ class ObservationConfig:
     #: points (itself included) within ``outlier_radius`` is a stray return, not surface.
     outlier_radius: float = 0.012
     outlier_min_points: int = 3
+    #: Table noise: the points lower than the table top + ``table_margin`` +
+    #: ``low_band``, in groups linked within ``outlier_radius``; a group of fewer than
+    #: ``table_noise_points`` none of which has a higher point within ``low_radius`` is
+    #: dropped. A noisy depth camera leaves returns of the table scattered just above any
+    #: margin, in twos and threes that pass the outlier test, up to the edge of the view:
+    #: they would widen the object to the whole table. An object's bottom (a foot ring
+    #: wider than the body included) joins a group with the wall above it, a flat object
+    #: makes a large group; a return of the table is alone. 0: off.
+    low_band: float = 0.006
+    low_radius: float = 0.015
+    table_noise_points: int = 30
     #: Background removal: a plane holding points spread wider than this in both of its
     #: directions (a wall, a floor, a shelf board: no gripper takes it) is not the
     #: object; its points within ``plane_tolerance`` are dropped (up to ``max_planes``
@@ -60,9 +71,12 @@ class ObservationConfig:
         for name in ("voxel_size", "occlusion_bin_rad"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{where}.{name}: expected > 0, got {getattr(self, name)}")
-        for name in ("table_margin", "occlusion_margin"):
+        for name in ("table_margin", "occlusion_margin", "low_band", "low_radius"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"{where}.{name}: expected >= 0, got {getattr(self, name)}")
+        if not (isinstance(self.table_noise_points, int) and self.table_noise_points >= 0):
+            raise ValueError(f"{where}.table_noise_points: expected an integer >= 0, "
+                             f"got {self.table_noise_points!r}")
         if self.min_points < 3 or self.normal_neighbours < 3:
             raise ValueError(f"{where}.min_points/normal_neighbours: expected >= 3")
 
@@ -339,11 +353,43 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
         keep = n_near >= config.outlier_min_points
         counts["outliers"] = int((~keep).sum())
         v = v[keep]
+    if config.table_noise_points > 0 and table_z is not None and len(v):
+        drop = table_noise(v, float(table_z) + config.table_margin + config.low_band,
+                           config.outlier_radius, config.low_radius, config.table_noise_points)
+        counts["table_noise"] = int(drop.sum())
+        v = v[~drop]
     if config.max_plane_extent > 0 and len(v) >= config.min_points:
         v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:
         return None, counts
     return ObservedCloud.from_points(v, view_points, table_z, occlusion, config, n_object), counts
+
+
+def table_noise(v, z_low: float, link: float, radius: float, max_points: int) -> np.ndarray:
+    """Which points of ``v`` (N, 3) are returns of the table (see
+    ``ObservationConfig.low_band``): those below ``z_low`` in a group (linked within
+    ``link``) of fewer than ``max_points`` none of which has a point at or above ``z_low``
+    within ``radius``."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    low = np.flatnonzero(v[:, 2] < z_low)
+    drop = np.zeros(len(v), bool)
+    if not len(low):
+        return drop
+    pairs = cKDTree(v[low]).query_pairs(link, output_type="ndarray")
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])),
+                       shape=(len(low), len(low)))
+    _, group = connected_components(graph, directed=False)
+    high = np.flatnonzero(v[:, 2] >= z_low)
+    near_high = np.zeros(len(low), bool)
+    if len(high):
+        near_high = cKDTree(v[high]).query_ball_point(v[low], radius,
+                                                      return_length=True) > 0
+    size = np.bincount(group)
+    anchored = np.bincount(group, weights=near_high) > 0
+    drop[low] = (size[group] < max_points) & ~anchored[group]
+    return drop
 
 
 def surface_seeds(obs: ObservedCloud, n: int, shift_radius: float, start: int = 0):

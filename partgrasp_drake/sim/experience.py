@@ -2,7 +2,8 @@
 one row each, for a grasp-success model to learn from.
 
 Per snapshot (an object placed and yawed at random, a random camera, pad friction drawn in
-``PAD_FRICTION``), the camera's cloud is planned on by every generator -- the part
+``PAD_FRICTION``, and, with ``depth_noise_max`` or ``dropout_max``, the camera's depth
+noise and dropout drawn per object up to those), the camera's cloud is planned on by every generator -- the part
 matcher and the geometric ones, none gated by another -- and filtered and refined as the
 planner does; of the grasps that pass, the ``candidates`` best-ranked distinct ones (taken
 in turn from each generator, so that every generator is tried) are each executed from the
@@ -118,16 +119,20 @@ def snapshot_rows(task) -> list[dict]:
     from ..systems.scene_config import camera_poses
     from ..world.transforms import invert
 
-    obj, index, snapshot, seed, k, dictionary_path = task
+    obj, index, snapshot, seed, k, dictionary_path, noise_max, dropout_max = task
     s = trial_seed(seed, obj.name, snapshot)
     mu = float(np.random.default_rng([s, 7]).uniform(*PAD_FRICTION))
-    config = trial_scene(obj, s, Protocol(camera="random", pad_friction=mu))
+    # Noise per object, not per snapshot: its snapshots share one trial world.
+    sigma, dropout = snapshot_noise(seed, obj.name, noise_max, dropout_max)
+    config = trial_scene(obj, s, Protocol(camera="random", pad_friction=mu,
+                                          depth_noise=sigma, dropout=dropout))
     world, planner = _prepared(config, dictionary_path)
     look = world.run(config)  # no grasp: the camera's snapshot of the resting object
     cams = camera_poses(config)
     state = planner.run(look.snapshot_cloud, cams)
     base = {"object": obj.name, "group": obj.group, "object_index": index,
-            "snapshot": snapshot, "seed": s, "pad_friction": mu,
+            "snapshot": snapshot, "seed": s, "pad_friction": mu, "depth_noise": sigma,
+            "dropout": dropout,
             "camera_eye": [float(v) for v in cams[0].translation()]}
     if state.done or not state.results or not state.results[0].accepted:
         return [dict(base, candidate=-1, plan_status=state.status.code)]
@@ -147,6 +152,16 @@ def snapshot_rows(task) -> list[dict]:
             pushed_before_close=bool(res.pushed_before_close),
             push_distance=float(res.push_distance)))
     return rows
+
+
+def snapshot_noise(seed: int, object_name: str, noise_max: float, dropout_max: float):
+    """``(sigma, dropout)`` of an object's snapshots: drawn uniformly in ``[0, noise_max]``
+    and ``[0, dropout_max]`` from the seed and the object's name (both 0 when the maxima
+    are)."""
+    if noise_max <= 0 and dropout_max <= 0:
+        return 0.0, 0.0
+    u = np.random.default_rng([trial_seed(seed, object_name, 0), 8]).uniform(size=2)
+    return float(u[0] * noise_max), float(u[1] * dropout_max)
 
 
 def _part_name(index: int, snapshot: int) -> str:
@@ -192,6 +207,7 @@ def _open(folder: Path, run: dict, resume: bool) -> set:
 def collect_experience(objects_path, snapshots_per_object: int, candidates: int, output,
                        seed: int = 0, workers: int = 1, scheduler: str | None = None,
                        resume: bool = False, dictionary_path=None,
+                       depth_noise_max: float = 0.0, dropout_max: float = 0.0,
                        show_progress: bool = True) -> dict:
     """Runs the collection (see the module doc); returns counts of what was written."""
     from ..learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
@@ -201,6 +217,10 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
                     ("--candidates", candidates), ("--workers", workers)):
         if v < 1:
             raise ConfigError(f"{flag}: expected >= 1, got {v}")
+    if not 0 <= depth_noise_max <= 0.02:
+        raise ConfigError(f"--depth-noise-max: expected in [0, 0.02] m, got {depth_noise_max}")
+    if not 0 <= dropout_max < 1:
+        raise ConfigError(f"--dropout-max: expected in [0, 1), got {dropout_max}")
     objects = load_objects_file(objects_path)
     dictionary_path = str(dictionary_path or DEFAULT_DICTIONARY)
     PartDictionary.load(dictionary_path)  # fail now, with a clear message
@@ -212,9 +232,11 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
            "models_sha256": models_sha256(objects),
            "dictionary_sha256": file_sha256(dictionary_path),
            "criteria": asdict(TrialCriteria()), **config_digests("part", preset="rules")}
+    if depth_noise_max > 0 or dropout_max > 0:  # absent otherwise: older folders resume
+        run.update(depth_noise_max=depth_noise_max, dropout_max=dropout_max)
     folder = Path(output)
     done = _open(folder, run, resume)
-    todo = [(o, i, n, seed, candidates, dictionary_path)
+    todo = [(o, i, n, seed, candidates, dictionary_path, depth_noise_max, dropout_max)
             for i, o in enumerate(objects) for n in range(snapshots_per_object)
             if _part_name(i, n) not in done]
     total = len(objects) * snapshots_per_object
