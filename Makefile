@@ -79,16 +79,17 @@ validation-test: install
 	$(BIN)/python docs/make_validation.py --test
 
 # Grasps of every generator executed on the train split, one Parquet row each
-# (docs/formats.md#experience): the training library's objects (2 snapshots) and 600
-# generated ones of the first five families (make-objects, train split; 6 snapshots over
-# seeds 1 and 2) and 240 of the broad `chunk` hulls (3 snapshots), 6 grasps a snapshot:
-# about 26 000 rows, about 4 h on 2 processes. Resumable: run it again to
-# continue where it stopped (a folder made with other parameters is refused, not mixed).
-# The shipped ranker was fitted to folders made by earlier builds of the same command
-# (out/experience/library, train, train600, and the *-point folders, collected before the
-# table became hydroelastic: their objects stand on feet, whose resting contact that barely
-# changes; their _manifest.json say how) and to what this one collected: `make ranker`
-# fits every folder in out/experience/.
+# (docs/formats.md#experience). Resumable: run it again to continue where it stopped (a
+# folder made with other parameters is refused, not mixed). The shipped ranker was fitted
+# to every folder in out/experience/: those made by earlier builds of the same command
+# (library, train, train600, the *-point folders collected before the table became
+# hydroelastic, and train600-s1, stopped at 1 535 of 2 400 snapshots before the planner
+# dropped the table's noisy returns; their _manifest.json say how) cannot be resumed by
+# this build, whose planner configuration hashes differently, and this target collects
+# into folders of its own: 240 `chunk` hulls seen by a noisy camera (depth noise up to
+# 3 mm and dropout up to 10 %, per object; 2 snapshots), the training library's objects
+# (2 snapshots) and the 600 generated objects (2 snapshots), 6 grasps a snapshot: about
+# 17 000 rows, about 2.5 h on 2 processes.
 EXPERIENCE_FLAGS ?= --candidates 6 --workers 2
 TRAIN600 := out/objects/train600/objects.yaml
 # The families the 600 objects and the generated validation split were drawn from (`chunk`
@@ -105,10 +106,9 @@ $(CHUNKS): | install
 	$(BIN)/partgrasp make-objects --count 240 --seed 1 --split train --families chunk \
 		-o out/objects/train-chunk
 experience: out/experience/library_objects.yaml $(TRAIN600) $(CHUNKS)
-	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 1 \
-		-o out/experience/train600-s1 --snapshots-per-object 4 $(EXPERIENCE_FLAGS) --resume
-	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 1 \
-		-o out/experience/chunk-s1 --snapshots-per-object 3 $(EXPERIENCE_FLAGS) --resume
+	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 3 \
+		-o out/experience/chunk-s3-noise --snapshots-per-object 2 --depth-noise-max 0.003 \
+		--dropout-max 0.1 $(EXPERIENCE_FLAGS) --resume
 	$(BIN)/partgrasp collect-experience --objects out/experience/library_objects.yaml \
 		--seed 1 -o out/experience/library-s1 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) \
 		--resume
@@ -117,7 +117,8 @@ experience: out/experience/library_objects.yaml $(TRAIN600) $(CHUNKS)
 
 # The same on the validation objects (never fitted to: where the model and its settings are
 # chosen, and its calibration is shown): the generated validation split and the shared
-# irregular objects, 1 snapshot each; about 10 min.
+# irregular objects, 1 snapshot each; about 10 min. (Folders an earlier build made there are
+# refused, not mixed: move them aside to collect again.)
 VALIDATION_OBJECTS := ../shared/validation/irregular/objects.yaml
 experience-validation: install
 	$(BIN)/partgrasp make-objects --count 60 --seed 0 --split validation \

@@ -1,5 +1,5 @@
 """Returns of the table that a noisy depth camera leaves just above the table margin are
-not the object (``observation.table_noise``, ``ObservationConfig.low_band``), while an
+not the object (``background.table_noise``, ``ObservationConfig.low_band``), while an
 object's own low points (its bottom edge, a flat object) stay."""
 
 import numpy as np
