@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience experience-validation ranker ranker-report validation-test clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience experience-noise experience-validation ranker ranker-report validation-test clean
 
 install: $(STAMP)
 
@@ -86,10 +86,9 @@ validation-test: install
 # hydroelastic, and train600-s1, stopped at 1 535 of 2 400 snapshots before the planner
 # dropped the table's noisy returns; their _manifest.json say how) cannot be resumed by
 # this build, whose planner configuration hashes differently, and this target collects
-# into folders of its own: 240 `chunk` hulls seen by a noisy camera (depth noise up to
-# 3 mm and dropout up to 10 %, per object; 2 snapshots), the training library's objects
-# (2 snapshots) and the 600 generated objects (2 snapshots), 6 grasps a snapshot: about
-# 17 000 rows, about 2.5 h on 2 processes.
+# into folders of its own: the training library's objects (2 snapshots) and the 600
+# generated objects (2 snapshots), 6 grasps a snapshot: about 14 000 rows, about 2 h on 2
+# processes.
 EXPERIENCE_FLAGS ?= --candidates 6 --workers 2
 TRAIN600 := out/objects/train600/objects.yaml
 # The families the 600 objects and the generated validation split were drawn from (`chunk`
@@ -106,14 +105,21 @@ $(CHUNKS): | install
 	$(BIN)/partgrasp make-objects --count 240 --seed 1 --split train --families chunk \
 		-o out/objects/train-chunk
 experience: out/experience/library_objects.yaml $(TRAIN600) $(CHUNKS)
-	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 3 \
-		-o out/experience/chunk-s3-noise --snapshots-per-object 2 --depth-noise-max 0.003 \
-		--dropout-max 0.1 $(EXPERIENCE_FLAGS) --resume
 	$(BIN)/partgrasp collect-experience --objects out/experience/library_objects.yaml \
 		--seed 1 -o out/experience/library-s1 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) \
 		--resume
 	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 2 \
 		-o out/experience/train600-s2 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) --resume
+
+# The chunk hulls seen by a noisy camera (depth noise up to 3 mm, dropout up to 10 %, drawn
+# per object; 2 snapshots, 2 867 rows, 25 min), kept apart from out/experience/: a ranker
+# fitted with them held 9 more of the noisy validation trials and 4 fewer of the clean ones
+# (docs/results.md#depth-noise---depth-noise-0002---dropout-005), so `make ranker` does not
+# fit them.
+experience-noise: $(CHUNKS)
+	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 3 \
+		-o out/experience-noise/chunk-s3-noise --snapshots-per-object 2 \
+		--depth-noise-max 0.003 --dropout-max 0.1 $(EXPERIENCE_FLAGS) --resume
 
 # The same on the validation objects (never fitted to: where the model and its settings are
 # chosen, and its calibration is shown): the generated validation split and the shared
