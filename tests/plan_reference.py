@@ -273,14 +273,10 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
     if len(p) < config.min_points:
         return None, counts
     v = voxel_downsample(p, config.voxel_size)
-    if config.outlier_min_points > 1 and len(v):
-        n_near = cKDTree(v).query_ball_point(v, config.outlier_radius, return_length=True)
-        keep = n_near >= config.outlier_min_points
-        counts["outliers"] = int((~keep).sum())
-        v = v[keep]
     if config.table_noise_points > 0 and table_z is not None and len(v):
-        # Table noise (added after d6ef519): small groups of low points, none near a
-        # higher point; the groups grown one link at a time.
+        # Table noise (added after d6ef519, before the outlier test): small groups of low
+        # points, none near a higher point, and groups hugging the cut; the groups grown
+        # one link at a time.
         z_low = table_z + config.table_margin + config.low_band
         low = [i for i in range(len(v)) if v[i, 2] < z_low]
         high = v[v[:, 2] >= z_low]
@@ -300,10 +296,18 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
             members = [i for i in low if group[i] == g]
             anchored = any(len(high) and np.min(np.linalg.norm(high - v[i], axis=1))
                            <= config.low_radius for i in members)
-            if len(members) < config.table_noise_points and not anchored:
+            hugs = config.table_layer_hug > 0 and len(members) >= config.table_noise_points \
+                and np.median(v[members, 2]) < table_z + config.table_margin \
+                + config.table_layer_hug
+            if (len(members) < config.table_noise_points and not anchored) or hugs:
                 drop[members] = True
         counts["table_noise"] = int(drop.sum())
         v = v[~drop]
+    if config.outlier_min_points > 1 and len(v):
+        n_near = cKDTree(v).query_ball_point(v, config.outlier_radius, return_length=True)
+        keep = n_near >= config.outlier_min_points
+        counts["outliers"] = int((~keep).sum())
+        v = v[keep]
     if config.max_plane_extent > 0 and len(v) >= config.min_points:
         v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:

@@ -42,6 +42,20 @@ def test_table_returns_go_and_the_objects_low_points_stay():
     assert table_noise(v, 0.012, 0.012, 0.015, n_slab + 1)[n_box:n_box + n_slab].all()
 
 
+def test_a_noisier_cameras_layer_of_table_returns_goes_however_large():
+    box, slab, stray = _scene(np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    layer = _grid((-0.25, -0.25, 0.0), (0.25, -0.06, 0.0), 0.005)  # beside the box, joined
+    layer[:, 2] = 0.006 + np.abs(rng.normal(0, 0.001, len(layer)))  # hugging the 6 mm cut
+    v = np.vstack([box, slab, layer])
+    n_box, n_slab = len(box), len(slab)
+    drop = table_noise(v, 0.012, 0.012, 0.015, 30, 0.006, 0.002)
+    assert drop[n_box + n_slab:].all() and not drop[n_box:n_box + n_slab].any()
+    assert not drop[:n_box][box[:, 2] >= 0.012].any()  # the box above the band stays
+    # Without the layer test it stays: it is large and touches the box.
+    assert not table_noise(v, 0.012, 0.012, 0.015, 30)[n_box + n_slab:].any()
+
+
 @pytest.mark.parametrize("seed", [0, 1])
 def test_observe_drops_table_returns_as_the_reference_does(seed):
     box, slab, stray = _scene(np.random.default_rng(seed))

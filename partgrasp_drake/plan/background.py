@@ -45,11 +45,13 @@ def remove_large_planes(p, config, n_hypotheses: int = 256, seed: int = 0):
     return p, dropped
 
 
-def table_noise(v, z_low: float, link: float, radius: float, max_points: int) -> np.ndarray:
+def table_noise(v, z_low: float, link: float, radius: float, max_points: int,
+                z_cut: float | None = None, hug: float = 0.0) -> np.ndarray:
     """Which points of ``v`` (N, 3) are returns of the table (see
     ``ObservationConfig.low_band``): those below ``z_low`` in a group (linked within
     ``link``) of fewer than ``max_points`` none of which has a point at or above ``z_low``
-    within ``radius``."""
+    within ``radius``; and, with ``z_cut`` and ``hug`` > 0, those of any group whose median
+    height is below ``z_cut + hug`` (the layer of a noisier camera's table returns)."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -68,7 +70,14 @@ def table_noise(v, z_low: float, link: float, radius: float, max_points: int) ->
                                                       return_length=True) > 0
     size = np.bincount(group)
     anchored = np.bincount(group, weights=near_high) > 0
-    drop[low] = (size[group] < max_points) & ~anchored[group]
+    out = (size[group] < max_points) & ~anchored[group]
+    if z_cut is not None and hug > 0:
+        z = v[low, 2]
+        for g in np.flatnonzero(size >= max_points):
+            members = group == g
+            if np.median(z[members]) < z_cut + hug:
+                out |= members
+    drop[low] = out
     return drop
 
 

@@ -52,6 +52,12 @@ class ObservationConfig:
     low_band: float = 0.006
     low_radius: float = 0.015
     table_noise_points: int = 30
+    #: ... and a larger low group whose median height is within this of the margin is the
+    #: table's layer of returns of a noisier camera (at 3 mm noise the margin is 2 sigma:
+    #: hundreds of returns hug it), however large: an object's low points stand higher
+    #: (the bottom of a wall spreads over the band, a 1 cm slab's top is 4 mm above the
+    #: margin). 0: off.
+    table_layer_hug: float = 0.002
     #: Background removal: a plane holding points spread wider than this in both of its
     #: directions (a wall, a floor, a shelf board: no gripper takes it) is not the
     #: object; its points within ``plane_tolerance`` are dropped (up to ``max_planes``
@@ -72,7 +78,8 @@ class ObservationConfig:
         for name in ("voxel_size", "occlusion_bin_rad"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{where}.{name}: expected > 0, got {getattr(self, name)}")
-        for name in ("table_margin", "occlusion_margin", "low_band", "low_radius"):
+        for name in ("table_margin", "occlusion_margin", "low_band", "low_radius",
+                     "table_layer_hug"):
             if not getattr(self, name) >= 0:
                 raise ValueError(f"{where}.{name}: expected >= 0, got {getattr(self, name)}")
         if not (isinstance(self.table_noise_points, int) and self.table_noise_points >= 0):
@@ -315,16 +322,18 @@ def observe(p_WQ, config: ObservationConfig | None = None, *, table_z=None, work
     counts["input"] = int(np.asarray(p_WQ).size // 3)
     if n_object < config.min_points:
         return None, counts
+    # The table's returns first: a stray point they alone kept company goes with them.
+    if config.table_noise_points > 0 and table_z is not None and len(v):
+        cut = float(table_z) + config.table_margin
+        drop = table_noise(v, cut + config.low_band, config.outlier_radius, config.low_radius,
+                           config.table_noise_points, cut, config.table_layer_hug)
+        counts["table_noise"] = int(drop.sum())
+        v = v[~drop]
     if config.outlier_min_points > 1 and len(v):
         n_near = K.count_within(v, float(config.outlier_radius))
         keep = n_near >= config.outlier_min_points
         counts["outliers"] = int((~keep).sum())
         v = v[keep]
-    if config.table_noise_points > 0 and table_z is not None and len(v):
-        drop = table_noise(v, float(table_z) + config.table_margin + config.low_band,
-                           config.outlier_radius, config.low_radius, config.table_noise_points)
-        counts["table_noise"] = int(drop.sum())
-        v = v[~drop]
     if config.max_plane_extent > 0 and len(v) >= config.min_points:
         v, counts["background"] = remove_large_planes(v, config)
     if len(v) < config.min_points:
