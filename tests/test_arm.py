@@ -98,17 +98,23 @@ def test_home_pose_has_no_contact_in_the_scene():
     assert touching == []
 
 
+def _free_poses(k, rng, scale: float, tries: int):
+    """(q, X_WG) of random configurations within ``scale`` of the joint limits, G at least
+    5 cm up and the links at least 2 cm apart: poses the IK must solve back."""
+    for _ in range(tries):
+        q = rng.uniform(k.lower * scale, k.upper * scale)
+        X = k.fk(q)
+        if X[2, 3] >= 0.05 and k.min_distance(q) >= 0.02:
+            yield q, X
+
+
 def test_ik_agrees_with_forward_kinematics(kinematics):
     """Poses made by forward kinematics of random collision-free configurations are solved
     back to within 1 mm and 1 degree."""
     rng = np.random.default_rng(1)
     k = kinematics
     solved = 0
-    for _ in range(40):
-        q = rng.uniform(k.lower * 0.8, k.upper * 0.8)
-        X = k.fk(q)
-        if X[2, 3] < 0.05 or k.min_distance(q) < 0.02:
-            continue
+    for q, X in _free_poses(k, rng, 0.8, 40):
         q_ik = k.solve(X, [k.home, q + rng.normal(scale=0.3, size=7)])
         if q_ik is None:
             continue
@@ -123,22 +129,18 @@ def test_ik_agrees_with_forward_kinematics(kinematics):
     assert solved >= 8
 
 
-def test_the_executed_motion_is_solved_to_the_arms_tight_tolerances():
+def test_the_executed_motion_is_solved_to_the_arms_tight_tolerances(kinematics):
     """The sequencer's kinematics (``exact``) tighten a solution from the reach check's
     0.5 mm / 0.5 degrees to ``ArmConfig``'s 0.1 mm / 0.05 degrees."""
     from partgrasp_drake.systems.arm import arm_kinematics_for
     from partgrasp_drake.systems.scene_config import SceneConfig
 
     config = SceneConfig(robot="arm")
-    loose, exact = arm_kinematics_for(config), arm_kinematics_for(config, exact=True)
+    loose, exact = kinematics, arm_kinematics_for(config, exact=True)
     rng = np.random.default_rng(3)
     worst = {"loose": 0.0, "exact": 0.0}
     solved = 0
-    for _ in range(30):
-        q = rng.uniform(exact.lower * 0.7, exact.upper * 0.7)
-        X = exact.fk(q)
-        if X[2, 3] < 0.05 or exact.min_distance(q) < 0.02:
-            continue
+    for q, X in _free_poses(exact, rng, 0.7, 30):
         got = {name: k.solve(X, [k.home]) for name, k in (("loose", loose), ("exact", exact))}
         if any(v is None for v in got.values()):
             continue

@@ -187,7 +187,8 @@ class ArmKinematics:
         where no pose solution exists it fails fast); a solution whose pairs keep
         ``min_distance`` apart is returned as it is, one that does not seeds the problem
         with the ``MinimumDistanceLowerBoundConstraint`` added. ``collision=False``: the
-        pose and limits only."""
+        pose and limits only. With ``exact``, the solution then seeds the same problem at
+        those tolerances (kept when that fails)."""
         ref = self.home if q_ref is None else np.asarray(q_ref, float)
         q = self._solve(X_WG, seeds, ref, max_step, collision, None)
         if q is None or self.exact is None:

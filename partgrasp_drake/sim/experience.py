@@ -3,9 +3,9 @@ one row each, for a grasp-success model to learn from.
 
 Per snapshot (an object placed and yawed at random, a random camera, pad friction drawn in
 ``PAD_FRICTION``, and, with ``depth_noise_max`` or ``dropout_max``, the camera's depth
-noise and dropout drawn per object up to those), the camera's cloud is planned on by every generator -- the part
-matcher and the geometric ones, none gated by another -- and filtered and refined as the
-planner does; of the grasps that pass, the ``candidates`` best-ranked distinct ones (taken
+noise and dropout drawn per object up to those), the camera's cloud is planned on by
+every generator -- the part matcher and the geometric ones, none gated by another -- and
+filtered and refined as the planner does; of the grasps that pass, the ``candidates`` best-ranked distinct ones (taken
 in turn from each generator, so that every generator is tried) are each executed from the
 same initial state. A row holds the snapshot, the grasp, its features
 (``plan.grasp_features``) and the outcome (``success``, ``failure_reason``, lift, slip,
