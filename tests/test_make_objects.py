@@ -23,7 +23,8 @@ from partgrasp_drake.world.objects import load_object
 from partgrasp_drake.world.transforms import make_pose
 
 EPS = 2e-6  # m: vertices are rounded to micrometres
-PER_FAMILY = {"hull": 40, "slab": 12, "bar": 12, "handled": 16, "lidded": 12, "chunk": 16}
+PER_FAMILY = {"hull": 40, "slab": 12, "bar": 12, "handled": 16, "lidded": 12, "chunk": 16,
+              "upright": 24}
 
 
 @pytest.fixture(scope="module")
@@ -264,6 +265,20 @@ def test_families_stay_within_their_stated_sizes(objects):
         assert p["body_size"][2] <= 0.6 * min(p["body_size"][:2]) + EPS
         assert _in(p["knob_size"][0], 0.015, 0.04) and _in(p["knob_size"][1], 0.01, 0.03)
         assert p["knob_size"][0] <= 0.5 * min(p["body_size"][:2]) + EPS
+    tops = set()
+    for o in objects["upright"]:  # standing on its base: the design frame's z up at rest
+        p, (w, d, H) = o.params, o.params["body_size"]
+        tops.add(p["top"])
+        assert _in(w, 0.045, 0.10) and _in(d, 0.6 * w, w) and _in(H, 0.12, 0.28)
+        assert H <= 4 * min(w, d) + EPS
+        assert np.allclose(rpy_matrix(o.rest_rpy_deg)[:, 2], [0, 0, 1], atol=1e-9)
+        extra = {"plain": 0.0, "neck": p.get("shoulder", 0) + p.get("neck_length", 0),
+                 "flare": p.get("flare_height", 0)}[p["top"]]
+        assert o.size[2] == pytest.approx(H + extra, abs=1e-5)
+        if p["top"] == "flare":
+            assert max(o.size[:2]) >= min(w, d) * 1.15 - EPS and p["flare_diameter"] <= 0.14
+    assert tops == {"plain", "neck", "flare"}
+    assert any(o.params["handle"] for o in objects["upright"])
 
 
 def _check_rest(model, rest_rpy_deg):

@@ -26,6 +26,13 @@ in metres, uniform draws unless stated:
 - ``lidded``: a low box or cylinder body (4.5-14 cm across, 2-6 cm high, at most 60 %
   of its width) with a knob on its lid (1.5-4 cm across but at most half the body's width,
   1-3 cm high, within 10 % of the body's size of the lid's centre): two convex parts.
+- ``upright``: a tall body standing on its base, as bottles, thermoses, vases and lamps
+  stand: a cylinder (3 in 5) or box 4.5-10 cm across (a box's depth 60-100 % of its
+  width), 12-28 cm high but at most 4 times its narrowest width; its top ``plain``,
+  ``neck`` (a shoulder 1-4 cm high narrowing to a neck of 35-70 % of the body's width, at
+  least 1.5 cm, 2-8 cm long) or ``flare`` (widening to 115-160 % of it, at most 14 cm,
+  over 2-6 cm); 3 in 10 with a loop handle on the side (as ``handled``'s). It rests on
+  its base (``standing_face``) when that is steady, as every draw so far is.
 
 Every object: mass log-uniform in 0.05-1.5 kg, spread uniformly over the union of its
 parts (overlaps counted once); its frame O at the centre of mass, axes those of D; its
@@ -44,9 +51,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .object_meshes import (bar_points, box_points, central_inertia, cylinder_points,
-                            feet_centres, flat_radius, hull_mesh, moments, random_rotation,
-                            rest_face, rest_rotation, rpy_deg, union_moments)
+from .object_meshes import (MIN_TIP_DEG, bar_points, box_points, central_inertia,
+                            cylinder_points, feet_centres, flat_radius, hull_mesh, moments,
+                            random_rotation, rest_face, rest_rotation, rpy_deg,
+                            support_faces, tip_angle_deg, union_moments)
 
 MASS_RANGE = (0.05, 1.5)    # kg, log-uniform
 SINK = 0.002                # m: how deep a handle's end goes into the body
@@ -305,11 +313,65 @@ def lidded(rng):
         f"low {body} body {dims} cm with a {kw * 100:.1f} cm lid knob"
 
 
+def _ring(r, z, n):
+    """``n`` points on a circle of radius ``r`` at height ``z`` (one facing +x, as
+    ``cylinder_points``)."""
+    th = math.pi / n + 2 * math.pi * np.arange(n) / n
+    return np.column_stack([r * np.cos(th), r * np.sin(th), np.full(n, z)])
+
+
+TOPS = ("plain", "neck", "flare")
+
+
+def upright(rng):
+    round_ = bool(rng.random() < 0.6)
+    w = _u(rng, 0.045, 0.10)
+    d = w if round_ else _u(rng, 0.6, 1.0) * w
+    H = _u(rng, 0.12, min(0.28, 4.0 * min(w, d)))
+    body = (cylinder_points(w / 2, H, (0, 0, H / 2)) if round_
+            else box_points((w, d, H), (0, 0, H / 2)))
+    r = min(w, d) / 2   # the top's circle: inside a box's top, on a cylinder's corners
+    pieces, top = [body], TOPS[int(rng.choice(3, p=[0.35, 0.4, 0.25]))]
+    n = 16
+    params = {"body": "cylinder" if round_ else "box", "body_size": [w, d, H], "top": top}
+    if top == "neck":   # a shoulder narrowing to a neck: a bottle, a thermos
+        nr = max(0.0075, _u(rng, 0.35, 0.7) * r)
+        sh, nl = _u(rng, 0.01, 0.04), _u(rng, 0.02, 0.08)
+        pieces.append(np.vstack([_ring(r, H - SINK, n), _ring(nr, H + sh, n)]))
+        pieces.append(cylinder_points(nr, nl + SINK, (0, 0, H + sh + (nl - SINK) / 2), n=n))
+        params.update(neck_diameter=2 * nr, shoulder=sh, neck_length=nl)
+    elif top == "flare":  # a wider rim or shade: a vase, a lamp
+        fr, fh = min(0.07, _u(rng, 1.15, 1.6) * r), _u(rng, 0.02, 0.06)
+        pieces.append(np.vstack([_ring(r, H - SINK, n), _ring(fr, H + fh, n)]))
+        params.update(flare_diameter=2 * fr, flare_height=fh)
+    handle = bool(rng.random() < 0.3)
+    params["handle"] = handle
+    if handle:   # a loop on its side: a pitcher, a jug
+        x_s = flat_radius(w / 2) if round_ else w / 2
+        loop, hp = _loop(rng, x_s, H)
+        pieces += loop
+        params.update({f"handle_{k}": v for k, v in hp.items()})
+    params["stands"] = True
+    dims = " x ".join(f"{s * 100:.1f}" for s in params["body_size"])
+    extra = {"plain": "", "neck": ", a neck", "flare": ", a flared top"}[top]
+    return pieces, params, (f"upright {params['body']} {dims} cm{extra}"
+                            f"{' and a loop handle' if handle else ''}")
+
+
 FAMILIES = {"hull": hull, "slab": slab, "bar": bar, "handled": handled, "lidded": lidded,
-            "chunk": chunk}
+            "chunk": chunk, "upright": upright}
 
 
 # --- finishing -------------------------------------------------------------------------------
+
+def standing_face(points, com) -> dict | None:
+    """The face under the design frame's base (outward normal -z of D) when it is steady
+    (tips over only when tilted ``MIN_TIP_DEG`` or more), else None: an ``upright`` object
+    stands on its base, where ``rest_face`` would lay a tall one on its side."""
+    base = min(support_faces(points, com), key=lambda f: f["normal"][2])
+    return base if base["normal"][2] < -1 + 1e-6 and tip_angle_deg(base) >= MIN_TIP_DEG \
+        else None
+
 
 def make_object(family: str, rng: np.random.Generator) -> GeneratedObject:
     """One object of ``family`` drawn with ``rng`` (see the module doc)."""
@@ -324,7 +386,8 @@ def make_object(family: str, rng: np.random.Generator) -> GeneratedObject:
     com, inertia = central_inertia(vol, m1, m2, mass)
     inertia[np.abs(inertia) < 1e-9 * np.trace(inertia)] = 0.0   # rounding noise
     allv = np.vstack([v for v, _ in parts])
-    face = rest_face(allv, com)
+    face = (standing_face(allv, com) if params.get("stands") else None) \
+        or rest_face(allv, com)
     R = rest_rotation(allv, face)
     rpy = tuple(round(float(a), 6) + 0.0 for a in rpy_deg(R))
     size = np.ptp(allv @ R.T, axis=0)
