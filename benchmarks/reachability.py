@@ -101,7 +101,8 @@ def main() -> int:
                  "median_ms_unreachable": float(np.median(miss_ms)) if miss_ms else None})
     keeps = sorted({1, 5, 10, args.candidates})
     for keep in keeps:
-        rc = replace(reachability_for(scene), keep=keep, max_checks=max(keep, 20))
+        rc0 = reachability_for(scene)
+        rc = replace(rc0, keep=keep, max_checks=max(keep, rc0.max_checks))
         config = replace(base, reachability=rc)
         # The stage shares one prepared arm across the rows (as a planner would).
         planner = GraspPlanner(dictionary, config,

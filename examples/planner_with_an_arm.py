@@ -3,7 +3,7 @@
 
     camera on a stand -> DepthImageToPointCloud -> PartGraspPlanner (reachability on)
         --X_WG, grasp_width, status--> ArmGraspSequencer --arm_desired_state--> arm (PD)
-                                                         --wsg_position--> WSG controller
+    the camera's cloud --point_cloud--^                  --wsg_position--> WSG controller
 
 The diagram is built here, piece by piece: a table, an object resting on it, our
 iiwa-14-style arm (``models/arm/``) bolted beside the table with our WSG-style gripper on
@@ -146,6 +146,8 @@ def main() -> int:
     ok = builder.AddSystem(GraspOkFromStatus(planner.GetOutputPort("status").Allocate()))
     builder.Connect(planner.GetOutputPort("status"), ok.get_input_port())
     builder.Connect(ok.get_output_port(), sequencer.GetInputPort("grasp_ok"))
+    # Its first move keeps the open hand clear of what the camera sees (optional input).
+    builder.Connect(to_cloud.point_cloud_output_port(), sequencer.GetInputPort("point_cloud"))
     builder.Connect(sequencer.GetOutputPort("arm_desired_state"),
                     plant.get_desired_state_input_port(arm))
     wsg = builder.AddSystem(SchunkWsgPositionController(time_step=0.002,

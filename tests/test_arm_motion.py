@@ -87,6 +87,25 @@ def test_robot_protocol_is_checked_and_gantry_digests_ignore_the_arm(monkeypatch
         != arm["scene_config_sha256"]
 
 
+def test_arm_runs_take_reachability_options_and_name_a_bad_one(tmp_path):
+    """``planner_options`` of an arm run reach its planner's reachability stage: a field
+    it lacks is refused by name before any trial runs (the gantry's config, which has
+    no reachability, used to refuse every such option)."""
+    from partgrasp_drake.errors import ConfigError
+    from partgrasp_drake.sim.evaluate import Protocol, config_digests, evaluate
+
+    objects = tmp_path / "objects.yaml"
+    objects.write_text("objects:\n  - {name: tumbler, model: "
+                       "package://partgrasp_drake/objects/novel/tumbler.sdf}\n")
+    with pytest.raises(ConfigError, match=r"^planner\.reachability\.bogus: no such field"):
+        evaluate(None, objects, 1, 0, "part", tmp_path / "r.jsonl",
+                 protocol=Protocol(robot="arm"), show_progress=False,
+                 planner_options={"reachability": {"bogus": 1}})
+    assert not (tmp_path / "r.jsonl").exists()
+    opts = {"reachability": {"max_checks": 5}}
+    assert config_digests("part", opts, robot="arm") != config_digests("part", robot="arm")
+
+
 def test_arm_verdict_names_unreachable_and_arm_collisions():
     from types import SimpleNamespace
 
@@ -114,3 +133,47 @@ def test_arm_verdict_names_unreachable_and_arm_collisions():
     assert {"unreachable", "arm_collision"} <= set(FAILURE_REASONS)
     gantry = SimpleNamespace(arm_log=None)
     assert _arm_verdict(failed, gantry, None, None) is failed
+
+
+def _side_grasp():
+    """A low side grasp whose column above the pre-grasp is out of the arm's reach higher
+    up, so that the descent starts low (the closing line level, the hand coming from the
+    base's side; as on the generated upright validation objects)."""
+    z = np.array([-0.67, 0.74, 0.0])
+    z /= np.linalg.norm(z)
+    y = np.array([0.0, 0.0, 1.0])
+    return make_pose([-0.03, -0.034, 0.082], R=np.column_stack([np.cross(y, z), y, z]))
+
+
+def test_first_move_goes_around_points_that_the_straight_move_sweeps(kinematics):
+    from partgrasp_drake.systems.arm_motion import (first_move, path_clear,
+                                                   plan_arm_motion)
+    from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
+
+    k, cfg, w = kinematics, SequencerConfig(), 0.11
+    m = plan_arm_motion(k, _side_grasp(), 0.1, cfg)
+    assert not m.aborted
+    first = np.asarray(m.segments[0].path)
+    assert len(first) == 2   # no obstacles given: straight in joint space
+    home, above = first
+    assert k.fk(above)[2, 3] < cfg.safe_height   # the descent starts low
+    # Points where the straight move's open fingers pass, 80 % of the way there.
+    from partgrasp_drake.systems.arm_motion import ArmSegment
+
+    q_mid = ArmSegment(Phase.TO_SAFE_HEIGHT, 0.0, 1.0, first, 0.0).at(np.array([0.8]))[0][0]
+    X = k.fk(q_mid)
+    finger = DEFAULT_GRIPPER.finger_boxes(w)[0]
+    p_G = finger.center + np.random.default_rng(0).uniform(-1, 1, (30, 3)) * finger.half_extents
+    pts = X[:3, 3] + p_G @ X[:3, :3].T
+    assert not path_clear(k, first, pts, DEFAULT_GRIPPER, w)
+    assert path_clear(k, first, pts + [0.0, 0.0, 2.0], DEFAULT_GRIPPER, w)  # far away
+    path = first_move(k, home, above, cfg.safe_height, pts, DEFAULT_GRIPPER, w)
+    assert len(path) == 3 and path_clear(k, path, pts, DEFAULT_GRIPPER, w)
+    np.testing.assert_array_equal(path[0], home)
+    np.testing.assert_array_equal(path[-1], above)
+    # The motion planned with those points takes that way.
+    m2 = plan_arm_motion(k, _side_grasp(), 0.1, cfg, obstacles=pts)
+    np.testing.assert_allclose(np.asarray(m2.segments[0].path), path)
+    # Points nowhere near the move leave it straight.
+    far = first_move(k, home, above, cfg.safe_height, pts + [0.0, 0.0, 2.0], DEFAULT_GRIPPER, w)
+    assert len(far) == 2

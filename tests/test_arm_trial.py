@@ -79,3 +79,21 @@ def test_the_arm_example_closes_the_loop():
     assert r.returncode == 0, r.stdout + r.stderr
     assert r.stdout.startswith("planned") and "reachability" in r.stdout
     assert ": lifted" in r.stdout
+
+
+@pytest.mark.sim
+def test_the_arm_sequencer_sees_the_planners_snapshot():
+    """The arm's first move keeps clear of the points the planner was given: the scene
+    wires the camera snapshot into the sequencer's ``point_cloud`` input."""
+    from partgrasp_drake.systems.planner import PartGraspPlanner, planner_config_for
+    from partgrasp_drake.systems.scene import build_scene
+
+    scene = SceneConfig(robot="arm", object=ObjectConfig(model=BOTTLE))
+    built = build_scene(scene, grasp_source=PartGraspPlanner(None, planner_config_for(scene)))
+    context = built.diagram.CreateDefaultContext()
+    port = built.sequencer.GetInputPort("point_cloud")
+    assert port.HasValue(built.sequencer.GetMyContextFromRoot(context))
+    bare = build_scene(SceneConfig(robot="arm", cameras=[]), X_OG=np.eye(4))
+    ctx = bare.diagram.CreateDefaultContext()
+    assert not bare.sequencer.GetInputPort("point_cloud").HasValue(
+        bare.sequencer.GetMyContextFromRoot(ctx))

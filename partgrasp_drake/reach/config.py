@@ -77,9 +77,12 @@ class ReachabilityConfig:
     #: Stop after this many reachable grasps per target (the first is executed); the
     #: others are not checked and are dropped.
     keep: int = 1
-    #: Check at most this many filtered candidates per target (the filter is asked for
-    #: more when those it accepted are unreachable).
-    max_checks: int = 20
+    #: Check at most this many grasps per target, turns included (the filter is asked for
+    #: more when those it accepted are unreachable). A tall object seen from the far side
+    #: of the arm can have 20 unreachable grasps before one in reach (the generated
+    #: upright validation objects); checks stop at the first reachable grasp, so the
+    #: median plan checks one or two.
+    max_checks: int = 40
 
     def validate(self, where: str = "reachability") -> None:
         """Raises ``ValueError`` naming the field when a value is out of range."""

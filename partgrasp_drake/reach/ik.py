@@ -79,6 +79,8 @@ class ArmKinematics:
 
         config.validate()
         self.config, self.exact = config, exact
+        #: The table's top (m in W; None: no table), for those who check against points.
+        self.table_z = table_z
         builder = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
         parser = Parser(plant)

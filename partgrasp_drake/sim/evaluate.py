@@ -322,7 +322,12 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
         ranker_path = str(ranker_path)
     if planner_options:
         run["planner_options"] = planner_options
-        apply_options(base, planner_options).validate()  # a bad option fails now
+        # A bad option fails now, on the robot's own config (the arm's has a reachability).
+        from ..systems.planner import planner_config_for
+        from ..systems.scene_config import SceneConfig
+
+        apply_options(planner_config_for(SceneConfig(robot=protocol.robot), planner, preset),
+                      planner_options).validate()
     if ranker_path is None and base.ranks(planner):
         # The run's ranker file is a parameter: a results file is not resumed by another.
         from ..plan.ranker import DEFAULT_RANKER, load_ranker

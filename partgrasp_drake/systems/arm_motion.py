@@ -122,9 +122,12 @@ class ArmMotion:
 
 
 def plan_arm_motion(kinematics, X_WG, width: float, config: SequencerConfig, *,
-                    waypoint_spacing: float = 0.02, aborted: bool = False) -> ArmMotion:
+                    waypoint_spacing: float = 0.02, aborted: bool = False,
+                    obstacles=None, gripper=DEFAULT_GRIPPER) -> ArmMotion:
     """The arm's motion for grasp ``X_WG`` (4x4) with pre-grasp opening ``width`` (see the
-    module doc); ``config`` is the arm's sequencer config (``arm_sequencer_config``)."""
+    module doc); ``config`` is the arm's sequencer config (``arm_sequencer_config``).
+    ``obstacles`` (N, 3): observed points in W (above the table) that the first move must
+    keep the hand and the arm clear of (``first_move``); None: not checked."""
     X_WG = np.asarray(X_WG, float)
     home = np.asarray(kinematics.home, float)
     base = dict(config=config, home=home, X_WG=X_WG, X_WG_executed=X_WG, width=float(width))
@@ -171,8 +174,10 @@ def plan_arm_motion(kinematics, X_WG, width: float, config: SequencerConfig, *,
     if descent is None:
         log.info("arm: no pose above the pre-grasp in reach: going to the pre-grasp directly")
         above, descent = q_pre, np.array([q_pre])
-    w_open = float(np.clip(width + config.width_margin, 0.0, DEFAULT_GRIPPER.stroke))
-    legs = [(Phase.TO_SAFE_HEIGHT, np.array([home, above]), w_open),
+    w_open = float(np.clip(width + config.width_margin, 0.0, gripper.stroke))
+    first = first_move(kinematics, home, above, config.safe_height, obstacles, gripper,
+                       w_open)
+    legs = [(Phase.TO_SAFE_HEIGHT, first, w_open),
             (Phase.TO_PREGRASP, descent[::-1], w_open),
             (Phase.APPROACH, approach[::-1], w_open),
             (Phase.CLOSE, approach[:1], config.close_command),
@@ -184,6 +189,89 @@ def plan_arm_motion(kinematics, X_WG, width: float, config: SequencerConfig, *,
                      for ph, path, w in legs)
     return ArmMotion(**{**base, "config": config, "X_WG_executed": X_exec},
                      segments=segments)
+
+
+#: How close (m) the first move may bring the hand or an arm link to an observed point.
+FIRST_MOVE_CLEARANCE = 0.01
+#: Samples of a first move checked against the observed points.
+_FIRST_MOVE_SAMPLES = 40
+
+
+def first_move(kinematics, home, above, safe_height: float, obstacles, gripper,
+               width: float) -> np.ndarray:
+    """The waypoints of the move from ``home`` to ``above`` (joint positions: the start of
+    the descent to the pre-grasp). Straight in joint space when that keeps the open hand
+    (``gripper``'s boxes at ``width``) and the arm's links ``FIRST_MOVE_CLEARANCE`` clear
+    of ``obstacles``; else through the first of these poses of G from which the path is
+    clear: the descent's start raised to ``safe_height``, moved back from the grasp (-z
+    of G) by ``RETREATS``, or at ``safe_height`` above it with the hand turned
+    ``TURNED_VIAS`` of the way from home's orientation to the descent's. A
+    descent that starts below the object's top (a side grasp whose column above the
+    pre-grasp is out of reach higher up) otherwise swings the fingers through the object;
+    when none is clear, the straight move stands."""
+    home, above = np.asarray(home, float), np.asarray(above, float)
+    direct = np.array([home, above])
+    pts = None if obstacles is None else np.asarray(obstacles, float).reshape(-1, 3)
+    if pts is None or not len(pts) or path_clear(kinematics, direct, pts, gripper, width):
+        return direct
+    from scipy.spatial.transform import Rotation, Slerp
+
+    X_above, X_home = kinematics.fk(above), kinematics.fk(home)
+    vias = []
+    low = X_above[2, 3] < safe_height
+    if low:
+        vias.append(_moved(X_above, X_above[:3, :3], z=safe_height))
+    for d in RETREATS:
+        vias.append(_moved(X_above, X_above[:3, :3], back=d))
+    if low:  # the hand turned part of the way from home's orientation, high above
+        turn = Slerp([0.0, 1.0], Rotation.from_matrix([X_home[:3, :3], X_above[:3, :3]]))
+        for t in TURNED_VIAS:
+            vias.append(_moved(X_above, turn([t]).as_matrix()[0], z=safe_height))
+    for X in vias:
+        q = kinematics.solve(X, [above, home])
+        if q is None:
+            continue
+        path = np.array([home, q, above])
+        if path_clear(kinematics, path, pts, gripper, width):
+            return path
+    log.info("arm: no clear first move to above the pre-grasp found: moving straight")
+    return direct
+
+
+#: How far (m) back from the grasp a first move may end before going on to the descent.
+RETREATS = (0.10, 0.15)
+#: How far (0: home's, 1: the descent's) the hand has turned at a via at the safe height.
+TURNED_VIAS = (0.5, 0.75, 0.0)
+
+
+def _moved(X, R, z=None, back: float = 0.0) -> np.ndarray:
+    """A pose with orientation ``R`` at ``X``'s position moved ``back`` along -z of ``X``,
+    at height ``z`` (None: as it is)."""
+    out = np.eye(4)
+    out[:3, :3] = R
+    out[:3, 3] = X[:3, 3] - back * X[:3, 2]
+    if z is not None:
+        out[2, 3] = z
+    return out
+
+
+def path_clear(kinematics, path, points, gripper, width: float,
+               clearance: float = FIRST_MOVE_CLEARANCE) -> bool:
+    """Whether the spline through ``path`` (as ``ArmSegment`` runs it) keeps the hand
+    (``gripper``'s boxes at ``width``, posed by forward kinematics) and the arm's links
+    (``kinematics.hits_points``) ``clearance`` from ``points`` (N, 3, W) at every one of
+    ``_FIRST_MOVE_SAMPLES`` samples."""
+    q, _ = ArmSegment(Phase.TO_SAFE_HEIGHT, 0.0, 1.0, np.asarray(path, float), 0.0).at(
+        np.linspace(0.0, 1.0, _FIRST_MOVE_SAMPLES))
+    boxes = gripper.boxes(gripper.clip_width(width))
+    for qi in q:
+        X = kinematics.fk(qi)
+        p_G = (points - X[:3, 3]) @ X[:3, :3]
+        if any(b.contains(p_G, clearance).any() for b in boxes):
+            return False
+        if kinematics.hits_points(qi, points, clearance):
+            return False
+    return True
 
 
 def _line(kinematics, X_from, X_to, q_from, spacing: float):

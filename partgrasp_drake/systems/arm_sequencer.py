@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
+from pydrake.perception import PointCloud
 from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, LeafSystem
 
@@ -18,6 +19,8 @@ from .arm_motion import ArmMotion, arm_sequencer_config, plan_arm_motion
 log = logging.getLogger(__name__)
 
 _NEVER_AGAIN = 1e9
+#: Points this close above the table (m) are the table's, not obstacles of the first move.
+TABLE_MARGIN = 0.005
 
 
 class ArmGraspSequencer(LeafSystem):
@@ -31,6 +34,7 @@ class ArmGraspSequencer(LeafSystem):
         - X_WG
         - grasp_width
         - grasp_ok (optional)
+        - point_cloud (optional)
         output_ports:
         - arm_desired_state
         - wsg_position
@@ -41,6 +45,10 @@ class ArmGraspSequencer(LeafSystem):
     (``arm_motion.plan_arm_motion``, on ``kinematics``: an ``ArmKinematics`` of the
     arm in the scene). With ``grasp_ok`` below 0.5, an invalid grasp or one the arm
     cannot reach, the sequencer aborts: the arm stays home, the fingers open.
+    ``point_cloud`` (a Drake ``PointCloud`` in W, e.g. the planner's snapshot), read at
+    the latch too: its points more than ``TABLE_MARGIN`` above the table (the
+    kinematics' ``table_z``) are what the first move keeps the hand and arm clear of
+    (``arm_motion.first_move``); unconnected, the first move goes straight in joint space.
 
     ``arm_desired_state`` (size 2n: ``[q, v]`` of the arm's n joints) is for
     ``plant.get_desired_state_input_port(arm)``; ``wsg_position`` (size 1) for
@@ -70,6 +78,8 @@ class ArmGraspSequencer(LeafSystem):
         self._X_WG = self.DeclareAbstractInputPort("X_WG", AbstractValue.Make(RigidTransform()))
         self._width = self.DeclareVectorInputPort("grasp_width", 1)
         self._ok = self.DeclareVectorInputPort("grasp_ok", 1)
+        self._cloud = self.DeclareAbstractInputPort("point_cloud",
+                                                    AbstractValue.Make(PointCloud()))
         self._motion = self.DeclareAbstractState(AbstractValue.Make(_Table(
             _home_motion(kinematics, self._config), None, 0.0)))
         self.DeclarePeriodicUnrestrictedUpdateEvent(_NEVER_AGAIN, self._config.latch_time,
@@ -102,9 +112,19 @@ class ArmGraspSequencer(LeafSystem):
             log.warning("arm sequencer: invalid grasp: aborting")
             abort = True
         motion = plan_arm_motion(self._kinematics, X_WG, width, self._config,
-                                 waypoint_spacing=self._spacing, aborted=abort)
+                                 waypoint_spacing=self._spacing, aborted=abort,
+                                 obstacles=None if abort else self._obstacles(context))
         state.get_mutable_abstract_state(int(self._motion)).set_value(
             _Table(motion, self._step, context.get_time(), latched=True))
+
+    def _obstacles(self, context):
+        """The ``point_cloud`` input's finite points above the table (None unconnected)."""
+        if not self._cloud.HasValue(context):
+            return None
+        p = np.asarray(self._cloud.Eval(context).xyzs(), float).T
+        p = p[np.isfinite(p).all(axis=1)]
+        z = getattr(self._kinematics, "table_z", None)
+        return p if z is None else p[p[:, 2] > z + TABLE_MARGIN]
 
     def _row(self, context):
         table = context.get_abstract_state(self._motion).get_value()

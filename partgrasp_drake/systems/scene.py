@@ -297,6 +297,9 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
             grasp_width if grasp_width is not None else 0.0, ok))
         for name in ("X_WG", "grasp_width", "grasp_ok"):
             builder.Connect(scripted.GetOutputPort(name), sequencer.GetInputPort(name))
+    if rig is not None and sequencer.HasInputPort("point_cloud"):
+        # The arm's first move keeps the hand clear of what the planner saw.
+        builder.Connect(rig.snapshot_port(), sequencer.GetInputPort("point_cloud"))
 
     monitor, monitor_log = add_trial_monitor(
         builder, plant, gripper_instance=gripper, object_instance=obj, table_instance=table,
