@@ -195,6 +195,10 @@ def plan_arm_motion(kinematics, X_WG, width: float, config: SequencerConfig, *,
 FIRST_MOVE_CLEARANCE = 0.01
 #: Samples of a first move checked against the observed points.
 _FIRST_MOVE_SAMPLES = 40
+#: How far (m) back from the grasp a first move may end before going on to the descent.
+RETREATS = (0.10, 0.15)
+#: How far (0: home's, 1: the descent's) the hand has turned at a via at the safe height.
+TURNED_VIAS = (0.5, 0.75, 0.0)
 
 
 def first_move(kinematics, home, above, safe_height: float, obstacles, gripper,
@@ -237,11 +241,6 @@ def first_move(kinematics, home, above, safe_height: float, obstacles, gripper,
     log.info("arm: no clear first move to above the pre-grasp found: moving straight")
     return direct
 
-
-#: How far (m) back from the grasp a first move may end before going on to the descent.
-RETREATS = (0.10, 0.15)
-#: How far (0: home's, 1: the descent's) the hand has turned at a via at the safe height.
-TURNED_VIAS = (0.5, 0.75, 0.0)
 
 
 def _moved(X, R, z=None, back: float = 0.0) -> np.ndarray:

@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.perception import PointCloud
 from pydrake.math import RigidTransform
+from pydrake.perception import PointCloud
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..world.schedule import Phase, SequencerConfig
