@@ -163,7 +163,11 @@ def test_the_clutter_preset_is_what_evaluate_clutter_used():
     assert (c.filtering.max_contact_angle_deg, c.filtering.min_pad_coverage) == (25.0, 0.6)
     d = PlannerConfig.default(table_z=0.3)
     assert d == PlannerConfig(table_z=0.3) and d.ranker == "default"
-    assert PlannerConfig.rules(table_z=0.3) == replace(d, ranker=None)
+    # The rules are the default without the ranker and the top-down generator's top
+    # pinches (which came with the ranked default), as they were.
+    assert PlannerConfig.rules(table_z=0.3) == replace(
+        d, ranker=None, baselines=replace(d.baselines, topdown_top_bands=()))
+    assert d.baselines.topdown_top_bands and not c.baselines.topdown_top_bands
     assert c.ranker is None  # the ranker is not validated in clutter
 
 

@@ -135,3 +135,43 @@ def test_topdown_grasps_close_across_the_minor_axis():
         assert g.X_WG[2, 3] == pytest.approx(0.02)
     keys = [g.rank_key for g in grasps]
     assert keys == sorted(keys) and grasps[0].distance_to_centroid < 0.03
+
+
+def _lidded(knob_height: float, rng):
+    """A 15 x 12 cm body 4 cm high (beyond the 110 mm stroke both ways; x its major axis)
+    with a 3 cm square knob on its lid, as a camera above sees it: the lid, the knob's top
+    and a side."""
+    top = 0.04 + knob_height
+    lid = np.column_stack([rng.uniform(-0.075, 0.075, 3000), rng.uniform(-0.06, 0.06, 3000),
+                           np.full(3000, 0.04)])
+    lid = lid[(np.abs(lid[:, 0]) > 0.016) | (np.abs(lid[:, 1]) > 0.016)]
+    knob = np.column_stack([rng.uniform(-0.015, 0.015, (300, 2)), np.full(300, top)])
+    side = np.column_stack([np.full(200, 0.015), rng.uniform(-0.015, 0.015, 200),
+                            rng.uniform(0.04, top, 200)])
+    return np.vstack([lid, knob, side]), top
+
+
+def test_topdown_pinches_a_knob_above_a_body_beyond_the_stroke():
+    from partgrasp_drake.plan.generators.common import BaselineConfig
+
+    rng = np.random.default_rng(0)
+    p, top = _lidded(0.025, rng)
+    obs = ObservedCloud.from_points(p, (), table_z=0.0)
+    grasps = topdown_grasps(obs)
+    assert grasps and all(g.width < DEFAULT_GRIPPER.stroke for g in grasps)
+    cfg = BaselineConfig()
+    for g in grasps:
+        # Across the knob (3 cm, opened by the clearance), the fingertips clear of the lid.
+        assert g.width == pytest.approx(0.03 + 2 * cfg.antipodal_finger_clearance, abs=2e-3)
+        # On the knob: centred across it, its slice overlapping it along the major axis.
+        assert abs(g.X_WG[1, 3]) < 2e-3 and abs(g.X_WG[0, 3]) < 0.015 + cfg.topdown_slice
+        z_tips = g.X_WG[2, 3] - DEFAULT_GRIPPER.tip_z
+        assert z_tips == pytest.approx(0.04 + cfg.topdown_tip_clearance, abs=1e-9)
+        assert g.X_WG[2, 3] <= top
+    # Without the top pinches (the rules' top-down) a body beyond the stroke gets none.
+    assert topdown_grasps(obs, BaselineConfig(topdown_top_bands=())) == []
+    # A knob too low for the fingertips to clear the lid gets none either.
+    low, _ = _lidded(0.01, rng)
+    assert topdown_grasps(ObservedCloud.from_points(low, (), table_z=0.0)) == []
+    with pytest.raises(ValueError, match="topdown_top_bands"):
+        BaselineConfig(topdown_top_bands=(0.02, -1.0)).validate()

@@ -154,8 +154,10 @@ class PlannerConfig:
         """The hand-set rules that decide among the generators' grasps (the fallback's fit
         and lever thresholds, the oblique band, the penalties, the second look, torque
         ranking; ``docs/heuristics.md``): the default before the learned ranking, kept
-        for the comparison."""
-        return cls(**{"ranker": None, **world})
+        for the comparison (its top-down grasps without the top pinches, as then)."""
+        c = cls(**{"ranker": None, **world})
+        c.baselines = replace(c.baselines, topdown_top_bands=())
+        return c
 
     @classmethod
     def clutter(cls, **world) -> "PlannerConfig":
@@ -163,8 +165,10 @@ class PlannerConfig:
         at a time (the rest obstacles), grasps whose contacts can hold first (pads within
         25 deg of the surfaces they touch, over 60 % of their length), a stronger
         preference for short levers (objects lying in a pile twist out more easily). The
-        hand-set rules order the grasps: the ranker has not been validated in clutter."""
+        hand-set rules order the grasps: the ranker has not been validated in clutter (nor
+        the top-down generator's top pinches, left off as in ``rules``)."""
         c = cls(**{"ranker": None, **world})
+        c.baselines = replace(c.baselines, topdown_top_bands=())
         c.segmentation = replace(c.segmentation, enabled=True)
         c.filtering = replace(c.filtering, max_contact_angle_deg=25.0, min_pad_coverage=0.6)
         c.ranking = replace(c.ranking, torque_weight=0.5)

@@ -72,6 +72,13 @@ class BaselineConfig:
     topdown_slice: float = 0.015
     #: ... and skipped when fewer than this many points lie there (no local top to trust).
     topdown_min_points: int = 3
+    #: A slice wider than the opening is pinched at its top instead when the points within
+    #: one of these heights of its top fit it (a knob or a rim above a body beyond the
+    #: stroke), tried in this order; G then as high as keeps the fingertips
+    #: ``topdown_tip_clearance`` above the points below that band, at most
+    #: ``centroid_depth`` below the top. Empty: wide slices are skipped.
+    topdown_top_bands: tuple[float, ...] = (0.03, 0.02, 0.012)
+    topdown_tip_clearance: float = 0.004
     #: Edge pinch: observed points tried ...
     edge_samples: int = 200
     #: ... each with the observed and unseen points within this horizontal radius as its
@@ -123,12 +130,16 @@ class BaselineConfig:
                 raise ValueError(f"{where}.{name}: expected an integer >= 1, got {v!r}")
         if not (_is_integer(self.seed) and self.seed >= 0):
             raise ValueError(f"{where}.seed: expected an integer >= 0, got {self.seed!r}")
+        if not all(_is_real(b) and b > 0 for b in self.topdown_top_bands):
+            raise ValueError(f"{where}.topdown_top_bands: expected heights > 0 m, got "
+                             f"{list(self.topdown_top_bands)!r}")
         for name in ("topdown_slice", "edge_radius", "edge_max_thickness", "bar_bin"):
             v = getattr(self, name)
             if not (_is_real(v) and v > 0):
                 raise ValueError(f"{where}.{name}: expected a length > 0 m, got {v!r}")
         for name in ("antipodal_min_span", "antipodal_finger_clearance", "dedupe_distance",
-                     "centroid_depth", "edge_min_bottom_gap", "edge_finger_clearance",
+                     "centroid_depth", "topdown_tip_clearance", "edge_min_bottom_gap",
+                     "edge_finger_clearance",
                      "bar_margin", "bar_min_span", "bar_finger_clearance", "bar_tip_clearance",
                      "box_tip_clearance", "box_finger_clearance", "box_width_step", "box_long"):
             v = getattr(self, name)
