@@ -65,8 +65,8 @@ def _top_pinch(p, v, near, top, pad, config, gripper):
     first of ``topdown_top_bands`` whose points (within it of the top) fit the opening,
     with G as high as keeps the fingertips ``topdown_tip_clearance`` above the slice's
     highest point beside the pinch's span (where the fingers come down; at most
-    ``centroid_depth`` below the top); None when
-    none fits, or when that puts G above the top (a knob too low for the fingers)."""
+    ``centroid_depth`` below the top). None when none fits, or when that puts G above
+    the top (a knob too low for the fingers)."""
     for band in config.topdown_top_bands:
         high = near & (p[:, 2] >= top - band)
         if high.sum() < config.topdown_min_points:
