@@ -146,7 +146,7 @@ def _side_grasp():
 
 
 def test_first_move_goes_around_points_that_the_straight_move_sweeps(kinematics):
-    from partgrasp_drake.systems.arm_motion import (first_move, path_clear,
+    from partgrasp_drake.systems.arm_motion import (ArmSegment, first_move, path_clear,
                                                    plan_arm_motion)
     from partgrasp_drake.world.gripper import DEFAULT_GRIPPER
 
@@ -158,8 +158,6 @@ def test_first_move_goes_around_points_that_the_straight_move_sweeps(kinematics)
     home, above = first
     assert k.fk(above)[2, 3] < cfg.safe_height   # the descent starts low
     # Points where the straight move's open fingers pass, 80 % of the way there.
-    from partgrasp_drake.systems.arm_motion import ArmSegment
-
     q_mid = ArmSegment(Phase.TO_SAFE_HEIGHT, 0.0, 1.0, first, 0.0).at(np.array([0.8]))[0][0]
     X = k.fk(q_mid)
     finger = DEFAULT_GRIPPER.finger_boxes(w)[0]

@@ -129,12 +129,14 @@ def config_digests(method: str, options=None, preset: str = "default",
     scene's facts, ``options``) and of the simulated scene's defaults, for ``run``: a
     results file is resumed only by a run whose defaults are the same. With the gantry
     the scene's ``robot`` and ``arm`` and the planner's ``reachability`` (None) are left
-    out: the digests of runs made before the arm existed stay what they were."""
+    out: the digests of runs made before the arm existed stay what they were. Raises
+    ``ConfigError`` for an option the effective config does not take."""
     from ..systems.planner import planner_config_for
     from ..systems.scene_config import SceneConfig
 
     scene = SceneConfig(robot=robot)
     planner = apply_options(planner_config_for(scene, method, preset), options)
+    planner.validate()  # a bad option is a ConfigError naming it
     if robot == "gantry":
         return {"planner_config_sha256": _digest(planner, ("reachability",)),
                 "scene_config_sha256": _digest(scene, ("robot", "arm"))}
@@ -322,12 +324,6 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
         ranker_path = str(ranker_path)
     if planner_options:
         run["planner_options"] = planner_options
-        # A bad option fails now, on the robot's own config (the arm's has a reachability).
-        from ..systems.planner import planner_config_for
-        from ..systems.scene_config import SceneConfig
-
-        apply_options(planner_config_for(SceneConfig(robot=protocol.robot), planner, preset),
-                      planner_options).validate()
     if ranker_path is None and base.ranks(planner):
         # The run's ranker file is a parameter: a results file is not resumed by another.
         from ..plan.ranker import DEFAULT_RANKER, load_ranker
@@ -335,6 +331,8 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
         load_ranker(base.ranker)  # fail now, with a clear message
         run["ranker_sha256"] = file_sha256(DEFAULT_RANKER if base.ranker == "default"
                                            else base.ranker)
+    # A bad option fails here, before any trial: config_digests validates the robot's own
+    # planner config with the options applied (the arm's has a reachability).
     run.update(config_digests(planner, planner_options, preset, protocol.robot))
     if planner in LEARNED:
         if dictionary_path is None:  # the shipped default
