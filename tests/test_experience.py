@@ -52,6 +52,8 @@ def test_the_features_of_every_grasp_are_named_finite_or_missing(planned):
                    if n not in ("fit_cost", "contact_angle_deg"))
         assert f[f"method={k.method}"] == 1.0 and 0 < f["opening_frac"] <= 1.0
         assert np.isnan(f["fit_cost"]) == (k.score is None)
+        # The default gripper's pad friction is not known: the features assume worn pads.
+        assert f["pad_friction"] == 0.5
 
 
 def _rows(n=200, seed=0):
@@ -125,6 +127,14 @@ def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp
     assert main(args) == 0
     X, y = experience_xy([out])
     assert X.shape == (2, len(FEATURE_NAMES)) and len(y) == 2
+    # The pads' friction feature is the snapshot's drawn friction, not what the planner
+    # of the snapshot was told (our gripper's 1.0).
+    from partgrasp_drake.sim.experience import PAD_FRICTION, read_experience as _read
+
+    drawn = [r["pad_friction"] for r in _read(out).to_pylist()]
+    mu = X[:, FEATURE_NAMES.index("pad_friction")]
+    np.testing.assert_array_equal(mu, drawn)
+    assert np.all((mu >= PAD_FRICTION[0]) & (mu < 1.0))
     manifest = json.loads((out / "_manifest.json").read_text())
     assert manifest["format_version"] == 1 and manifest["candidates"] == 2
     assert main(args + ["--resume"]) == 0  # nothing left to run

@@ -128,7 +128,8 @@ def test_joints_actuators_frame_and_friction(gripper_plant):
 # --- GripperModel.from_sdf -------------------------------------------------------------------
 
 LENGTHS = [f.name for f in dataclasses.fields(GripperModel)
-           if f.name not in ("model", "palm_body", "left_joint", "right_joint", "grasp_frame")]
+           if f.name not in ("model", "palm_body", "left_joint", "right_joint", "grasp_frame",
+                             "pad_friction")]
 
 
 def _assert_model(got: GripperModel, expected: GripperModel):
@@ -144,7 +145,30 @@ def test_from_sdf_of_our_gripper_is_the_default_gripper():
     _assert_model(by_path, DEFAULT_GRIPPER)
     # The same file, spelt as a path rather than as our package URL.
     assert Path(by_path.model).resolve() == resolve_uri(DEFAULT_GRIPPER.model).resolve()
-    assert GripperModel.from_sdf(GRIPPER_URI) == DEFAULT_GRIPPER
+    # The SDF sets the fingers' friction (1.0); the default model leaves it unknown.
+    assert by_path.pad_friction == 1.0 and DEFAULT_GRIPPER.pad_friction is None
+    assert GripperModel.from_sdf(GRIPPER_URI) == dataclasses.replace(DEFAULT_GRIPPER,
+                                                                      pad_friction=1.0)
+
+
+def test_from_sdf_reads_the_least_finger_friction_and_not_the_palms(tmp_path):
+    text = OUR_SDF.read_text()
+    # The left finger's box and first stud at 0.6 (what slides first); the palm's 0.5 is
+    # not a pad's.
+    worn = text.replace("<drake:mu_dynamic>1.0</drake:mu_dynamic>",
+                        "<drake:mu_dynamic>0.6</drake:mu_dynamic>", 2)
+    assert GripperModel.from_sdf(_write_sdf(tmp_path, worn)).pad_friction == 0.6
+    assert "<drake:mu_dynamic>0.5</drake:mu_dynamic>" in text  # the palm's
+
+
+def test_pad_friction_is_checked_and_assumed_when_unknown():
+    from partgrasp_drake.world.gripper import ASSUMED_PAD_FRICTION
+
+    assert DEFAULT_GRIPPER.assumed_pad_friction() == ASSUMED_PAD_FRICTION == 0.5
+    assert GripperModel(pad_friction=0.8).assumed_pad_friction() == 0.8
+    for bad in (0.0, -1.0, float("nan"), "high"):
+        with pytest.raises(ValueError, match="hand.pad_friction: expected a positive number"):
+            GripperModel(pad_friction=bad).validate("hand")
 
 
 def _edit(text, *subs):

@@ -245,6 +245,10 @@ def test_planner_config_for_a_scene_takes_every_fact_from_it():
     # The workspace follows the table.
     lo, hi = c.workspace.box(c.table_z)
     assert lo[2] < 0.2 < hi[2]
+    # The pads' friction: the scene's when it sets one, else what our gripper's model sets.
+    assert c.gripper.pad_friction == 1.0
+    scene.pad_friction = 0.45
+    assert planner_config_for(scene).gripper.pad_friction == 0.45
 
 
 def test_geometric_grasps_stand_in_when_no_part_fits_well(poc_learner):

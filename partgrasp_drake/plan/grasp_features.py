@@ -21,6 +21,9 @@ the planner's rules read today or what its records already say:
 ``unseen_ignored``             accepted only without the unseen guess
 ``extent_x/y/z``               the observed object's box (m), its height from the table
 ``view_estimated``             1 when the camera position was guessed (blind)
+``pad_friction``               the gripper's pad friction (``GripperModel.pad_friction``;
+                               ``ASSUMED_PAD_FRICTION`` when it is not known): a tilted
+                               contact holds only inside the friction cone
 =============================  =========================================================
 """
 
@@ -67,7 +70,8 @@ def grasp_features(state, k) -> dict:
         unseen_ignored=float(k.unseen_ignored),
         extent_x=float(hi[0] - lo[0]), extent_y=float(hi[1] - lo[1]),
         extent_z=float(hi[2] - table),
-        view_estimated=float(state.status.view_source == "estimated"))
+        view_estimated=float(state.status.view_source == "estimated"),
+        pad_friction=g.assumed_pad_friction())
     return out
 
 
@@ -76,7 +80,7 @@ FEATURE_NAMES = (("fit_cost", "has_fit_cost") + tuple(f"method={m}" for m in FEA
                  + ("lever_arm", "closing_tilt_deg", "approach_elevation_deg", "opening_frac",
                     "pad_coverage", "contact_angle_deg", "seen_between", "unseen_between",
                     "tip_height", "centred", "lowered", "unseen_ignored", "extent_x",
-                    "extent_y", "extent_z", "view_estimated"))
+                    "extent_y", "extent_z", "view_estimated", "pad_friction"))
 
 
 def grasp_features_batch(state, ks) -> np.ndarray:
@@ -104,6 +108,7 @@ def grasp_features_batch(state, ks) -> np.ndarray:
     out[:, col["extent_y"]] = float(hi[1] - lo[1])
     out[:, col["extent_z"]] = float(hi[2] - table)
     out[:, col["view_estimated"]] = float(state.status.view_source == "estimated")
+    out[:, col["pad_friction"]] = g.assumed_pad_friction()
     methods = [col[f"method={m}"] for m in FEATURE_METHODS]
     for i, k in enumerate(ks):
         row = out[i]

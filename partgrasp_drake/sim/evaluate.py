@@ -154,17 +154,19 @@ def _digest(config, leave_out) -> str:
 
 
 def make_planner(dictionary_path, method: str, blind: bool = False, options=None,
-                 preset: str = "default", ranker_path=None, robot: str = "gantry"):
+                 preset: str = "default", ranker_path=None, robot: str = "gantry",
+                 pad_friction: float | None = None):
     """The planner system for evaluation trials, configured for the evaluation's scene
     from ``preset`` (blind: told no camera position; ``options``: see ``apply_options``;
     ``ranker_path``: a ``GraspRanker`` file whose predicted success orders the grasps;
-    ``robot``: the scene's, ``arm`` turning the reachability stage on)."""
+    ``robot``: the scene's, ``arm`` turning the reachability stage on; ``pad_friction``:
+    the scene's, as ``SceneConfig.pad_friction``: a fact about the gripper the ranker reads)."""
     from ..plan.generators import LEARNED
     from ..systems.planner import PartGraspPlanner, planner_config_for
     from ..systems.scene_config import SceneConfig
 
-    config = apply_options(planner_config_for(SceneConfig(robot=robot), method, preset),
-                           options)
+    config = apply_options(planner_config_for(SceneConfig(robot=robot, pad_friction=pad_friction),
+                                              method, preset), options)
     if blind:
         config.view_points = ()
     if ranker_path is None:
@@ -259,10 +261,10 @@ def _run_task(task) -> dict:
     """One trial in whatever process runs it; the planner is prepared once per process."""
     obj, trial, seed, method, dictionary_path, protocol, options, preset, ranker = task
     key = ("planner", dictionary_path, method, protocol.blind, repr(options), preset, ranker,
-           protocol.robot)
+           protocol.robot, protocol.pad_friction)
     planner = process_cache(key, lambda: make_planner(dictionary_path, method, protocol.blind,
                                                       options, preset, ranker,
-                                                      protocol.robot))
+                                                      protocol.robot, protocol.pad_friction))
     return run_one(obj, trial, seed, method, planner, protocol=protocol)
 
 

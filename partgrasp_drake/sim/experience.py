@@ -142,11 +142,14 @@ def snapshot_rows(task) -> list[dict]:
     for n, (c, rank) in enumerate(pick(r.accepted, k, start=snapshot)):
         res = world.run(config, X_OG=invert(X_WO) @ np.asarray(c.X_WG, float),
                         grasp_width=float(c.width), criteria=TrialCriteria())
+        # The features as planned; ``base`` holds the pads' friction the snapshot really had.
+        features = grasp_features(r, c)
         rows.append(dict(
             base, candidate=n, plan_status=state.status.code, method=c.method,
             prototype=int(c.prototype), method_rank=rank, rank_key=float(c.rank_key),
             width=float(c.width), X_WG=np.asarray(c.X_WG, float).ravel().tolist(),
-            **grasp_features(r, c), success=bool(res.success),
+            **{k: v for k, v in features.items() if k != "pad_friction"},
+            success=bool(res.success),
             failure_reason=res.failure_reason, lift_height=float(res.lift_height),
             slip_distance=float(res.slip_distance),
             pushed_before_close=bool(res.pushed_before_close),

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
+from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 from pydrake.common.value import AbstractValue
@@ -188,7 +190,8 @@ def planner_config_for(scene_config, method: str = "part", preset: str = "defaul
                        **fields) -> PlannerConfig:
     """The ``PlannerConfig`` that fits a ``SceneConfig``: its table (height and model),
     its sequencer's motion, its camera positions (used when ``camera_poses`` is not
-    connected) and our gripper, on top of ``preset`` (``PlannerConfig.default``,
+    connected) and our gripper with the scene's pad friction (``pad_friction``, else the
+    one its model sets), on top of ``preset`` (``PlannerConfig.default``,
     ``clutter`` or ``paper``); with ``robot: arm``, the arm's reachability
     (``arm.reachability_for``: the ``reachability`` stage on). ``fields`` set further
     ``PlannerConfig`` fields."""
@@ -199,9 +202,22 @@ def planner_config_for(scene_config, method: str = "part", preset: str = "defaul
                             for url, X in static_models(scene_config)]
     config.motion = scene_config.sequencer
     config.view_points = tuple(tuple(X.translation()) for X in camera_poses(scene_config))
+    mu = scene_config.pad_friction
+    if mu is None and config.gripper.pad_friction is None:
+        mu = _model_pad_friction(config.gripper.model)
+    if mu is not None:
+        config.gripper = replace(config.gripper, pad_friction=float(mu))
     if scene_config.robot == "arm" and "reachability" not in fields:
         from .arm import reachability_for
 
         config.reachability = reachability_for(scene_config)
     config.validate()
     return config
+
+
+@lru_cache(maxsize=8)
+def _model_pad_friction(model: str) -> float | None:
+    """The pad friction the gripper's Drake model sets (``GripperModel.from_sdf``)."""
+    from ..world.gripper import GripperModel
+
+    return GripperModel.from_sdf(model).pad_friction

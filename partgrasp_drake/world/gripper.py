@@ -21,6 +21,12 @@ import numpy as np
 
 #: Our gripper's URI (package://partgrasp_drake/...); the Drake model of the default GripperModel.
 DEFAULT_GRIPPER_URI = "package://partgrasp_drake/gripper/wsg50_style.sdf"
+#: The pad friction a grasp-success model assumes when the gripper's is not known
+#: (``GripperModel.pad_friction`` None): worn rubber, on the low side of the experience's
+#: 0.3-1.0. Chosen on the validation experience: a model told the friction, given 0.4 or
+#: 0.5 for unknown pads, scored log loss 0.370 / 0.374 there (0.406 with 0.65 or 0.8; a
+#: model never told it 0.380), and ranking high-friction pads as if worn lost no picks.
+ASSUMED_PAD_FRICTION = 0.5
 
 
 @dataclass(frozen=True)
@@ -74,6 +80,11 @@ class GripperModel:
     left_joint: str = "left_finger_sliding_joint"
     right_joint: str = "right_finger_sliding_joint"
     grasp_frame: str = "grasp_frame"
+    #: Coulomb friction of the pads against the objects; None: not known (a grasp-success
+    #: model then assumes ``ASSUMED_PAD_FRICTION``). A tilted contact holds only inside the
+    #: friction cone, so the ranker reads it. ``from_sdf`` takes it from the fingers'
+    #: collision geometry when the model sets it; ``planner_config_for`` from the scene.
+    pad_friction: float | None = None
 
     def validate(self, where: str = "gripper") -> None:
         """Raises ``ValueError`` naming the field when a value is out of range."""
@@ -89,6 +100,15 @@ class GripperModel:
             raise ValueError(f"{where}.pad_inset: expected >= 0 m, got {self.pad_inset}")
         if not all(np.isfinite(v) and v > 0 for v in self.palm_size):
             raise ValueError(f"{where}.palm_size: expected 3 positive lengths")
+        if self.pad_friction is not None and not (
+                isinstance(self.pad_friction, (int, float)) and np.isfinite(self.pad_friction)
+                and self.pad_friction > 0):
+            raise ValueError(f"{where}.pad_friction: expected a positive number or None, got "
+                             f"{self.pad_friction!r}")
+
+    def assumed_pad_friction(self) -> float:
+        """``pad_friction``, or ``ASSUMED_PAD_FRICTION`` when it is not known."""
+        return ASSUMED_PAD_FRICTION if self.pad_friction is None else float(self.pad_friction)
 
     # -- geometry at an opening ---------------------------------------------------------------
     def check_width(self, width: float) -> float:
@@ -136,7 +156,8 @@ class GripperModel:
                  ) -> "GripperModel":
         """The model of a gripper from its SDF/URDF (a file or a package:// URL): its two
         prismatic finger joints (or the named ones), their parent body the palm, the collision
-        boxes in ``grasp_frame`` (G). Raises ``ModelError`` naming the file when it is not
+        boxes in ``grasp_frame`` (G), the pads' friction (the least dynamic friction set on
+        the fingers' collision geometry; None when none is set). Raises ``ModelError`` naming the file when it is not
         such a gripper (see ``gripper_sdf``)."""
         from ..errors import ModelError
         from .gripper_sdf import gripper_from_sdf

@@ -107,7 +107,7 @@ def gripper_from_sdf(path, grasp_frame: str = "grasp_frame", palm_body: str | No
         fail(f"no box collision geometry on palm body {palm.name()!r}")
     plo, phi = _union(palm_boxes)
 
-    return dict(
+    return dict(pad_friction=_finger_friction(plant, inspector, (left, right)),
         stroke=_r(stroke), pad_length_z=_r(f["pad_z"]), pad_width_y=_r(f["pad_y"]),
         finger_thickness_x=_r(f["thickness"]), finger_depth_y=_r(f["depth"]),
         finger_base_z=_r(f["base_z"]), tip_z=_r(f["tip_z"]), pad_inset=_r(f["inset"]),
@@ -115,6 +115,20 @@ def gripper_from_sdf(path, grasp_frame: str = "grasp_frame", palm_body: str | No
         palm_size=tuple(_r(v) for v in phi - plo),
         model=spec, palm_body=palm.name(), left_joint=left.name(), right_joint=right.name(),
         grasp_frame=grasp_frame)
+
+
+def _finger_friction(plant, inspector, joints) -> float | None:
+    """The least dynamic Coulomb friction set on the fingers' collision geometry (what
+    slides first), or None when the model sets none (Drake's default is then used, which
+    says nothing about the user's pads)."""
+    values = []
+    for joint in joints:
+        for gid in plant.GetCollisionGeometriesForBody(joint.child_body()):
+            props = inspector.GetProximityProperties(gid)
+            if props is not None and props.HasProperty("material", "coulomb_friction"):
+                values.append(props.GetProperty("material", "coulomb_friction")
+                              .dynamic_friction())
+    return _r(min(values)) if values else None
 
 
 def _r(v) -> float:
