@@ -186,11 +186,12 @@ def _sample(t, phase, z=0.05, x=0.0, pads=(False, False), table=False, width=0.0
     return Sample(t, int(phase), X_WO, X_WG, width, pads[0], pads[1], False, table, True)
 
 
-def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False, closed_width=0.06):
+def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False, closed_width=0.06,
+              close_pads=(True, True)):
     # Opened to 9 cm on the way in, closed onto a 6 cm part.
     s = [_sample(0.0, Phase.WAIT), _sample(0.5, Phase.TO_SAFE_HEIGHT, width=0.09),
          _sample(1.0, Phase.APPROACH, width=0.09),
-         _sample(1.5, Phase.CLOSE, pads=(True, True), width=closed_width),
+         _sample(1.5, Phase.CLOSE, pads=close_pads, width=closed_width),
          _sample(2.0, Phase.LIFT, pads=(True, True)),
          _sample(2.5, Phase.LIFT, z=0.05 + lift_dz, pads=(True, True))]
     for k in range(5):
@@ -207,6 +208,11 @@ def _timeline(lift_dz=0.15, hold_pads=(True, True), drop_at_end=False, closed_wi
     (_timeline(lift_dz=0.05), "slipped"),
     (_timeline(hold_pads=(True, False)), "slipped"),
     (_timeline(drop_at_end=True), "dropped"),
+    # One pad's contact missing at the last close sample: lifted and held is a success...
+    (_timeline(close_pads=(True, False)), None),
+    # ... and not held after, a miss.
+    (_timeline(close_pads=(True, False), drop_at_end=True), "missed"),
+    (_timeline(close_pads=(True, False), lift_dz=0.05), "missed"),
     # Fingertips jammed at full opening (on a rim) and raised the body: not a grasp.
     (_timeline(closed_width=0.088), "jammed"),
     ([_sample(0, Phase.WAIT), _sample(0.09, Phase.WAIT, x=0.03)], "object_unstable"),

@@ -14,7 +14,9 @@ both fingers) at every monitor sample of the 1 s hold. Otherwise
 ``collision_with_table``   the gripper touched the table before closing (on the way in)
 ``collision_on_approach``  only with ``TrialCriteria.push_fails``: the object was pushed
                            before closing (see below)
-``missed``                 when closing ended, the object was not between the pads
+``missed``                 when closing ended, the object was not between the pads, and
+                           it was not lifted and held after (one pad's contact missing at
+                           the last close sample does not fail a held object)
 ``jammed``                 both fingers touch the object but closed by less than
                            ``min_closure`` from their opening: not held between the pads
 ``dropped``                at the end of the hold the object was no longer between the pads
@@ -200,7 +202,7 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
         return fail("simulation_error", "the close phase was never reached")
     end_close = closing[-1]
     base["finger_width_after_close"] = end_close.finger_width
-    if not end_close.object_between_pads:
+    if not end_close.object_between_pads and not _held(samples, X_WO_rest, criteria):
         return fail("missed", f"after closing the object was not between the pads "
                               f"(opening {max(end_close.finger_width, 0.0) * 1000:.0f} mm)")
     w_open = before[-1].finger_width if before else closing[0].finger_width
@@ -232,6 +234,15 @@ def judge(samples, X_WO_initial: np.ndarray, criteria: TrialCriteria) -> TrialRe
                                f"{base['slip_distance'] * 100:.1f} cm")
     return TrialResult(success=True, failure_reason=None,
                        message=f"lifted {base['lift_height'] * 100:.1f} cm and held", **base)
+
+
+def _held(samples, X_WO_rest, criteria) -> bool:
+    """Whether the object was raised by ``min_lift`` and between the pads at every hold
+    sample: success, whatever one contact sample at the end of the close said (a pad whose
+    contact flickers then does not make a lifted and held object a miss)."""
+    hold = [s for s in samples if s.phase == Phase.HOLD]
+    return (bool(hold) and all(s.object_between_pads for s in hold)
+            and hold[-1].X_WO[2, 3] - X_WO_rest[2, 3] >= criteria.min_lift)
 
 
 def _first_touch(samples, X_WO_rest) -> dict | None:
