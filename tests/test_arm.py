@@ -158,6 +158,29 @@ def test_the_executed_motion_is_solved_to_the_arms_tight_tolerances(kinematics):
     assert worst["loose"] > 2 * config.arm.orientation_tolerance_deg  # the check is looser
 
 
+#: A side grasp (an upright body's, from a validation trial) whose tight grasp solution
+#: leaves its pre-grasp or lift beyond the joint step that the loose one keeps within.
+_TIGHT_FAILS = [[0.22111868865730228, 0.2932354297968891, 0.9301180076948886, -0.04513286107990688],
+                [0.9742459762153455, -0.0232185600475841, -0.22428926924292542, 0.002837765248914806],
+                [-0.044173559452276336, 0.9557582754970791, -0.29081749511362914, 0.2494942923571473],
+                [0.0, 0.0, 0.0, 1.0]]
+
+
+def test_what_the_planner_reaches_the_sequencer_reaches(kinematics):
+    """The planner's stage checks reach without ``exact``; the sequencer solves with it. A
+    grasp the first reaches must not leave the arm at home in the second."""
+    from partgrasp_drake.systems.arm import arm_kinematics_for
+    from partgrasp_drake.systems.scene_config import SceneConfig
+
+    exact = arm_kinematics_for(SceneConfig(robot="arm"), exact=True)
+    X = np.array(_TIGHT_FAILS)
+    assert kinematics.reach(X, 0.1, 0.15) is not None
+    r = exact.reach(X, 0.1, 0.15)
+    assert r is not None
+    X_ik = exact.fk(r.grasp)
+    assert np.linalg.norm(X_ik[:3, 3] - X[:3, 3]) <= 5e-4 + 1e-7
+
+
 def test_out_of_reach_has_no_solution(kinematics):
     from partgrasp_drake.world.transforms import make_pose
 

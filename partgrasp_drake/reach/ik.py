@@ -9,7 +9,9 @@ the configured tolerances, inside the joint limits, with every pair of the arm's
 and every link and the static scene at least ``min_distance`` apart
 (``MinimumDistanceLowerBoundConstraint``), trying each seed in turn (warm starts).
 ``reach(X_WG, ...)`` solves the grasp, its pre-grasp and its lift, each later pose
-warm-started from the grasp's solution and kept within ``max_joint_step_deg`` of it.
+warm-started from the grasp's solution and kept within ``max_joint_step_deg`` of it; with
+``exact`` tolerances it falls back to the loose grasp solution when the tight one's later
+poses fail, so that what is reachable without ``exact`` stays reachable with it.
 ``hits_points(q, points)`` tells whether the arm's links (not E's body or anything
 carried by it: the gripper is the filter's business) come within ``cloud_clearance`` of
 observed points.
@@ -252,17 +254,29 @@ class ArmKinematics:
         before home."""
         poses = grasp_poses(X_WG, pregrasp_distance, lift_height)
         starts = [s for s in seeds if s is not None] + [self.home]
-        q_grasp = self.solve(poses["grasp"], starts)
-        if q_grasp is None:
+        ref = self.home
+        q_loose = self._solve(poses["grasp"], starts, ref, None, True, None)
+        if q_loose is None:
             return None
+        # With ``exact``, the tight grasp first; when its pre-grasp or lift is not within
+        # the step, the loose one's, so that a grasp reached without ``exact`` (the
+        # planner's stage) is reached with it (the sequencer's).
+        grasps = [q_loose]
+        if self.exact is not None:
+            tight = self._solve(poses["grasp"], [q_loose], ref, None, True, self.exact)
+            if tight is not None:
+                grasps.insert(0, tight)
         step = np.radians(self.config.max_joint_step_deg)
-        out = {"grasp": q_grasp}
-        for name in ("pregrasp", "lift"):
-            q = self.solve(poses[name], [q_grasp], q_ref=q_grasp, max_step=step)
-            if q is None:
-                return None
-            out[name] = q
-        return Reach(np.asarray(X_WG, float), **out)
+        for q_grasp in grasps:
+            out = {"grasp": q_grasp}
+            for name in ("pregrasp", "lift"):
+                q = self.solve(poses[name], [q_grasp], q_ref=q_grasp, max_step=step)
+                if q is None:
+                    break
+                out[name] = q
+            else:
+                return Reach(np.asarray(X_WG, float), **out)
+        return None
 
     def hits_points(self, q, points, clearance: float | None = None) -> bool:
         """Whether a link of the arm (not E's body, nor what it carries) comes within
