@@ -181,6 +181,25 @@ def test_what_the_planner_reaches_the_sequencer_reaches(kinematics):
     assert np.linalg.norm(X_ik[:3, 3] - X[:3, 3]) <= 5e-4 + 1e-7
 
 
+def test_reach_with_lines_solves_the_straight_approach_and_lift(kinematics):
+    from partgrasp_drake.reach.ik import WAYPOINT_STEP_DEG, grasp_poses
+    from partgrasp_drake.world.transforms import make_pose
+
+    X = make_pose([0.05, 0.0, 0.12], R=np.diag([1.0, -1.0, -1.0]))
+    r = kinematics.reach(X, 0.1, 0.15, line_spacing=0.02)
+    assert r is not None and kinematics.reach(X, 0.1, 0.15).approach is None
+    poses = grasp_poses(X, 0.1, 0.15)
+    for path, end, n in ((r.approach, poses["pregrasp"], 6), (r.lift_path, poses["lift"], 9)):
+        assert len(path) == n  # the grasp, then a waypoint every 2 cm
+        np.testing.assert_array_equal(path[0], r.grasp)
+        a, b = X[:3, 3], end[:3, 3]
+        for q in path:
+            p = kinematics.fk(q)[:3, 3]
+            off = (p - a) - np.dot(p - a, b - a) / np.dot(b - a, b - a) * (b - a)
+            assert np.linalg.norm(off) <= 1e-3  # on the straight line
+        assert np.all(np.abs(np.diff(path, axis=0)) <= np.radians(WAYPOINT_STEP_DEG) + 1e-9)
+
+
 def test_out_of_reach_has_no_solution(kinematics):
     from partgrasp_drake.world.transforms import make_pose
 

@@ -66,6 +66,13 @@ def test_the_stage_runs_just_before_choose_only_when_configured():
     rc = planner_config_for(SceneConfig(robot="arm")).reachability
     assert rc is not None and rc.end_effector_frame == "flange"
     assert rc.base_xyz == pytest.approx((0.0, -0.62, 0.0))
+    # Its straight moves are checked as our sequencer executes them; another robot's not.
+    arm = SceneConfig(robot="arm")
+    arm.arm.waypoint_spacing = 0.03
+    assert planner_config_for(arm).reachability.line_spacing == 0.03
+    assert ReachabilityConfig().line_spacing is None
+    with pytest.raises(ValueError, match="r.line_spacing: expected metres"):
+        ReachabilityConfig(line_spacing=0.0).validate("r")
 
 
 @pytest.mark.slow
@@ -155,7 +162,7 @@ def test_a_grasp_out_of_reach_is_turned_until_the_arm_reaches_it(monkeypatch):
     class OnlyTurns:
         """Reaches nothing but turns of the first grasp it is asked for."""
 
-        def reach(self, X_WG, pregrasp, lift, seeds=()):
+        def reach(self, X_WG, pregrasp, lift, seeds=(), line_spacing=None):
             X = first.setdefault("X", np.asarray(X_WG).copy())
             same_pads = (np.allclose(X_WG[:3, 3], X[:3, 3])
                          and abs(abs(X_WG[:3, 0] @ X[:3, 0]) - 1) < 1e-9)

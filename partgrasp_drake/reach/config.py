@@ -83,6 +83,12 @@ class ReachabilityConfig:
     #: upright validation objects); checks stop at the first reachable grasp, so the
     #: median plan checks one or two.
     max_checks: int = 40
+    #: The straight approach (grasp to pre-grasp) and lift must have IK waypoints this far
+    #: apart (m), each within ``ik.WAYPOINT_STEP_DEG`` of the last: what a sequencer that
+    #: moves G in straight lines executes (ours: ``arm.waypoint_spacing``). An arm that
+    #: reaches both ends but not the line between would move between them in joint space,
+    #: sweeping the fingers sideways into the object. None: the keyframes only.
+    line_spacing: float | None = None
 
     def validate(self, where: str = "reachability") -> None:
         """Raises ``ValueError`` naming the field when a value is out of range."""
@@ -119,6 +125,10 @@ class ReachabilityConfig:
                              f"got {list(self.turns_deg)}")
         if self.keep < 1:
             raise ValueError(f"{where}.keep: expected >= 1, got {self.keep}")
+        if self.line_spacing is not None and not (math.isfinite(self.line_spacing)
+                                                  and 0.002 <= self.line_spacing <= 0.2):
+            raise ValueError(f"{where}.line_spacing: expected metres in [0.002, 0.2] or "
+                             f"None, got {self.line_spacing}")
         if self.max_checks < 1:
             raise ValueError(f"{where}.max_checks: expected >= 1, got {self.max_checks}")
 

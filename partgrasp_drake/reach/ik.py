@@ -9,7 +9,8 @@ the configured tolerances, inside the joint limits, with every pair of the arm's
 and every link and the static scene at least ``min_distance`` apart
 (``MinimumDistanceLowerBoundConstraint``), trying each seed in turn (warm starts).
 ``reach(X_WG, ...)`` solves the grasp, its pre-grasp and its lift, each later pose
-warm-started from the grasp's solution and kept within ``max_joint_step_deg`` of it; with
+warm-started from the grasp's solution and kept within ``max_joint_step_deg`` of it (with
+``line_spacing``, the straight moves between them too, ``line``); with
 ``exact`` tolerances it falls back to the loose grasp solution when the tight one's later
 poses fail, so that what is reachable without ``exact`` stays reachable with it.
 ``hits_points(q, points)`` tells whether the arm's links (not E's body or anything
@@ -37,12 +38,21 @@ _SLAB_HALF, _SLAB_THICKNESS = 1.0, 0.05
 
 @dataclass(frozen=True)
 class Reach:
-    """The joint positions that reach one grasp: at the grasp, pre-grasp and lift."""
+    """The joint positions that reach one grasp: at the grasp, pre-grasp and lift; with
+    ``line_spacing``, the waypoints of the straight moves from the grasp to the pre-grasp
+    (``approach``, grasp first) and to the lift (``lift_path``)."""
 
     X_WG: np.ndarray
     grasp: np.ndarray
     pregrasp: np.ndarray
     lift: np.ndarray
+    approach: np.ndarray | None = None
+    lift_path: np.ndarray | None = None
+
+
+#: Straight moves of G (approach, lift, descent) are solved at waypoints (``line``), no
+#: joint moving more than this (degrees) between two.
+WAYPOINT_STEP_DEG = 15.0
 
 
 def grasp_poses(X_WG, pregrasp_distance: float, lift_height: float) -> dict:
@@ -248,10 +258,12 @@ class ArmKinematics:
         return np.asarray(result.GetSolution(q), float) if result.is_success() else None
 
     def reach(self, X_WG, pregrasp_distance: float, lift_height: float,
-              seeds=()) -> Reach | None:
+              seeds=(), line_spacing: float | None = None) -> Reach | None:
         """The joint positions of the grasp, its pre-grasp and its lift, or None when one
         of them has none (see the module doc). ``seeds``: warm starts for the grasp, tried
-        before home."""
+        before home. ``line_spacing`` (m): the straight approach and lift must have their
+        waypoints that far apart too (``line``: what the sequencer executes; a move between
+        keyframes alone may sweep the fingers into the object); None: keyframes only."""
         poses = grasp_poses(X_WG, pregrasp_distance, lift_height)
         starts = [s for s in seeds if s is not None] + [self.home]
         ref = self.home
@@ -275,8 +287,33 @@ class ArmKinematics:
                     break
                 out[name] = q
             else:
+                if line_spacing is not None:
+                    out["approach"] = self.line(poses["grasp"], poses["pregrasp"], q_grasp,
+                                                line_spacing)
+                    out["lift_path"] = (None if out["approach"] is None else self.line(
+                        poses["grasp"], poses["lift"], q_grasp, line_spacing))
+                    if out["lift_path"] is None:
+                        continue
                 return Reach(np.asarray(X_WG, float), **out)
         return None
+
+    def line(self, X_from, X_to, q_from, spacing: float):
+        """Joint positions along the straight move of G from ``X_from`` (solved: ``q_from``)
+        to ``X_to`` (same orientation), ``spacing`` apart, each solved from the last within
+        ``WAYPOINT_STEP_DEG``; None when one has no solution."""
+        X_from, X_to = np.asarray(X_from, float), np.asarray(X_to, float)
+        d = float(np.linalg.norm(X_to[:3, 3] - X_from[:3, 3]))
+        n = max(1, int(np.ceil(d / spacing)))
+        out, q = [np.asarray(q_from, float)], np.asarray(q_from, float)
+        step = np.radians(WAYPOINT_STEP_DEG)
+        for i in range(1, n + 1):
+            X = X_to.copy()
+            X[:3, 3] = X_from[:3, 3] + (i / n) * (X_to[:3, 3] - X_from[:3, 3])
+            q = self.solve(X, [q], q_ref=q, max_step=step)
+            if q is None:
+                return None
+            out.append(q)
+        return np.array(out)
 
     def hits_points(self, q, points, clearance: float | None = None) -> bool:
         """Whether a link of the arm (not E's body, nor what it carries) comes within

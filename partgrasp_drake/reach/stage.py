@@ -5,8 +5,8 @@
 each accepted grasp in rank order it asks the arm (``ik.ArmKinematics``, built from the
 ``ReachabilityConfig`` on first use) for collision-free joint positions at the grasp, the
 pre-grasp and the lift (``PlannerConfig.motion``: ``pregrasp_distance``,
-``lift_height``), warm-started from the last grasp it reached in this plan and from
-home; the grasp's half-turn twin is tried when the grasp is not reachable
+``lift_height``) and, with ``line_spacing``, the straight moves between them,
+warm-started from the last grasp it reached in this plan and from home; the grasp's half-turn twin is tried when the grasp is not reachable
 (``use_gripper_symmetry``: the twin replaces it). A grasp with no solution is rejected
 as ``unreachable``; one whose arm links come within ``cloud_clearance`` of the observed
 points as ``arm_collision``; both counts join the filter's in ``status.rejections``.
@@ -140,7 +140,8 @@ class Reachability(Stage):
             twins.append(twins[0] @ _FLIP)
         why = "unreachable"
         for X in twins:
-            r = kin.reach(X, motion.pregrasp_distance, motion.lift_height, seeds=[last])
+            r = kin.reach(X, motion.pregrasp_distance, motion.lift_height, seeds=[last],
+                          line_spacing=rc.line_spacing)
             if r is None:
                 continue
             if rc.cloud_clearance is not None and any(

@@ -64,14 +64,16 @@ def add_arm(plant, parser, config: ArmConfig, X_WB, name: str = "arm"):
 
 
 def reachability_for(scene_config: SceneConfig) -> ReachabilityConfig:
-    """The ``ReachabilityConfig`` of the scene's arm: our model, its base and home."""
+    """The ``ReachabilityConfig`` of the scene's arm: our model, its base and home, the
+    straight moves at its sequencer's waypoint spacing."""
     X = arm_base_pose(scene_config)
     return ReachabilityConfig(
         model=scene_config.arm.model, base_frame="iiwa_link_0",
         base_xyz=tuple(float(v) for v in X[:3, 3]),
         base_rpy_deg=tuple(float(v) for v in np.degrees(rpy_from_rotation(X[:3, :3]))),
         end_effector_frame=ARM_EE_FRAME, X_EG_xyz=ARM_X_FG_XYZ,
-        home_q_deg=tuple(float(v) for v in scene_config.arm.home_q_deg))
+        home_q_deg=tuple(float(v) for v in scene_config.arm.home_q_deg),
+        line_spacing=float(scene_config.arm.waypoint_spacing))
 
 
 def arm_kinematics_for(scene_config: SceneConfig, reachability: ReachabilityConfig | None = None,

@@ -4,10 +4,12 @@ The phases are those of ``world.schedule`` (``Phase``); what differs from the ga
 that the arm moves its joints. ``plan_arm_motion`` solves, with ``reach.ik.ArmKinematics``:
 
 - the grasp, its pre-grasp and its lift (``ArmKinematics.reach``; the grasp or its half-
-  turn twin, whichever is reachable and nearer home in joint space);
-- the straight moves of G (down from above the pre-grasp, the approach along +z of G,
-  the lift along +z of W) as IK waypoints ``arm.waypoint_spacing`` apart, chained from
-  the grasp's solution so that the arm keeps one configuration along them;
+  turn twin, whichever is reachable and nearer home in joint space), with the straight
+  approach along +z of G and lift along +z of W as IK waypoints ``arm.waypoint_spacing``
+  apart, chained from the grasp's solution so that the arm keeps one configuration along
+  them (a twin whose straight moves have waypoints first; keyframes alone, moved between
+  in joint space, only when neither twin's have);
+- the straight move down from above the pre-grasp, the same way;
 - the first move (home to above the pre-grasp, at ``sequencer.safe_height`` or, if that
   is out of reach, 5 to 10 cm above the pre-grasp; a side grasp near the base may have
   nothing above its pre-grasp in reach, and then the arm goes to the pre-grasp
@@ -26,7 +28,6 @@ home.
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -36,10 +37,6 @@ from ..world.schedule import Phase, SequencerConfig
 from ..reach.ik import grasp_poses
 
 log = logging.getLogger(__name__)
-
-#: Largest joint change between two waypoints of a straight move (degrees).
-_WAYPOINT_STEP_DEG = 15.0
-
 
 def arm_sequencer_config(config: SequencerConfig, move_time: float) -> SequencerConfig:
     """The sequencer config the arm runs: ``config`` with the first move lasting
@@ -137,20 +134,25 @@ def plan_arm_motion(kinematics, X_WG, width: float, config: SequencerConfig, *,
     if config.use_gripper_symmetry:
         twins.append(X_WG @ np.diag([-1.0, -1.0, 1.0, 1.0]))
     best = None
-    for X in twins:
-        r = kinematics.reach(X, config.pregrasp_distance, config.lift_height, seeds=[home])
-        if r is not None:
-            cost = float(np.max(np.abs(r.grasp - home)))
-            if best is None or cost < best[0]:
-                best = (cost, X, r)
+    # Straight approach and lift first (what the planner's reach check asks when its
+    # ``ReachabilityConfig.line_spacing`` is set); keyframes alone when no twin has them.
+    for spacing in (waypoint_spacing, None):
+        for X in twins:
+            r = kinematics.reach(X, config.pregrasp_distance, config.lift_height,
+                                 seeds=[home], line_spacing=spacing)
+            if r is not None:
+                cost = float(np.max(np.abs(r.grasp - home)))
+                if best is None or cost < best[0]:
+                    best = (cost, X, r)
+        if best is not None:
+            break
     if best is None:
         log.info("arm: the grasp at %s is out of reach: aborting", X_WG[:3, 3].round(3))
         return ArmMotion(**base, aborted=True, unreachable=True)
     _, X_exec, r = best
     poses = grasp_poses(X_exec, config.pregrasp_distance, config.lift_height)
     step = waypoint_spacing
-    approach = _line(kinematics, poses["grasp"], poses["pregrasp"], r.grasp, step)
-    lift = _line(kinematics, poses["grasp"], poses["lift"], r.grasp, step)
+    approach, lift = r.approach, r.lift_path
     q_pre = approach[-1] if approach is not None else r.pregrasp
     descent, above = None, None
     z_pre = poses["pregrasp"][2, 3]
@@ -163,7 +165,7 @@ def plan_arm_motion(kinematics, X_WG, width: float, config: SequencerConfig, *,
             continue
         X_above = poses["pregrasp"].copy()
         X_above[2, 3] = height
-        descent = _line(kinematics, poses["pregrasp"], X_above, q_pre, step)
+        descent = kinematics.line(poses["pregrasp"], X_above, q_pre, step)
         if descent is not None:
             above = descent[-1]
             break
@@ -271,24 +273,6 @@ def path_clear(kinematics, path, points, gripper, width: float,
         if kinematics.hits_points(qi, points, clearance):
             return False
     return True
-
-
-def _line(kinematics, X_from, X_to, q_from, spacing: float):
-    """Joint positions along the straight move of G from ``X_from`` (solved: ``q_from``) to
-    ``X_to`` (same orientation), ``spacing`` apart, each solved from the last; None when
-    one has no solution."""
-    d = float(np.linalg.norm(X_to[:3, 3] - X_from[:3, 3]))
-    n = max(1, int(math.ceil(d / spacing)))
-    out, q = [np.asarray(q_from, float)], np.asarray(q_from, float)
-    step = math.radians(_WAYPOINT_STEP_DEG)
-    for i in range(1, n + 1):
-        X = X_to.copy()
-        X[:3, 3] = X_from[:3, 3] + (i / n) * (X_to[:3, 3] - X_from[:3, 3])
-        q = kinematics.solve(X, [q], q_ref=q, max_step=step)
-        if q is None:
-            return None
-        out.append(q)
-    return np.array(out)
 
 
 #: The moving phases and their ``PhaseDurations`` fields.
