@@ -24,7 +24,7 @@ from partgrasp_drake.world.transforms import make_pose
 
 EPS = 2e-6  # m: vertices are rounded to micrometres
 PER_FAMILY = {"hull": 40, "slab": 12, "bar": 12, "handled": 16, "lidded": 12, "chunk": 16,
-              "upright": 24}
+              "upright": 24, "stand": 12}
 
 
 @pytest.fixture(scope="module")
@@ -279,6 +279,18 @@ def test_families_stay_within_their_stated_sizes(objects):
             assert max(o.size[:2]) >= min(w, d) * 1.15 - EPS and p["flare_diameter"] <= 0.14
     assert tops == {"plain", "neck", "flare"}
     assert any(o.params["handle"] for o in objects["upright"])
+    tops = set()
+    for o in objects["stand"]:  # a base, a stem, a top: standing on the base
+        p = o.params
+        tops.add(p["top"])
+        assert _in(p["base_radius"], 0.04, 0.08) and _in(p["stem_diameter"], 0.015, 0.035)
+        assert _in(p["stem_length"], 0.10, 0.22) and len(o.parts) == 3
+        assert np.allclose(rpy_matrix(o.rest_rpy_deg)[:, 2], [0, 0, 1], atol=1e-9)
+        assert o.size[2] == pytest.approx(p["base_height"] + p["stem_length"] + p["top_height"],
+                                          abs=1e-5)
+        if p["top"] == "shade":
+            assert _in(p["top_diameter"], 0.12, 0.20)  # beyond the stroke
+    assert tops == {"shade", "disc", "cap"}
 
 
 def _check_rest(model, rest_rpy_deg):

@@ -33,6 +33,12 @@ in metres, uniform draws unless stated:
   least 1.5 cm, 2-8 cm long) or ``flare`` (widening to 115-160 % of it, at most 14 cm,
   over 2-6 cm); 3 in 10 with a loop handle on the side (as ``handled``'s). It rests on
   its base (``standing_face``) when that is steady, as every draw so far is.
+- ``stand``: a wide base (a disc, 3 in 5, or a square, 8-16 cm across, 1-2.5 cm high), a
+  thin stem (1.5-3.5 cm across, 10-22 cm long) and a top: a ``shade`` (a frustum widening
+  from 5-10 cm to 12-20 cm across over 5-12 cm, beyond the stroke: a lamp), a ``disc``
+  (12-18 cm across, 1-2.5 cm thick) or a ``cap`` (3-7 cm across, 2-5 cm high: a
+  candlestick). Where a hand can close is mostly the stem. It stands on its base when
+  that is steady, else rests as the others do.
 
 Every object: mass log-uniform in 0.05-1.5 kg, spread uniformly over the union of its
 parts (overlaps counted once); its frame O at the centre of mass, axes those of D; its
@@ -358,8 +364,41 @@ def upright(rng):
                             f"{' and a loop handle' if handle else ''}")
 
 
+STAND_TOPS = ("shade", "disc", "cap")
+
+
+def stand(rng):
+    """A wide base, a thin stem and a top: a lamp, a candlestick, a trophy."""
+    rb, hb = _u(rng, 0.04, 0.08), _u(rng, 0.01, 0.025)
+    rs, L = _u(rng, 0.0075, 0.0175), _u(rng, 0.10, 0.22)
+    round_base = bool(rng.random() < 0.6)
+    base = (cylinder_points(rb, hb, (0, 0, hb / 2)) if round_base
+            else box_points((2 * rb, 2 * rb, hb), (0, 0, hb / 2)))
+    stem = cylinder_points(rs, L + 2 * SINK, (0, 0, hb + L / 2), n=12)
+    z0, n = hb + L, 16
+    top = STAND_TOPS[int(rng.choice(3, p=[0.5, 0.3, 0.2]))]
+    if top == "shade":   # a frustum widening upward, beyond the stroke: a lamp's shade
+        r_lo, r_hi, th = _u(rng, 0.025, 0.05), _u(rng, 0.06, 0.10), _u(rng, 0.05, 0.12)
+        cap = np.vstack([_ring(r_lo, z0 - SINK, n), _ring(r_hi, z0 + th, n)])
+    elif top == "disc":  # a flat wide disc: a tray, a plate on a stand
+        r_hi, th = _u(rng, 0.06, 0.09), _u(rng, 0.01, 0.025)
+        r_lo = r_hi
+        cap = cylinder_points(r_hi, th + SINK, (0, 0, z0 + (th - SINK) / 2), n=n)
+    else:                # a small knob or bulb on the stem: a candlestick, a finial
+        r_hi, th = _u(rng, 0.015, 0.035), _u(rng, 0.02, 0.05)
+        r_lo = r_hi
+        cap = cylinder_points(r_hi, th + SINK, (0, 0, z0 + (th - SINK) / 2), n=n)
+    params = {"base_radius": rb, "base_height": hb, "base_round": round_base,
+              "stem_diameter": 2 * rs, "stem_length": L, "top": top,
+              "top_diameter": 2 * r_hi, "top_bottom_diameter": 2 * r_lo, "top_height": th,
+              "stands": True}
+    return [base, stem, cap], params, (
+        f"stand: a {2 * rb * 100:.1f} cm base, a {2 * rs * 100:.1f} x {L * 100:.1f} cm stem "
+        f"and a {2 * r_hi * 100:.1f} cm {top}")
+
+
 FAMILIES = {"hull": hull, "slab": slab, "bar": bar, "handled": handled, "lidded": lidded,
-            "chunk": chunk, "upright": upright}
+            "chunk": chunk, "upright": upright, "stand": stand}
 
 
 # --- finishing -------------------------------------------------------------------------------
