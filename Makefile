@@ -88,13 +88,15 @@ validation-test: install
 # this build, whose planner configuration hashes differently, and this target collects
 # into folders of its own: the training library's objects (2 snapshots) and the 600
 # generated objects (2 snapshots), 6 grasps a snapshot: about 14 000 rows, about 2 h on 2
-# processes.
+# processes; and the 240 stands (1 snapshot, about 1 400 rows, 15 min), which this build
+# made (out/experience/stand-s4), so that folder resumes.
 EXPERIENCE_FLAGS ?= --candidates 6 --workers 2
 TRAIN600 := out/objects/train600/objects.yaml
 # The families the 600 objects and the generated validation split were drawn from (`chunk`
 # came later and has its own set, so that those sets and their experience stay valid).
 FIVE_FAMILIES := hull slab bar handled lidded
 CHUNKS := out/objects/train-chunk/objects.yaml
+STANDS := out/objects/train-stand/objects.yaml
 out/experience/library_objects.yaml: | install
 	mkdir -p out/experience
 	$(BIN)/python docs/calibrate_fallback.py --objects-file-only $@
@@ -104,12 +106,17 @@ $(TRAIN600): | install
 $(CHUNKS): | install
 	$(BIN)/partgrasp make-objects --count 240 --seed 1 --split train --families chunk \
 		-o out/objects/train-chunk
-experience: out/experience/library_objects.yaml $(TRAIN600) $(CHUNKS)
+$(STANDS): | install
+	$(BIN)/partgrasp make-objects --count 240 --seed 2 --split train --families stand \
+		-o out/objects/train-stand
+experience: out/experience/library_objects.yaml $(TRAIN600) $(CHUNKS) $(STANDS)
 	$(BIN)/partgrasp collect-experience --objects out/experience/library_objects.yaml \
 		--seed 1 -o out/experience/library-s1 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) \
 		--resume
 	$(BIN)/partgrasp collect-experience --objects $(TRAIN600) --seed 2 \
 		-o out/experience/train600-s2 --snapshots-per-object 2 $(EXPERIENCE_FLAGS) --resume
+	$(BIN)/partgrasp collect-experience --objects $(STANDS) --seed 4 \
+		-o out/experience/stand-s4 --snapshots-per-object 1 $(EXPERIENCE_FLAGS) --resume
 
 # The chunk hulls seen by a noisy camera (depth noise up to 3 mm, dropout up to 10 %, drawn
 # per object; 2 snapshots, 2 867 rows, 25 min), kept apart from out/experience/: a ranker
