@@ -1,6 +1,8 @@
 """The reachability stage (reach/): its configuration, its place in the pipeline, and what
 it keeps and rejects; ``SceneConfig.robot`` and ``arm``."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import single_view
@@ -135,7 +137,7 @@ def test_turns_wait_their_turn_by_predicted_success():
     # The scorer: a turn toward -y of G holds less the more it turns.
     scorer = NS(predict=lambda s, ks: np.array([0.9 - abs(np.arccos(k.X_WG[2, 2])) / 3
                                                  for k in ks]))
-    rc = ReachabilityConfig(turns_deg=(30.0, 60.0))
+    rc = ReachabilityConfig(turns_deg=(30.0, 60.0), yaw_turns_deg=())
     pool = [(_candidate(0.8, 1.0), False), (_candidate(0.6, 2.0), False),
             (_candidate(0.1, 3.0), False)]
     out = Reachability(scorer=scorer)._with_turns(state, rc, _candidate(0.95), pool)
@@ -148,6 +150,30 @@ def test_turns_wait_their_turn_by_predicted_success():
     plain = Reachability()._with_turns(state, rc, _candidate(0.95), pool)
     assert [t for _, t in plain] == [True, True, False, False, False]
     assert [k.X_WG[0, 3] for k, _ in plain[:2]] == [0.0, 0.0]
+
+
+def test_yaw_turns_bring_the_hand_from_other_sides_of_the_same_place():
+    from types import SimpleNamespace as NS
+
+    from partgrasp_drake.reach.stage import Reachability, turned_about_vertical
+
+    X = np.eye(4)
+    X[:3, :3] = [[0, 0, 1], [1, 0, 0], [0, 1, 0]]  # a side grasp: approach +x, closing +y
+    X[:3, 3] = [0.1, 0.2, 0.15]
+    Y = turned_about_vertical(X, 180.0)
+    np.testing.assert_allclose(Y[:3, 3], X[:3, 3])
+    np.testing.assert_allclose(Y[:3, 2], [-1, 0, 0], atol=1e-12)  # from the other side
+    np.testing.assert_allclose(Y[:3, 0], [0, -1, 0], atol=1e-12)  # the same closing line
+    seen = []
+    state = NS(target=NS(obstacles=None, unseen_all=None),
+               context=NS(filter=NS(check=lambda X, *a: seen.append(X) or None)))
+    rc = ReachabilityConfig(turns_deg=(), yaw_turns_deg=(90.0, 180.0))
+    k = _candidate(0.9)
+    out = Reachability()._with_turns(state, rc, replace(k, X_WG=X), [])
+    approaches = sorted(tuple(np.round(t.X_WG[:3, 2], 6)) for t, _ in out)
+    assert len(seen) == 3 and approaches == [(-1, 0, 0), (0, -1, 0), (0, 1, 0)]
+    with pytest.raises(ValueError, match="r.yaw_turns_deg: expected angles"):
+        ReachabilityConfig(yaw_turns_deg=(0.0,)).validate("r")
 
 
 @pytest.mark.slow

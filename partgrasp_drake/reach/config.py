@@ -74,6 +74,10 @@ class ReachabilityConfig:
     #: grasp must pass the planner's filter; with a ranker it is scored again and waits
     #: its turn among the others by predicted success. Empty: none tried.
     turns_deg: tuple[float, ...] = (30.0, 60.0)
+    #: And turned about the vertical through G by plus and minus each of these angles
+    #: (degrees; 180 once): the hand comes from another side of the same place, as a
+    #: grasp on a stem or a bottle's neck may from the arm's side. Empty: none tried.
+    yaw_turns_deg: tuple[float, ...] = (60.0, 120.0, 180.0)
     #: Stop after this many reachable grasps per target (the first is executed); the
     #: others are not checked and are dropped.
     keep: int = 1
@@ -123,6 +127,9 @@ class ReachabilityConfig:
         if not all(math.isfinite(a) and 0 < a < 180 for a in self.turns_deg):
             raise ValueError(f"{where}.turns_deg: expected angles in (0, 180) degrees, "
                              f"got {list(self.turns_deg)}")
+        if not all(math.isfinite(a) and 0 < a <= 180 for a in self.yaw_turns_deg):
+            raise ValueError(f"{where}.yaw_turns_deg: expected angles in (0, 180] degrees, "
+                             f"got {list(self.yaw_turns_deg)}")
         if self.keep < 1:
             raise ValueError(f"{where}.keep: expected >= 1, got {self.keep}")
         if self.line_spacing is not None and not (math.isfinite(self.line_spacing)

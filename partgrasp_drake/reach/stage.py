@@ -12,7 +12,9 @@ as ``unreachable``; one whose arm links come within ``cloud_clearance`` of the o
 points as ``arm_collision``; both counts join the filter's in ``status.rejections``.
 
 A rejected grasp is not given up yet: the same grasp turned about its closing line
-(``turns_deg``) keeps its contacts and moves the hand. The turns the planner's filter
+(``turns_deg``) keeps its contacts and moves the hand; turned about the vertical through
+G (``yaw_turns_deg``) the hand comes from another side of the same place (a stem, a
+neck: from the arm's side). The turns the planner's filter
 accepts join the grasps still to check: with a ranker (``scorer``: the plan's
 ``PredictedRank``) each is scored and checked in order of predicted success among the
 others, the most likely to hold that the arm reaches first; without one, right after the
@@ -32,6 +34,15 @@ from ..plan.state import PlanState, Stage
 from .config import ReachabilityConfig
 
 _FLIP = np.diag([-1.0, -1.0, 1.0, 1.0])  # half turn about z of G
+
+
+def turned_about_vertical(X_WG, angle_deg: float) -> np.ndarray:
+    """``X_WG`` turned by ``angle_deg`` about the world's vertical through G's origin."""
+    a = np.radians(angle_deg)
+    c, s = np.cos(a), np.sin(a)
+    X = np.array(X_WG, float)
+    X[:3, :3] = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ X[:3, :3]
+    return X
 
 
 def turned_about_closing_line(X_WG, angle_deg: float) -> np.ndarray:
@@ -91,7 +102,7 @@ class Reachability(Stage):
             got, why = self._reach(kin, rc, c.motion, k, obstacles, last)
             if got is None:
                 counts[why] += 1
-                if not turn and rc.turns_deg:
+                if not turn and (rc.turns_deg or rc.yaw_turns_deg):
                     pool = self._with_turns(state, rc, k, pool)
                 continue
             kept.append(got[0])
@@ -108,11 +119,13 @@ class Reachability(Stage):
         t = state.target
         unseen = None if k.unseen_ignored else t.unseen_all
         turns = []
-        for a in rc.turns_deg:
-            for X in (turned_about_closing_line(k.X_WG, a),
-                      turned_about_closing_line(k.X_WG, -a)):
-                if state.context.filter.check(X, k.width, t.obstacles, unseen) is None:
-                    turns.append(replace(k, X_WG=X))
+        poses = [turned_about_closing_line(k.X_WG, s * a) for a in rc.turns_deg
+                 for s in (1, -1)]
+        poses += [turned_about_vertical(k.X_WG, s * a) for a in rc.yaw_turns_deg
+                  for s in ((1,) if a >= 180 else (1, -1))]
+        for X in poses:
+            if state.context.filter.check(X, k.width, t.obstacles, unseen) is None:
+                turns.append(replace(k, X_WG=X))
         if not turns:
             return pool
         if self.scorer is None:
