@@ -38,6 +38,7 @@ from ..reach.ik import grasp_poses
 
 log = logging.getLogger(__name__)
 
+
 def arm_sequencer_config(config: SequencerConfig, move_time: float) -> SequencerConfig:
     """The sequencer config the arm runs: ``config`` with the first move lasting
     ``move_time`` (``durations.to_safe_height``)."""
