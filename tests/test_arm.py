@@ -160,8 +160,10 @@ def test_the_executed_motion_is_solved_to_the_arms_tight_tolerances(kinematics):
 
 #: A side grasp (an upright body's, from a validation trial) whose tight grasp solution
 #: leaves its pre-grasp or lift beyond the joint step that the loose one keeps within.
-_TIGHT_FAILS = [[0.22111868865730228, 0.2932354297968891, 0.9301180076948886, -0.04513286107990688],
-                [0.9742459762153455, -0.0232185600475841, -0.22428926924292542, 0.002837765248914806],
+_TIGHT_FAILS = [[0.22111868865730228, 0.2932354297968891, 0.9301180076948886,
+                 -0.04513286107990688],
+                [0.9742459762153455, -0.0232185600475841, -0.22428926924292542,
+                 0.002837765248914806],
                 [-0.044173559452276336, 0.9557582754970791, -0.29081749511362914, 0.2494942923571473],
                 [0.0, 0.0, 0.0, 1.0]]
 

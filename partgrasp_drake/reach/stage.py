@@ -6,22 +6,22 @@ each accepted grasp in rank order it asks the arm (``ik.ArmKinematics``, built f
 ``ReachabilityConfig`` on first use) for collision-free joint positions at the grasp, the
 pre-grasp and the lift (``PlannerConfig.motion``: ``pregrasp_distance``,
 ``lift_height``) and, with ``line_spacing``, the straight moves between them,
-warm-started from the last grasp it reached in this plan and from home; the grasp's half-turn twin is tried when the grasp is not reachable
-(``use_gripper_symmetry``: the twin replaces it). A grasp with no solution is rejected
-as ``unreachable``; one whose arm links come within ``cloud_clearance`` of the observed
-points as ``arm_collision``; both counts join the filter's in ``status.rejections``.
+warm-started from the last grasp it reached in this plan and from home; the grasp's
+half-turn twin is tried when the grasp is not reachable (``use_gripper_symmetry``: the
+twin replaces it). A grasp with no solution is rejected as ``unreachable``; one whose arm
+links come within ``cloud_clearance`` of the observed points as ``arm_collision``; both
+counts join the filter's in ``status.rejections``.
 
 A rejected grasp is not given up yet: the same grasp turned about its closing line
 (``turns_deg``) keeps its contacts and moves the hand; turned about the vertical through
 G (``yaw_turns_deg``) the hand comes from another side of the same place (a stem, a
-neck: from the arm's side). The turns the planner's filter
-accepts join the grasps still to check: with a ranker (``scorer``: the plan's
-``PredictedRank``) each is scored and checked in order of predicted success among the
-others, the most likely to hold that the arm reaches first; without one, right after the
-grasp they turn. Every grasp checked, a turn as much as a candidate, counts toward
-``max_checks``, so the stage's cost stays bounded. It stops at ``keep`` reachable grasps;
-when the filter's accepted grasps run out first, it asks the filter (memoised) for more,
-refined as ``refine`` refines them.
+neck: from the arm's side). The turns the planner's filter accepts join the grasps still
+to check: with a ranker (``scorer``: the plan's ``PredictedRank``) each is scored and
+checked in order of predicted success among the others, the most likely to hold that the
+arm reaches first; without one, right after the grasp they turn. Every grasp checked, a
+turn as much as a candidate, counts toward ``max_checks``, so the stage's cost stays
+bounded. It stops at ``keep`` reachable grasps; when the filter's accepted grasps run out
+first, it asks the filter (memoised) for more, refined as ``refine`` refines them.
 """
 
 from __future__ import annotations

@@ -83,7 +83,7 @@ class GripperModel:
     #: Coulomb friction of the pads against the objects; None: not known (a grasp-success
     #: model then assumes ``ASSUMED_PAD_FRICTION``). A tilted contact holds only inside the
     #: friction cone, so the ranker reads it. ``from_sdf`` takes it from the fingers'
-    #: collision geometry when the model sets it; ``planner_config_for`` from the scene.
+    #: collision geometry; ``planner_config_for`` from the scene.
     pad_friction: float | None = None
 
     def validate(self, where: str = "gripper") -> None:
@@ -156,9 +156,10 @@ class GripperModel:
                  ) -> "GripperModel":
         """The model of a gripper from its SDF/URDF (a file or a package:// URL): its two
         prismatic finger joints (or the named ones), their parent body the palm, the collision
-        boxes in ``grasp_frame`` (G), the pads' friction (the least dynamic friction set on
-        the fingers' collision geometry; None when none is set). Raises ``ModelError`` naming the file when it is not
-        such a gripper (see ``gripper_sdf``)."""
+        boxes in ``grasp_frame`` (G), the pads' friction (the least dynamic friction on the
+        fingers' collision geometry, as Drake simulates it: its default 1.0 where the model
+        sets none). Raises ``ModelError`` naming the file when it is not such a gripper
+        (see ``gripper_sdf``)."""
         from ..errors import ModelError
         from .gripper_sdf import gripper_from_sdf
 

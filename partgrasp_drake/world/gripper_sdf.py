@@ -118,9 +118,9 @@ def gripper_from_sdf(path, grasp_frame: str = "grasp_frame", palm_body: str | No
 
 
 def _finger_friction(plant, inspector, joints) -> float | None:
-    """The least dynamic Coulomb friction set on the fingers' collision geometry (what
-    slides first), or None when the model sets none (Drake's default is then used, which
-    says nothing about the user's pads)."""
+    """The least dynamic Coulomb friction on the fingers' collision geometry (what slides
+    first), as Drake simulates it: the parser gives geometry whose model sets none its
+    default (1.0). None only when no finger geometry carries a friction at all."""
     values = []
     for joint in joints:
         for gid in plant.GetCollisionGeometriesForBody(joint.child_body()):
