@@ -32,6 +32,9 @@ def add_collect_experience(sub):
     p.add_argument("--dropout-max", type=float, default=0.0, metavar="F",
                    help="per object, a fraction of depth pixels without a return drawn "
                         "uniformly in [0, F] (default 0: none)")
+    p.add_argument("--object-friction", type=float, nargs=2, metavar=("LO", "HI"),
+                   help="per snapshot, the object's friction drawn uniformly in [LO, HI] in "
+                        "place of its model's (default: the model's)")
     add_trial_run_args(p, "skip the snapshots already in the folder")
     p.add_argument("--no-progress", action="store_true")
     p.set_defaults(func=_cmd_collect_experience)
@@ -46,6 +49,7 @@ def _cmd_collect_experience(args) -> int:
                              dictionary_path=args.dictionary,
                              depth_noise_max=args.depth_noise_max,
                              dropout_max=args.dropout_max,
+                             object_friction=args.object_friction,
                              show_progress=not args.no_progress)
     print(json.dumps(out))
     return 0

@@ -145,7 +145,8 @@ def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp
     # With noise: drawn per object, recorded per row and in the manifest.
     noisy = tmp_path / "noisy"
     assert main([a if a != str(out) else str(noisy) for a in args]
-                + ["--depth-noise-max", "0.003", "--dropout-max", "0.1"]) == 0
+                + ["--depth-noise-max", "0.003", "--dropout-max", "0.1",
+                   "--object-friction", "0.4", "0.6"]) == 0
     from partgrasp_drake.sim.experience import read_experience, snapshot_noise
 
     rows = read_experience(noisy).to_pylist()
@@ -153,6 +154,10 @@ def test_collect_experience_writes_rows_resumes_and_refuses_other_parameters(tmp
                                                                               0.1)}
     made = json.loads((noisy / "_manifest.json").read_text())
     assert made["depth_noise_max"] == 0.003 and made["dropout_max"] == 0.1
+    # The object's friction: drawn per snapshot in the range, recorded, in the manifest.
+    assert all(0.4 <= r["object_friction"] <= 0.6 for r in rows)
+    assert made["object_friction"] == [0.4, 0.6] and "object_friction" not in manifest
+    assert all(r["object_friction"] is None for r in _read(out).to_pylist())
 
 
 def test_snapshot_noise_is_drawn_per_object_within_the_maxima(tmp_path, write_yaml):
@@ -173,6 +178,8 @@ def test_snapshot_noise_is_drawn_per_object_within_the_maxima(tmp_path, write_ya
             "--candidates", "1", "-o", str(tmp_path / "exp"), "--no-progress"]
     assert main(base + ["--depth-noise-max", "0.5"]) == 2  # refused: one-line error
     assert main(base + ["--dropout-max", "1.0"]) == 2
+    assert main(base + ["--object-friction", "0.8", "0.4"]) == 2  # LO > HI
+    assert main(base + ["--object-friction", "0", "0.4"]) == 2
     assert not (tmp_path / "exp").exists()
 
 

@@ -58,6 +58,7 @@ perception: {voxel_size: 0.003}
     ("plant: 3", r"plant: expected a mapping of MultibodyPlantConfig fields"),
     ("table: {top_z: high}", r"table.top_z: expected a number"),
     ("object: {rest_rpy_deg: [1, 2]}", r"object.rest_rpy_deg: expected 3 values, got 2"),
+    ("object: {friction: -0.2}", r"object.friction: expected a positive number or null"),
     ("cameras: {name: x}", r"cameras: expected a list"),
     ("cameras: [{fov_y_deg: 45}]", r"cameras\[0\]: unknown field\(s\) fov_y_deg"),
     ("cameras: [{focal: !FovDegrees {y: 200}}]", r"cameras\[0\].focal.y: expected a field of "
@@ -161,3 +162,21 @@ def test_a_scene_of_several_objects_has_each_where_its_config_says():
     box = scene.object_models[1]
     lowest = p[1][2] + box.lowest_point_z(np.eye(3))
     assert abs(lowest - 0.2) < 1e-9  # dropped from 20 cm above the table top
+
+
+def test_the_objects_friction_replaces_its_models_on_all_its_geometry():
+    def frictions(config):
+        scene = build_scene(config)
+        inspector = scene.scene_graph.model_inspector()
+        out = set()
+        for b in scene.plant.GetBodyIndices(scene.object):
+            for g in scene.plant.GetCollisionGeometriesForBody(scene.plant.get_body(b)):
+                f = inspector.GetProximityProperties(g).GetProperty("material",
+                                                                    "coulomb_friction")
+                out.add((f.static_friction(), f.dynamic_friction()))
+        return out
+
+    c = SceneConfig()
+    assert frictions(c) == {(0.8, 0.8)}  # the model's own
+    c.object.friction = 0.35
+    assert frictions(c) == {(0.35, 0.35)}

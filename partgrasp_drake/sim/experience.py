@@ -2,8 +2,9 @@
 one row each, for a grasp-success model to learn from.
 
 Per snapshot (an object placed and yawed at random, a random camera, pad friction drawn in
-``PAD_FRICTION``, and, with ``depth_noise_max`` or ``dropout_max``, the camera's depth
-noise and dropout drawn per object up to those), the camera's cloud is planned on by
+``PAD_FRICTION``, with ``object_friction`` the object's friction drawn in that range, and,
+with ``depth_noise_max`` or ``dropout_max``, the camera's depth noise and dropout drawn per
+object up to those), the camera's cloud is planned on by
 every generator -- the part matcher and the geometric ones, none gated by another -- and
 filtered and refined as the planner does; of the grasps that pass, the ``candidates`` best-ranked distinct ones (taken
 in turn from each generator, so that every generator is tried) are each executed from the
@@ -119,20 +120,23 @@ def snapshot_rows(task) -> list[dict]:
     from ..systems.scene_config import camera_poses
     from ..world.transforms import invert
 
-    obj, index, snapshot, seed, k, dictionary_path, noise_max, dropout_max = task
+    obj, index, snapshot, seed, k, dictionary_path, noise_max, dropout_max, mu_o = task
     s = trial_seed(seed, obj.name, snapshot)
     mu = float(np.random.default_rng([s, 7]).uniform(*PAD_FRICTION))
     # Noise per object, not per snapshot: its snapshots share one trial world.
     sigma, dropout = snapshot_noise(seed, obj.name, noise_max, dropout_max)
     config = trial_scene(obj, s, Protocol(camera="random", pad_friction=mu,
                                           depth_noise=sigma, dropout=dropout))
+    if mu_o is not None:  # the object's material, unknown to the planner
+        mu_o = float(np.random.default_rng([s, 9]).uniform(*mu_o))
+        config.object.friction = mu_o
     world, planner = _prepared(config, dictionary_path)
     look = world.run(config)  # no grasp: the camera's snapshot of the resting object
     cams = camera_poses(config)
     state = planner.run(look.snapshot_cloud, cams)
     base = {"object": obj.name, "group": obj.group, "object_index": index,
             "snapshot": snapshot, "seed": s, "pad_friction": mu, "depth_noise": sigma,
-            "dropout": dropout,
+            "dropout": dropout, "object_friction": mu_o,
             "camera_eye": [float(v) for v in cams[0].translation()]}
     if state.done or not state.results or not state.results[0].accepted:
         return [dict(base, candidate=-1, plan_status=state.status.code)]
@@ -211,8 +215,10 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
                        seed: int = 0, workers: int = 1, scheduler: str | None = None,
                        resume: bool = False, dictionary_path=None,
                        depth_noise_max: float = 0.0, dropout_max: float = 0.0,
-                       show_progress: bool = True) -> dict:
-    """Runs the collection (see the module doc); returns counts of what was written."""
+                       object_friction=None, show_progress: bool = True) -> dict:
+    """Runs the collection (see the module doc); returns counts of what was written.
+    ``object_friction``: ``(lo, hi)``, the range each snapshot's object friction is drawn
+    in (None: the models' own)."""
     from ..learn.dictionary import DEFAULT_DICTIONARY, PartDictionary
     from .evaluate import config_digests
 
@@ -224,6 +230,12 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
         raise ConfigError(f"--depth-noise-max: expected in [0, 0.02] m, got {depth_noise_max}")
     if not 0 <= dropout_max < 1:
         raise ConfigError(f"--dropout-max: expected in [0, 1), got {dropout_max}")
+    if object_friction is not None:
+        lo, hi = (list(map(float, object_friction)) + [np.nan, np.nan])[:2]
+        if not (len(object_friction) == 2 and 0 < lo <= hi and np.isfinite(hi)):
+            raise ConfigError(f"--object-friction: expected LO HI with 0 < LO <= HI, got "
+                              f"{' '.join(map(str, object_friction))}")
+        object_friction = (lo, hi)
     objects = load_objects_file(objects_path)
     dictionary_path = str(dictionary_path or DEFAULT_DICTIONARY)
     PartDictionary.load(dictionary_path)  # fail now, with a clear message
@@ -237,9 +249,12 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
            "criteria": asdict(TrialCriteria()), **config_digests("part", preset="rules")}
     if depth_noise_max > 0 or dropout_max > 0:  # absent otherwise: older folders resume
         run.update(depth_noise_max=depth_noise_max, dropout_max=dropout_max)
+    if object_friction is not None:  # likewise
+        run.update(object_friction=list(object_friction))
     folder = Path(output)
     done = _open(folder, run, resume)
-    todo = [(o, i, n, seed, candidates, dictionary_path, depth_noise_max, dropout_max)
+    todo = [(o, i, n, seed, candidates, dictionary_path, depth_noise_max, dropout_max,
+             object_friction)
             for i, o in enumerate(objects) for n in range(snapshots_per_object)
             if _part_name(i, n) not in done]
     total = len(objects) * snapshots_per_object

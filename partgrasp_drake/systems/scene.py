@@ -127,7 +127,7 @@ class Scene:
             self.cameras.processor.GetMyContextFromRoot(root_context))
 
 
-def _add_object(parser: Parser, plant, config: ObjectConfig):
+def _add_object(parser: Parser, plant, scene_graph, config: ObjectConfig):
     try:
         file = resolve_uri(config.model)
     except FileNotFoundError as e:
@@ -141,6 +141,8 @@ def _add_object(parser: Parser, plant, config: ObjectConfig):
         raise ModelError(f"{config.model}: Drake could not parse the model: {e}") from None
     if len(instances) != 1:
         raise ModelError(f"{config.model}: expected one model, found {len(instances)}")
+    if config.friction is not None:
+        set_friction(plant, scene_graph, instances[0], config.friction)
     return instances[0], object_model
 
 
@@ -148,11 +150,17 @@ def set_finger_friction(plant, scene_graph, instance, mu: float,
                         palm_body: str = DEFAULT_GRIPPER.palm_body) -> None:
     """Sets the Coulomb friction (static = dynamic = ``mu``) of every collision geometry of
     the gripper's bodies but the palm: the fingers and their pads. Before ``Finalize``."""
+    set_friction(plant, scene_graph, instance, mu, skip_bodies=(palm_body,))
+
+
+def set_friction(plant, scene_graph, instance, mu: float, skip_bodies=()) -> None:
+    """Sets the Coulomb friction (static = dynamic = ``mu``) of every collision geometry of
+    ``instance``'s bodies but those named in ``skip_bodies``. Before ``Finalize``."""
     inspector = scene_graph.model_inspector()
     source_id = plant.get_source_id()
     for index in plant.GetBodyIndices(instance):
         body = plant.get_body(index)
-        if body.name() == palm_body:
+        if body.name() in skip_bodies:
             continue
         for gid in plant.GetCollisionGeometriesForBody(body):
             props = ProximityProperties(inspector.GetProximityProperties(gid))
@@ -207,8 +215,8 @@ def build_scene(config: SceneConfig | None = None, *, X_OG=None, grasp_width: fl
     table = [i for k, (url, X_WM) in enumerate(static_models(config))
              for i in add_static_model(parser, url, X_WM, "table" if k == 0 else f"static_{k}")]
     (gripper,) = parser.AddModels(url=GRIPPER_URI)
-    obj, object_model = _add_object(parser, plant, config.object)
-    extra = [_add_object(parser, plant, oc) for oc in config.objects]
+    obj, object_model = _add_object(parser, plant, scene_graph, config.object)
+    extra = [_add_object(parser, plant, scene_graph, oc) for oc in config.objects]
 
     if config.cameras and not config.gripper_visible_to_cameras:
         _hide_from_cameras(plant, scene_graph, gripper)

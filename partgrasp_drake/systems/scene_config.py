@@ -100,7 +100,10 @@ class TableConfig:
 class ObjectConfig:
     """The object and where it rests: (x, y) on the table, yaw about the vertical, in degrees,
     on top of its resting orientation ``rest_rpy_deg`` (roll, pitch, yaw of O in W), its
-    lowest point ``drop_height`` above the table top (0: resting on it; more: dropped)."""
+    lowest point ``drop_height`` above the table top (0: resting on it; more: dropped).
+    ``friction``: the Coulomb friction (static = dynamic) of all its collision geometry, in
+    place of the model's (None: keep the model's); Drake combines it with the pads' as
+    ``2ab/(a+b)``."""
 
     model: str = "package://partgrasp_drake/objects/poc/cylinder_medium.sdf"
     x: float = 0.0
@@ -108,8 +111,13 @@ class ObjectConfig:
     yaw_deg: float = 0.0
     rest_rpy_deg: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
     drop_height: float = 0.0
+    friction: float | None = None
 
     def validate(self, where: str = "object") -> None:
+        if self.friction is not None and not (math.isfinite(self.friction)
+                                              and self.friction > 0):
+            raise ValueError(f"{where}.friction: expected a positive number or null, "
+                             f"got {self.friction}")
         if len(self.rest_rpy_deg) != 3:
             raise ValueError(f"{where}.rest_rpy_deg: expected 3 values, got "
                              f"{len(self.rest_rpy_deg)}")
