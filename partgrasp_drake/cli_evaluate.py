@@ -47,6 +47,9 @@ def _add_evaluate(sub):
     p.add_argument("--pad-friction", type=float, default=None, metavar="MU",
                    help="friction of the gripper's pads and fingers in the simulated world "
                         "(default: the gripper model's, 1.0)")
+    p.add_argument("--object-friction", type=float, default=None, metavar="MU",
+                   help="friction of the object in the simulated world, in place of its "
+                        "model's; the planner is not told (default: the model's)")
     p.add_argument("--depth-noise", type=float, default=0.0, metavar="M",
                    help="Gaussian depth noise, standard deviation in metres (default 0)")
     p.add_argument("--dropout", type=float, default=0.0, metavar="F",
@@ -60,7 +63,7 @@ def _cmd_evaluate(args) -> int:
 
     protocol = Protocol(camera=args.camera, blind=args.blind, pad_friction=args.pad_friction,
                         depth_noise=args.depth_noise, dropout=args.dropout,
-                        robot=args.robot or "gantry")
+                        robot=args.robot or "gantry", object_friction=args.object_friction)
     summary = evaluate(args.dictionary, args.objects, args.trials_per_object, args.seed,
                        args.planner, args.output, args.summary_json, args.resume, args.workers,
                        protocol, args.scheduler, preset=args.preset,

@@ -59,10 +59,20 @@ def test_random_cameras_cover_the_protocol_ranges():
 
 @pytest.mark.parametrize("kw, words", [({"camera": "ceiling"}, "--camera"),
                                        ({"pad_friction": -0.5}, "--pad-friction"),
-                                       ({"pad_friction": float("nan")}, "--pad-friction")])
+                                       ({"pad_friction": float("nan")}, "--pad-friction"),
+                                       ({"object_friction": 0.0}, "--object-friction")])
 def test_bad_protocols_are_refused(kw, words):
     with pytest.raises(ConfigError, match=words):
         Protocol(**kw).validate()
+
+
+def test_the_protocols_object_friction_reaches_the_scene_and_only_then():
+    from partgrasp_drake.sim.evaluate import trial_scene
+    from partgrasp_drake.world.object_sets import EvalObject
+
+    obj = EvalObject("can", "package://partgrasp_drake/objects/poc/cylinder_medium.sdf")
+    assert trial_scene(obj, 5, Protocol()).object.friction is None
+    assert trial_scene(obj, 5, Protocol(object_friction=0.4)).object.friction == 0.4
 
 
 def test_summary_per_object_and_group():

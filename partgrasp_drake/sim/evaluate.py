@@ -16,6 +16,7 @@ told:
 - ``blind``: the planner gets neither the camera's pose (port) nor its
   position (config);
 - ``pad_friction``: the friction of the gripper's fingers and pads;
+- ``object_friction``: the object's, in place of its model's (the planner is not told);
 - ``depth_noise`` / ``dropout``: Gaussian depth noise (metres) and the fraction
   of pixels without a return, seeded per trial;
 - ``robot``: what carries the gripper (``SceneConfig.robot``): ``gantry`` (default) or
@@ -66,6 +67,7 @@ class Protocol:
     distance: tuple[float, float] = (0.5, 0.8)
     aim_jitter: float = 0.02
     robot: str = "gantry"
+    object_friction: float | None = None
 
     def validate(self) -> None:
         if self.robot not in ROBOTS:
@@ -76,6 +78,10 @@ class Protocol:
                                                   and self.pad_friction > 0):
             raise ConfigError(f"--pad-friction: expected a positive number, "
                               f"got {self.pad_friction}")
+        if self.object_friction is not None and not (math.isfinite(self.object_friction)
+                                                     and self.object_friction > 0):
+            raise ConfigError(f"--object-friction: expected a positive number, "
+                              f"got {self.object_friction}")
         if not (math.isfinite(self.depth_noise) and 0 <= self.depth_noise <= 0.05):
             raise ConfigError(f"--depth-noise: expected metres in [0, 0.05], "
                               f"got {self.depth_noise}")
@@ -181,7 +187,7 @@ def make_planner(dictionary_path, method: str, blind: bool = False, options=None
 
 
 def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
-    """The ``SceneConfig`` of trial seed ``s``: placement, camera, pad friction."""
+    """The ``SceneConfig`` of trial seed ``s``: placement, camera, frictions."""
     from ..world.objects import load_object
     from ..systems.scene import object_rest_pose
     from ..systems.perception import DepthNoiseConfig
@@ -195,6 +201,7 @@ def trial_scene(obj: EvalObject, s: int, protocol: Protocol):
     config.object.x, config.object.y, config.object.yaw_deg = x, y, yaw
     config.object.rest_rpy_deg = list(obj.rest_rpy_deg)
     config.pad_friction = protocol.pad_friction
+    config.object.friction = protocol.object_friction
     if protocol.camera == "random":
         X_WO = object_rest_pose(load_object(obj.model), x, y, yaw, obj.rest_rpy_deg,
                                 config.table.top_z)
@@ -309,9 +316,11 @@ def evaluate(dictionary_path, objects_path, trials_per_object: int = 10, seed: i
     run = {"command": "evaluate", "seed": seed, "planner": planner,
            "trials_per_object": trials_per_object, "objects_sha256": file_sha256(objects_path),
            "models_sha256": models_sha256(objects),
-           # ``robot`` only when it is the arm: gantry runs resume as they did before it.
+           # ``robot`` only when it is the arm, ``object_friction`` only when set: runs
+           # made before them resume as they did.
            "protocol": {k: v for k, v in asdict(protocol).items()
-                        if not (k == "robot" and v == "gantry")},
+                        if not (k == "robot" and v == "gantry")
+                        and not (k == "object_friction" and v is None)},
            # How trials are judged: a results file is resumed only under the same verdicts.
            "criteria": asdict(TrialCriteria())}
     from ..plan.config import preset_config
