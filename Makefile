@@ -5,7 +5,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience experience-noise experience-validation ranker ranker-report validation-test clean
+.PHONY: install test test-fast fuzz demo bench dictionary library-demos results calibration validation experience experience-noise experience-friction experience-validation ranker ranker-report validation-test clean
 
 install: $(STAMP)
 
@@ -127,6 +127,16 @@ experience-noise: $(CHUNKS)
 	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 3 \
 		-o out/experience-noise/chunk-s3-noise --snapshots-per-object 2 \
 		--depth-noise-max 0.003 --dropout-max 0.1 $(EXPERIENCE_FLAGS) --resume
+
+# The chunk hulls again with the object's friction drawn per snapshot in 0.3-1.0 (the rest
+# of the experience has our objects' 0.8; 2 snapshots, 2 875 rows, 28 min), kept apart from
+# out/experience/: a ranker fitted with them was better calibrated on the validation
+# experience and lifted no more in the paired validation trials (4 won, 6 lost;
+# docs/results.md#the-objects-friction), so `make ranker` does not fit them.
+experience-friction: $(CHUNKS)
+	$(BIN)/partgrasp collect-experience --objects $(CHUNKS) --seed 5 \
+		-o out/experience-friction/chunk-friction-s5 --snapshots-per-object 2 \
+		--object-friction 0.3 1.0 $(EXPERIENCE_FLAGS) --resume
 
 # The same on the validation objects (never fitted to: where the model and its settings are
 # chosen, and its calibration is shown): the generated validation split and the shared
