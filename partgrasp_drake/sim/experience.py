@@ -4,9 +4,9 @@ one row each, for a grasp-success model to learn from.
 Per snapshot (an object placed and yawed at random, a random camera, pad friction drawn in
 ``PAD_FRICTION``, with ``object_friction`` the object's friction drawn in that range, and,
 with ``depth_noise_max`` or ``dropout_max``, the camera's depth noise and dropout drawn per
-object up to those), the camera's cloud is planned on by
-every generator -- the part matcher and the geometric ones, none gated by another -- and
-filtered and refined as the planner does; of the grasps that pass, the ``candidates`` best-ranked distinct ones (taken
+object up to those), the camera's cloud is planned on by every generator -- the part
+matcher and the geometric ones, none gated by another -- and filtered and refined as the
+planner does; of the grasps that pass, the ``candidates`` best-ranked distinct ones (taken
 in turn from each generator, so that every generator is tried) are each executed from the
 same initial state. A row holds the snapshot, the grasp, its features
 (``plan.grasp_features``) and the outcome (``success``, ``failure_reason``, lift, slip,
@@ -120,16 +120,16 @@ def snapshot_rows(task) -> list[dict]:
     from ..systems.scene_config import camera_poses
     from ..world.transforms import invert
 
-    obj, index, snapshot, seed, k, dictionary_path, noise_max, dropout_max, mu_o = task
+    obj, index, snapshot, seed, k, dictionary_path, noise_max, dropout_max, friction = task
     s = trial_seed(seed, obj.name, snapshot)
     mu = float(np.random.default_rng([s, 7]).uniform(*PAD_FRICTION))
     # Noise per object, not per snapshot: its snapshots share one trial world.
     sigma, dropout = snapshot_noise(seed, obj.name, noise_max, dropout_max)
     config = trial_scene(obj, s, Protocol(camera="random", pad_friction=mu,
                                           depth_noise=sigma, dropout=dropout))
-    if mu_o is not None:  # the object's material, unknown to the planner
-        mu_o = float(np.random.default_rng([s, 9]).uniform(*mu_o))
-        config.object.friction = mu_o
+    # The object's material, drawn in the range ``friction``; the planner is not told.
+    mu_o = None if friction is None else float(np.random.default_rng([s, 9]).uniform(*friction))
+    config.object.friction = mu_o
     world, planner = _prepared(config, dictionary_path)
     look = world.run(config)  # no grasp: the camera's snapshot of the resting object
     cams = camera_poses(config)
@@ -231,11 +231,11 @@ def collect_experience(objects_path, snapshots_per_object: int, candidates: int,
     if not 0 <= dropout_max < 1:
         raise ConfigError(f"--dropout-max: expected in [0, 1), got {dropout_max}")
     if object_friction is not None:
-        lo, hi = (list(map(float, object_friction)) + [np.nan, np.nan])[:2]
-        if not (len(object_friction) == 2 and 0 < lo <= hi and np.isfinite(hi)):
+        values = tuple(float(v) for v in object_friction)
+        if len(values) != 2 or not (0 < values[0] <= values[1] < np.inf):
             raise ConfigError(f"--object-friction: expected LO HI with 0 < LO <= HI, got "
-                              f"{' '.join(map(str, object_friction))}")
-        object_friction = (lo, hi)
+                              f"{' '.join(map(str, values))}")
+        object_friction = values
     objects = load_objects_file(objects_path)
     dictionary_path = str(dictionary_path or DEFAULT_DICTIONARY)
     PartDictionary.load(dictionary_path)  # fail now, with a clear message
