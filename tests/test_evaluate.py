@@ -90,3 +90,21 @@ def test_summary_per_object_and_group():
     assert (s["pushed"], s["per_group"]["hard"]["pushed_share"]) == (2, 0.5)
     text = format_summary(s)
     assert "[hard]" in text and "ALL" in text and "5/8" in text and "pushed" in text
+
+
+def test_an_unset_object_friction_leaves_the_scene_digest_as_before_the_field():
+    import hashlib
+    import json
+    from dataclasses import asdict
+
+    from partgrasp_drake.sim.evaluate import config_digests
+    from partgrasp_drake.systems.scene_config import SceneConfig
+
+    def without_friction(scene, leave_out):
+        d = {k: v for k, v in asdict(scene).items() if k not in leave_out}
+        del d["object"]["friction"]
+        return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
+
+    for robot, leave_out in (("gantry", ("robot", "arm")), ("arm", ())):
+        got = config_digests("part", robot=robot)["scene_config_sha256"]
+        assert got == without_friction(SceneConfig(robot=robot), leave_out)

@@ -145,17 +145,28 @@ def config_digests(method: str, options=None, preset: str = "default",
     planner.validate()  # a bad option is a ConfigError naming it
     if robot == "gantry":
         return {"planner_config_sha256": _digest(planner, ("reachability",)),
-                "scene_config_sha256": _digest(scene, ("robot", "arm"))}
+                "scene_config_sha256": _digest(scene, ("robot", "arm"), _unset_friction)}
     return {"planner_config_sha256": config_sha256(planner),
-            "scene_config_sha256": config_sha256(scene)}
+            "scene_config_sha256": _digest(scene, (), _unset_friction)}
 
 
-def _digest(config, leave_out) -> str:
-    """``config_sha256`` of ``config`` without the fields ``leave_out``."""
+def _unset_friction(d: dict) -> None:
+    """Drops the objects' ``friction`` from a scene's fields when it is None (the model's):
+    the digests of runs made before the field existed stay what they were."""
+    for o in [d.get("object") or {}, *(d.get("objects") or [])]:
+        if isinstance(o, dict) and o.get("friction", 0) is None:
+            del o["friction"]
+
+
+def _digest(config, leave_out, edit=None) -> str:
+    """``config_sha256`` of ``config`` without the fields ``leave_out`` (and as ``edit``,
+    given the fields as a mapping, leaves them); with neither, ``config_sha256``'s."""
     import hashlib
     import json
 
     d = {k: v for k, v in asdict(config).items() if k not in leave_out}
+    if edit is not None:
+        edit(d)
     return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
 
 
