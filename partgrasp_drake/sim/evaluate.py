@@ -153,14 +153,14 @@ def config_digests(method: str, options=None, preset: str = "default",
 def _unset_friction(d: dict) -> None:
     """Drops the objects' ``friction`` from a scene's fields when it is None (the model's):
     the digests of runs made before the field existed stay what they were."""
-    for o in [d.get("object") or {}, *(d.get("objects") or [])]:
-        if isinstance(o, dict) and o.get("friction", 0) is None:
+    for o in [d["object"], *(d.get("objects") or [])]:
+        if "friction" in o and o["friction"] is None:
             del o["friction"]
 
 
 def _digest(config, leave_out, edit=None) -> str:
-    """``config_sha256`` of ``config`` without the fields ``leave_out`` (and as ``edit``,
-    given the fields as a mapping, leaves them); with neither, ``config_sha256``'s."""
+    """``config_sha256`` of ``config`` without the fields ``leave_out``, its fields (a
+    mapping) changed in place by ``edit`` first when given."""
     import hashlib
     import json
 

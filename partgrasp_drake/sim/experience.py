@@ -125,11 +125,11 @@ def snapshot_rows(task) -> list[dict]:
     mu = float(np.random.default_rng([s, 7]).uniform(*PAD_FRICTION))
     # Noise per object, not per snapshot: its snapshots share one trial world.
     sigma, dropout = snapshot_noise(seed, obj.name, noise_max, dropout_max)
-    config = trial_scene(obj, s, Protocol(camera="random", pad_friction=mu,
-                                          depth_noise=sigma, dropout=dropout))
     # The object's material, drawn in the range ``friction``; the planner is not told.
     mu_o = None if friction is None else float(np.random.default_rng([s, 9]).uniform(*friction))
-    config.object.friction = mu_o
+    config = trial_scene(obj, s, Protocol(camera="random", pad_friction=mu,
+                                          depth_noise=sigma, dropout=dropout,
+                                          object_friction=mu_o))
     world, planner = _prepared(config, dictionary_path)
     look = world.run(config)  # no grasp: the camera's snapshot of the resting object
     cams = camera_poses(config)
